@@ -1,0 +1,74 @@
+"""magclamp: motion models of magnetic master-slave clamps.
+
+The slave module is dragged across the far side of a panel by the master's magnets.
+magclamp implements the base-excited model of Mahmud, Mayer & Baron (2015), its
+equivalent-damping linearisation (with the paper's misprint corrected), the exact
+steady state with Coulomb friction (Den Hartog / Hundal) and an exact, fast
+stick-slip simulator. SI units throughout.
+"""
+
+from __future__ import annotations
+
+__version__ = "0.1.0"
+
+from .errors import (
+    InputError,
+    MagclampError,
+    ModelNotAvailableError,
+    ParameterError,
+    RecordingError,
+)
+from .metrics import nrmse, r_squared
+from .model import (
+    LinearisedFriction,
+    equivalent_transfer_function,
+    frequency_response,
+    linearised_friction,
+    transfer_function,
+)
+from .parameters import ClampParameters
+from .periodic import PeriodicOrbit, periodic_orbit
+from .signals import DominantComponent, dominant_component
+from .simulate import BatchResult, Events, SimulationResult, simulate, simulate_batch
+from .steady import (
+    DenHartogSolution,
+    RegimeMap,
+    SteadyState,
+    den_hartog,
+    nonstop_boundary,
+    regime_map,
+    steady_state,
+)
+
+__all__ = [
+    "BatchResult",
+    "ClampParameters",
+    "DenHartogSolution",
+    "DominantComponent",
+    "Events",
+    "InputError",
+    "LinearisedFriction",
+    "MagclampError",
+    "ModelNotAvailableError",
+    "ParameterError",
+    "PeriodicOrbit",
+    "RecordingError",
+    "RegimeMap",
+    "SimulationResult",
+    "SteadyState",
+    "__version__",
+    "den_hartog",
+    "dominant_component",
+    "equivalent_transfer_function",
+    "frequency_response",
+    "linearised_friction",
+    "nonstop_boundary",
+    "nrmse",
+    "periodic_orbit",
+    "r_squared",
+    "regime_map",
+    "simulate",
+    "simulate_batch",
+    "steady_state",
+    "transfer_function",
+]

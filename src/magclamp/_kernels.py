@@ -1,0 +1,375 @@
+"""Compiled kernels for simulating the slave (numba, cached on disk).
+
+Within one sample interval the master moves linearly, ``u(tau) = u_k + s tau``. For
+the base-excited oscillator with a constant extra force ``-f`` (Coulomb friction
+``f = sigma F_k``) and a damper ``c_abs`` to ground,
+
+    m x'' + c_rel (x' - u') + c_abs x' + k (x - u) = -f,
+
+the particular solution is ``x_p = u(tau) - (c_abs s + f) / k`` and the deviation
+``e = x - x_p`` is a free damped oscillator. Propagating ``(e, e')`` by the closed-form
+matrix exponential makes every step exact (for input linear between samples, as in
+``scipy.signal.lsim``) and independent of the step size.
+
+Event codes: 0 stick, +1 slip forward, -1 slip backward.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+STICK = 0
+SLIP_FORWARD = 1
+SLIP_BACKWARD = -1
+
+
+@numba.njit(cache=True)
+def scan_grid(t: np.ndarray, u: np.ndarray) -> tuple[int, int, int, float]:
+    """One pass over a sampled signal.
+
+    Returns the first index where ``t`` is not finite, where ``u`` is not finite, where
+    ``t`` fails to increase (each -1 when none), and the largest deviation of a step
+    from the mean step.
+    """
+    n = t.shape[0]
+    bad_t = -1
+    bad_u = -1
+    bad_inc = -1
+    dt = (t[n - 1] - t[0]) / (n - 1)
+    dev = 0.0
+    for k in range(n):
+        if bad_t < 0 and not math.isfinite(t[k]):
+            bad_t = k
+        if bad_u < 0 and not math.isfinite(u[k]):
+            bad_u = k
+        if k > 0:
+            h = t[k] - t[k - 1]
+            if bad_inc < 0 and not h > 0.0:
+                bad_inc = k
+            dev = max(dev, abs(h - dt))
+    return bad_t, bad_u, bad_inc, dev
+
+
+@numba.njit(cache=True, inline="always")
+def _propagator(wn: float, zeta: float, tau: float) -> tuple[float, float]:
+    """Return ``(Ec, Es)`` with ``exp(A tau) = Ec I + Es (A + zeta wn I)``.
+
+    ``A = [[0, 1], [-wn^2, -2 zeta wn]]``; valid for every damping ratio.
+    """
+    a = zeta * wn
+    if zeta < 1.0:
+        wd = wn * math.sqrt(1.0 - zeta * zeta)
+        em = math.exp(-a * tau)
+        return em * math.cos(wd * tau), em * math.sin(wd * tau) / wd
+    if zeta == 1.0:
+        em = math.exp(-a * tau)
+        return em, em * tau
+    g = wn * math.sqrt(zeta * zeta - 1.0)
+    if g * tau < 1.0:
+        em = math.exp(-a * tau)
+        return em * math.cosh(g * tau), em * math.sinh(g * tau) / g
+    e1 = math.exp((-a + g) * tau)
+    e2 = math.exp((-a - g) * tau)
+    return 0.5 * (e1 + e2), 0.5 * (e1 - e2) / g
+
+
+@numba.njit(cache=True)
+def propagator_array(wn: float, zeta: float, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`_propagator` at many durations ``tau``."""
+    ec = np.empty_like(tau)
+    es = np.empty_like(tau)
+    for i in range(tau.shape[0]):
+        ec[i], es[i] = _propagator(wn, zeta, tau[i])
+    return ec, es
+
+
+@numba.njit(cache=True, inline="always")
+def _advance(
+    e0: float, de0: float, wn: float, zeta: float, ec: float, es: float
+) -> tuple[float, float]:
+    """Free response ``(e, e')`` after the step whose propagator is ``(ec, es)``."""
+    a = zeta * wn
+    e = ec * e0 + es * (de0 + a * e0)
+    de = ec * de0 + es * (-wn * wn * e0 - a * de0)
+    return e, de
+
+
+@numba.njit(cache=True)
+def linear_kernel(
+    t: np.ndarray,
+    u: np.ndarray,
+    mass: float,
+    stiffness: float,
+    c_rel: float,
+    c_abs: float,
+    x0: float,
+    v0: float,
+    dt: float,
+    x_out: np.ndarray,
+    v_out: np.ndarray,
+) -> None:
+    """Exact response of the linear base-excited oscillator to piecewise-linear ``u``.
+
+    ``dt > 0`` declares the grid uniform (its steps differ from ``dt`` only by rounding
+    of the times) and uses ``dt`` for every step; ``dt = 0`` uses each step as given.
+    """
+    n = t.shape[0]
+    wn = math.sqrt(stiffness / mass)
+    zeta = (c_rel + c_abs) / (2.0 * math.sqrt(stiffness * mass))
+    x = x0
+    v = v0
+    x_out[0] = x
+    v_out[0] = v
+    h_prev = -1.0
+    ec = 0.0
+    es = 0.0
+    for k in range(n - 1):
+        h = dt if dt > 0.0 else t[k + 1] - t[k]
+        if h != h_prev:
+            ec, es = _propagator(wn, zeta, h)
+            h_prev = h
+        s = (u[k + 1] - u[k]) / h
+        d = -c_abs * s / stiffness
+        e, de = _advance(x - u[k] - d, v - s, wn, zeta, ec, es)
+        x = e + u[k + 1] + d
+        v = de + s
+        x_out[k + 1] = x
+        v_out[k + 1] = v
+
+
+@numba.njit(cache=True, inline="always")
+def _slip_state(
+    tau: float, e0: float, de0: float, wn: float, zeta: float, s: float, sigma: float
+) -> tuple[float, float, float, float]:
+    """Deviation, its rate, and the signed velocity and acceleration ``sigma v, sigma a``."""
+    ec, es = _propagator(wn, zeta, tau)
+    e, de = _advance(e0, de0, wn, zeta, ec, es)
+    dde = -wn * wn * e - 2.0 * zeta * wn * de
+    return e, de, sigma * (s + de), sigma * dde
+
+
+@numba.njit(cache=True)
+def _first_root(
+    lo: float, hi: float, e0: float, de0: float, wn: float, zeta: float, s: float,
+    sigma: float, tol: float,
+) -> float:
+    """Root of ``sigma v`` in ``(lo, hi]`` given ``sigma v(lo) >= 0 > sigma v(hi)``.
+
+    Safeguarded Newton (Newton steps inside the bracket, bisection otherwise).
+    """
+    x = 0.5 * (lo + hi)
+    for _ in range(200):
+        _, _, f, g = _slip_state(x, e0, de0, wn, zeta, s, sigma)
+        if f >= 0.0:
+            lo = x
+        else:
+            hi = x
+        if hi - lo <= tol:
+            break
+        xn = x - f / g if g != 0.0 else 0.5 * (lo + hi)
+        if not (lo < xn < hi):
+            xn = 0.5 * (lo + hi)
+        x = xn
+    return hi
+
+
+@numba.njit(cache=True)
+def _root_of_accel(
+    lo: float, hi: float, e0: float, de0: float, wn: float, zeta: float, s: float,
+    sigma: float, tol: float,
+) -> float:
+    """Root of ``sigma a`` in ``(lo, hi)`` given ``sigma a(lo) < 0 < sigma a(hi)`` (bisection)."""
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        _, _, _, g = _slip_state(mid, e0, de0, wn, zeta, s, sigma)
+        if g < 0.0:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo <= tol:
+            break
+    return 0.5 * (lo + hi)
+
+
+@numba.njit(cache=True)
+def coulomb_kernel(
+    t: np.ndarray,
+    u: np.ndarray,
+    mass: float,
+    stiffness: float,
+    damping: float,
+    f_kinetic: float,
+    f_static: float,
+    x0: float,
+    v0: float,
+    dt: float,
+    x_out: np.ndarray,
+    v_out: np.ndarray,
+    stuck_out: np.ndarray,
+    ev_t: np.ndarray,
+    ev_kind: np.ndarray,
+    ev_x: np.ndarray,
+) -> int:
+    """Exact stick-slip response; returns the number of events (may exceed capacity).
+
+    Friction acts on the slave's absolute velocity: kinetic ``F_k`` while sliding,
+    static ``F_s >= F_k`` to hold it while the spring-plus-damper force
+    ``K (u - x) + C u'`` stays within ``F_s``.
+    """
+    n = t.shape[0]
+    cap = ev_t.shape[0]
+    wn = math.sqrt(stiffness / mass)
+    zeta = damping / (2.0 * math.sqrt(stiffness * mass))
+    if zeta < 1.0:
+        h_sub = 0.5 * math.pi / (wn * math.sqrt(1.0 - zeta * zeta))
+    else:
+        h_sub = math.inf  # acceleration then has at most one zero on any interval
+    x = x0
+    v = v0
+    if v > 0.0:
+        mode = 1
+    elif v < 0.0:
+        mode = -1
+    else:
+        mode = 0
+    n_ev = 0
+    h_prev = -1.0
+    ec_h = 0.0
+    es_h = 0.0
+    x_out[0] = x
+    v_out[0] = v
+    stuck_out[0] = mode == 0
+    for k in range(n - 1):
+        h = dt if dt > 0.0 else t[k + 1] - t[k]
+        s = (u[k + 1] - u[k]) / h
+        tol = 4e-16 * (abs(t[k]) + h)
+        tau = 0.0
+        # the sample instant itself may hold a release (force jumps with the slope)
+        while tau < h:
+            if mode == 0:
+                force = stiffness * (u[k] + s * tau - x) + damping * s
+                if abs(force) > f_static:
+                    mode = 1 if force > 0.0 else -1
+                else:
+                    if s == 0.0:
+                        tau = h
+                        break
+                    target = f_static if s > 0.0 else -f_static
+                    tr = ((target - damping * s) / stiffness - u[k] + x) / s
+                    if tr >= h:
+                        tau = h
+                        break
+                    tau = max(tr, tau)
+                    mode = 1 if s > 0.0 else -1
+                v = 0.0
+                if n_ev < cap:
+                    ev_t[n_ev] = t[k] + tau
+                    ev_kind[n_ev] = mode
+                    ev_x[n_ev] = x
+                n_ev += 1
+                continue
+            # sliding in direction sigma from tau: deviation at tau
+            sigma = float(mode)
+            d = -sigma * f_kinetic / stiffness
+            e0 = x - (u[k] + s * tau) - d
+            de0 = v - s
+            span = h - tau
+            if tau == 0.0:
+                if h != h_prev:
+                    ec_h, es_h = _propagator(wn, zeta, h)
+                    h_prev = h
+                ec, es = ec_h, es_h
+            else:
+                ec, es = _propagator(wn, zeta, span)
+            found = False
+            troot = 0.0
+            if span <= h_sub:
+                eb, deb = _advance(e0, de0, wn, zeta, ec, es)
+                fb = sigma * (s + deb)
+                gb = sigma * (-wn * wn * eb - 2.0 * zeta * wn * deb)
+                ga = sigma * (-wn * wn * e0 - 2.0 * zeta * wn * de0)
+                if fb < 0.0:
+                    troot = _first_root(0.0, span, e0, de0, wn, zeta, s, sigma, tol)
+                    found = True
+                elif ga < 0.0 < gb:
+                    tm = _root_of_accel(0.0, span, e0, de0, wn, zeta, s, sigma, tol)
+                    _, _, fm, _ = _slip_state(tm, e0, de0, wn, zeta, s, sigma)
+                    if fm < 0.0:
+                        troot = _first_root(0.0, tm, e0, de0, wn, zeta, s, sigma, tol)
+                        found = True
+            else:
+                a_sub = 0.0
+                while a_sub < span:
+                    b_sub = min(span, a_sub + h_sub)
+                    _, _, fb, gb = _slip_state(b_sub, e0, de0, wn, zeta, s, sigma)
+                    if fb < 0.0:
+                        troot = _first_root(a_sub, b_sub, e0, de0, wn, zeta, s, sigma, tol)
+                        found = True
+                        break
+                    _, _, _, ga = _slip_state(a_sub, e0, de0, wn, zeta, s, sigma)
+                    if ga < 0.0 < gb:
+                        tm = _root_of_accel(a_sub, b_sub, e0, de0, wn, zeta, s, sigma, tol)
+                        _, _, fm, _ = _slip_state(tm, e0, de0, wn, zeta, s, sigma)
+                        if fm < 0.0:
+                            troot = _first_root(a_sub, tm, e0, de0, wn, zeta, s, sigma, tol)
+                            found = True
+                            break
+                    a_sub = b_sub
+                eb, deb = _advance(e0, de0, wn, zeta, ec, es)
+            if not found:
+                x = eb + u[k + 1] + d
+                v = deb + s
+                tau = h
+                break
+            e, _, _, _ = _slip_state(troot, e0, de0, wn, zeta, s, sigma)
+            tau = tau + troot
+            x = e + u[k] + s * tau + d
+            v = 0.0
+            force = stiffness * (u[k] + s * tau - x) + damping * s
+            if abs(force) <= f_static and f_static > 0.0:
+                mode = 0
+            else:
+                new = 1 if force > 0.0 else -1
+                if new == mode:
+                    # grazing touch of zero velocity: keep sliding past it
+                    tau = min(h, tau + tol)
+                    continue
+                mode = new
+            if n_ev < cap:
+                ev_t[n_ev] = t[k] + tau
+                ev_kind[n_ev] = mode
+                ev_x[n_ev] = x
+            n_ev += 1
+        x_out[k + 1] = x
+        v_out[k + 1] = v
+        stuck_out[k + 1] = mode == 0
+    return n_ev
+
+
+@numba.njit(cache=True, parallel=True)
+def coulomb_batch(
+    t: np.ndarray,
+    u: np.ndarray,
+    prm: np.ndarray,
+    init: np.ndarray,
+    dt: float,
+    x_out: np.ndarray,
+    v_out: np.ndarray,
+    stuck_out: np.ndarray,
+    n_events: np.ndarray,
+) -> None:
+    """Run :func:`coulomb_kernel` for every row of ``prm`` (m, K, C, F_k, F_s) in parallel.
+
+    ``u`` has one row per case; ``init`` holds (x0, v0) per case. Events are counted,
+    not stored.
+    """
+    ev_t = np.empty(0)
+    ev_k = np.empty(0, dtype=np.int8)
+    for i in numba.prange(prm.shape[0]):
+        n_events[i] = coulomb_kernel(
+            t, u[i], prm[i, 0], prm[i, 1], prm[i, 2], prm[i, 3], prm[i, 4],
+            init[i, 0], init[i, 1], dt, x_out[i], v_out[i], stuck_out[i], ev_t, ev_k, ev_t,
+        )

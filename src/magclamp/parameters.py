@@ -1,0 +1,119 @@
+"""Clamp parameters and what derives from them."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+from ._validation import check_scalar
+from .errors import ParameterError
+
+__all__ = ["ClampParameters"]
+
+
+@dataclass(frozen=True)
+class ClampParameters:
+    """Lumped parameters of the slave module, in SI units.
+
+    The slave (mass ``m``) is tied to the master by the lateral magnetic spring ``K``
+    and a viscous damper ``C`` and rubs on the panel with Coulomb friction
+    (Mahmud, Mayer & Baron 2015, Eq. 1 and Fig. 6).
+
+    Parameters
+    ----------
+    mass : float
+        Slave mass ``m`` in kg, > 0.
+    stiffness : float
+        Lateral magnetic stiffness ``K_r`` in N/m, > 0.
+    damping : float
+        Viscous damping ``C`` in N s/m, >= 0.
+    friction_force : float, optional
+        Kinetic friction force ``F_k = mu_k F_z`` in N, >= 0 (default 0).
+    static_friction_force : float, optional
+        Static (breakaway) friction force ``F_s`` in N, >= ``friction_force``.
+        Defaults to ``friction_force``.
+
+    Examples
+    --------
+    >>> p = ClampParameters(mass=0.67, stiffness=14967.0, damping=0.909, friction_force=11.3)
+    >>> round(p.omega_n, 2)
+    149.46
+    >>> round(p.breakaway_amplitude * 1e3, 3)
+    0.961
+    """
+
+    mass: float
+    stiffness: float
+    damping: float
+    friction_force: float = 0.0
+    static_friction_force: float | None = field(default=None)
+
+    def __post_init__(self) -> None:
+        m = check_scalar("mass", self.mass, "kg", gt=0.0)
+        k = check_scalar("stiffness", self.stiffness, "N/m", gt=0.0)
+        c = check_scalar("damping", self.damping, "N s/m", ge=0.0)
+        fk = check_scalar("friction_force", self.friction_force, "N", ge=0.0)
+        fs_in = fk if self.static_friction_force is None else self.static_friction_force
+        fs = check_scalar("static_friction_force", fs_in, "N", ge=0.0)
+        if fs < fk:
+            raise ParameterError(
+                f"`static_friction_force` must be >= `friction_force` ({fk!r} N); got {fs!r} N."
+            )
+        for name, value in (
+            ("mass", m),
+            ("stiffness", k),
+            ("damping", c),
+            ("friction_force", fk),
+            ("static_friction_force", fs),
+        ):
+            object.__setattr__(self, name, value)
+
+    @property
+    def static_friction(self) -> float:
+        """Static friction force ``F_s`` in N (never None)."""
+        assert self.static_friction_force is not None
+        return self.static_friction_force
+
+    @property
+    def omega_n(self) -> float:
+        """Undamped natural frequency ``sqrt(K/m)`` in rad/s."""
+        return math.sqrt(self.stiffness / self.mass)
+
+    @property
+    def zeta(self) -> float:
+        """Viscous damping ratio ``C / (2 sqrt(K m))``."""
+        return self.damping / (2.0 * math.sqrt(self.stiffness * self.mass))
+
+    @property
+    def omega_d(self) -> float:
+        """Damped natural frequency ``omega_n sqrt(1 - zeta^2)`` in rad/s (0 if overdamped)."""
+        return self.omega_n * math.sqrt(max(0.0, 1.0 - self.zeta**2))
+
+    @property
+    def dead_band(self) -> float:
+        """Largest static lag ``F_k / K`` in m: the slave stays put within it."""
+        return self.friction_force / self.stiffness
+
+    @property
+    def breakaway_amplitude(self) -> float:
+        """Master amplitude ``4 F_k / (pi K)`` in m below which Eq. (6) has no solution."""
+        return 4.0 * self.friction_force / (math.pi * self.stiffness)
+
+    def with_(self, **changes: float | None) -> ClampParameters:
+        """Return a copy with some fields replaced (validated again)."""
+        return replace(self, **changes)  # type: ignore[arg-type]
+
+    def as_dict(self) -> dict[str, float]:
+        """Parameters and derived quantities as a JSON-ready dict in SI."""
+        return {
+            "mass": self.mass,
+            "stiffness": self.stiffness,
+            "damping": self.damping,
+            "friction_force": self.friction_force,
+            "static_friction_force": self.static_friction,
+            "omega_n": self.omega_n,
+            "zeta": self.zeta,
+            "omega_d": self.omega_d,
+            "dead_band": self.dead_band,
+            "breakaway_amplitude": self.breakaway_amplitude,
+        }
