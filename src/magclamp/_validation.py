@@ -44,7 +44,8 @@ def check_scalar(
     try:
         x = float(value)
     except (TypeError, ValueError):
-        raise ParameterError(f"`{name}` must be a number in {unit or '1'}; got {value!r}.") from None
+        msg = f"`{name}` must be a number in {unit or '1'}; got {value!r}."
+        raise ParameterError(msg) from None
     if not math.isfinite(x):
         raise ParameterError(f"`{name}` must be finite; got {_fmt(x)}{u}.")
     if gt is not None and not x > gt:

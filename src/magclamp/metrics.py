@@ -85,7 +85,9 @@ def nrmse(
     elif normalization == "rms":
         d = float(np.sqrt(np.mean(m**2)))
     else:
-        raise InputError(f"`normalization` must be 'range', 'std' or 'rms'; got {normalization!r}.")
+        raise InputError(
+            f"`normalization` must be 'range', 'std' or 'rms'; got {normalization!r}."
+        )
     if d == 0.0:
         raise InputError(f"`measured` has zero {normalization}: NRMSE is undefined.")
     return rmse / d

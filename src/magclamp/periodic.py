@@ -63,8 +63,10 @@ class PeriodicOrbit:
 
 
 def _peak(y: NDArray[np.float64], sign: float) -> float:
-    """Extreme of one period of samples ``y`` (last sample excluded, it repeats the first),
-    refined by a parabola through its three top samples, taken cyclically."""
+    """Extreme of one period of samples, refined by a parabola through the top three.
+
+    ``y`` excludes the last sample (it repeats the first); neighbours wrap around.
+    """
     z = sign * y
     i = int(np.argmax(z))
     a, b, c = z[i - 1], z[i], z[(i + 1) % z.size]

@@ -1,0 +1,301 @@
+"""The ``magclamp`` command line: parses, calls the library, formats. No physics here.
+
+Exit status: 0 success, 2 bad input or usage (one line ``error: ...`` on stderr),
+1 internal error. Nothing is printed on stdout when a command fails.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any, NoReturn
+
+from .errors import InputError, MagclampError
+from .units import parse_quantity
+
+EXIT_OK, EXIT_INTERNAL, EXIT_USAGE = 0, 1, 2
+
+
+class UsageError(Exception):
+    """Bad command line (argparse's complaint, made one line)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> NoReturn:
+        raise UsageError(f"{self.prog}: {message}")
+
+
+def _q(kind: str, name: str) -> Callable[[str], float]:
+    def conv(text: str) -> float:
+        return parse_quantity(text, kind, name)
+
+    conv.__name__ = kind
+    return conv
+
+
+def _params_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--mass", required=True, help="slave mass (kg, or e.g. 670g)")
+    p.add_argument("--stiffness", required=True, help="lateral magnetic stiffness (N/m)")
+    p.add_argument("--damping", required=True, help="viscous damping (N s/m)")
+    p.add_argument("--friction", default="0", help="kinetic friction force F_k (N)")
+    p.add_argument("--static-friction", default=None, help="static friction F_s >= F_k (N)")
+
+
+def _params(a: argparse.Namespace) -> Any:
+    from .parameters import ClampParameters
+
+    fs = None if a.static_friction is None else parse_quantity(
+        a.static_friction, "force", "--static-friction")
+    return ClampParameters(
+        mass=parse_quantity(a.mass, "mass", "--mass"),
+        stiffness=parse_quantity(a.stiffness, "stiffness", "--stiffness"),
+        damping=parse_quantity(a.damping, "damping", "--damping"),
+        friction_force=parse_quantity(a.friction, "force", "--friction"),
+        static_friction_force=fs,
+    )
+
+
+def _common(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
+    p.add_argument("--quiet", action="store_true", help="no progress output")
+    p.add_argument("--debug", action="store_true", help="show tracebacks")
+
+
+def _fmt(v: Any) -> str:
+    if v is None:
+        return "-"
+    if isinstance(v, float):
+        return "inf" if math.isinf(v) else f"{v:.6g}"
+    return str(v)
+
+
+def _table(rows: Sequence[tuple[str, Any, str]]) -> str:
+    w = max(len(r[0]) for r in rows)
+    return "\n".join(f"{k:<{w}}  {_fmt(v)} {u}".rstrip() for k, v, u in rows)
+
+
+def _grid_table(title: str, head: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
+    cells = [list(head)] + [[_fmt(c) for c in r] for r in rows]
+    widths = [max(len(r[i]) for r in cells) for i in range(len(head))]
+    lines = [title] + ["  ".join(c.rjust(w) for c, w in zip(r, widths, strict=True))
+                       for r in cells]
+    return "\n".join(lines)
+
+
+# --- commands ---------------------------------------------------------------------------
+
+
+def cmd_steady_state(a: argparse.Namespace) -> str:
+    """Run ``magclamp steady-state``."""
+    from .steady import steady_state
+
+    params = _params(a)
+    st = steady_state(params, parse_quantity(a.amplitude, "length", "--amplitude"),
+                      parse_quantity(a.frequency, "frequency", "--frequency"))
+    d = st.as_dict()
+    if a.json:
+        return json.dumps(d)
+    mm = 1e3
+    def amp(v: float | None) -> float | None:
+        return None if v is None else v * mm
+    return _table([
+        ("regime", d["regime"], ""),
+        ("master amplitude", d["master_amplitude"] * mm, "mm"),
+        ("frequency", d["frequency"], "Hz"),
+        ("frequency ratio r", d["frequency_ratio"], ""),
+        ("slave amplitude, exact (no stops)", amp(d["amplitude_exact"]), "mm"),
+        ("slave amplitude, simulated (exact)", amp(d["amplitude_simulated"]), "mm"),
+        ("slave amplitude, equivalent damping", amp(d["amplitude_equivalent"]), "mm"),
+        ("slave amplitude, paper's Eq. (6)", amp(d["amplitude_paper_formula"]), "mm"),
+        ("stops per cycle", d["stops_per_cycle"], ""),
+        ("stick fraction", d["stick_fraction"], ""),
+        ("max lag |r1 - r2|", amp(d["max_lag"]), "mm"),
+        ("omega_n", d["omega_n"], "rad/s"),
+        ("zeta", d["zeta"], ""),
+        ("breakaway amplitude", d["breakaway_amplitude"] * mm, "mm"),
+        ("dead band F_k/K", d["dead_band"] * mm, "mm"),
+    ])
+
+
+def _master(a: argparse.Namespace) -> Any:
+    from . import motions
+    from .recordings import read_csv_channel
+
+    spec = a.master
+    kind, _, rest = spec.partition(":")
+    dur = parse_quantity(a.duration, "time", "--duration") if a.duration else None
+    fs = parse_quantity(a.fs, "frequency", "--fs") if a.fs else None
+    if kind in ("sine", "chirp", "ramp", "hand"):
+        if dur is None or fs is None:
+            raise InputError(f"--master {kind}:... needs --duration and --fs.")
+        try:
+            if kind == "sine":
+                amp, freq = rest.split("@")
+                return motions.sine(parse_quantity(amp, "length", "--master amplitude"),
+                                    parse_quantity(freq, "frequency", "--master frequency"),
+                                    dur, fs)
+            if kind == "chirp":
+                amp, band = rest.split("@")
+                f0, f1 = band.split("-")
+                return motions.chirp(parse_quantity(amp, "length", "--master amplitude"),
+                                     parse_quantity(f0, "frequency", "--master f0"),
+                                     parse_quantity(f1, "frequency", "--master f1"), dur, fs)
+            if kind == "ramp":
+                return motions.ramp(parse_quantity(rest, "velocity", "--master rate"), dur, fs)
+            amp, _, tail = rest.partition("@")
+            bw, _, seed = tail.partition(",")
+            return motions.hand_motion(parse_quantity(amp, "length", "--master amplitude"),
+                                       parse_quantity(bw or "3Hz", "frequency", "--master bw"),
+                                       dur, fs, seed=int(seed) if seed else 0)
+        except ValueError as exc:
+            if isinstance(exc, InputError):
+                raise
+            raise InputError(
+                f"--master {spec!r}: expected sine:AMP@FREQ, chirp:AMP@F0-F1, ramp:RATE or "
+                "hand:AMP@BANDWIDTH[,SEED]."
+            ) from None
+    return read_csv_channel(Path(spec), a.channel, fs=fs)
+
+
+def cmd_simulate(a: argparse.Namespace) -> str:
+    """Run ``magclamp simulate``."""
+    from .io import write_atomic
+    from .simulate import simulate
+
+    params = _params(a)
+    mm = _master(a)
+    res = simulate(params, mm.t, mm.r1, a.model)
+    if a.out:
+        import io as _io
+
+        import numpy as np
+
+        buf = _io.StringIO()
+        np.savetxt(buf, np.column_stack([res.t, res.r1, res.r2, res.v2, res.stuck]),
+                   delimiter=",", header="time,r1,r2,v2,stuck", comments="", fmt="%.10g")
+        write_atomic(Path(a.out), buf.getvalue().encode())
+    if a.plot:
+        from .report.figures import save_figure, simulation_figure
+
+        save_figure(simulation_figure(res, title=mm.description), Path(a.plot))
+    summ = res.summary()
+    if mm.frequency:
+        summ["stops_per_cycle"] = res.stops_per_cycle(mm.frequency)
+    summ["master"] = mm.description
+    summ["parameters"] = params.as_dict()
+    summ["out"] = a.out
+    if a.json:
+        return json.dumps(summ)
+    rows = [(k, v, "") for k, v in summ.items() if not isinstance(v, dict)]
+    return _table(rows)
+
+
+def cmd_paper(a: argparse.Namespace) -> str:
+    """Run ``magclamp paper``."""
+    from .paper import summary
+
+    s = summary()
+    if a.json:
+        return json.dumps(s)
+    t1 = _grid_table(
+        "Table 1: impact-hammer identification (printed, and recomputed from omega_n, zeta)",
+        ["gap mm", "omega_n rad/s", "K N/m", "zeta", "C N s/m", "m omega_n^2", "2 sqrt(Km) zeta"],
+        [[r["gap"] * 1e3, r["omega_n"], r["stiffness"], r["zeta"], r["damping"],
+          r["stiffness_recomputed"], r["damping_recomputed"]] for r in s["table1"]])
+    e8 = s["eq8"]
+    eq8 = (f"Eq. (8): K = {e8['force']} N / {e8['displacement'] * 1e3} mm = "
+           f"{e8['stiffness']:.0f} N/m, omega_n = {e8['omega_n']:.2f} rad/s")
+    t2 = _grid_table(
+        "Table 2: friction at different plate thickness (F_k = 0.17 F_z)",
+        ["plate mm", "gap mm", "F_z N", "F_k N", "0.17 F_z", "K used N/m", "breakaway mm"],
+        [[r["plate_thickness"] * 1e3, r["gap"] * 1e3, r["axial_force"], r["friction_force"],
+          r["friction_recomputed"], r["stiffness"], r["breakaway_amplitude"] * 1e3]
+         for r in s["table2"]])
+    e14 = s["eq14"]
+    eq14 = (f"Eq. (14): G(s) = (C_eq s + {e14['stiffness']:g}) / "
+            f"({e14['mass']} s^2 + C_eq s + {e14['stiffness']:g})")
+    errs = "Errata:\n" + "\n".join(f"- {e['where']}: {e['what']}" for e in s["errata"])
+    return "\n\n".join([s["source"], t1, eq8, t2, eq14, errs])
+
+
+def cmd_demo(a: argparse.Namespace) -> str:
+    """Run ``magclamp demo``."""
+    from .report.demo import build_demo
+
+    path = build_demo(Path(a.out), quiet=a.quiet or not sys.stderr.isatty())
+    if a.json:
+        return json.dumps({"report": str(path)})
+    return f"report written to {path}"
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``magclamp``."""
+    from . import __version__
+
+    p = _Parser(prog="magclamp", description="Motion models of magnetic master-slave clamps.")
+    p.add_argument("--version", action="version", version=f"magclamp {__version__}")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    s = sub.add_parser("steady-state", help="periodic steady state under harmonic master motion")
+    _params_args(s)
+    s.add_argument("--amplitude", required=True, help="master amplitude Y (m, or e.g. 2mm)")
+    s.add_argument("--frequency", required=True, help="master frequency (Hz)")
+    _common(s)
+    s.set_defaults(func=cmd_steady_state)
+
+    s = sub.add_parser("simulate", help="simulate the slave for a master motion")
+    _params_args(s)
+    s.add_argument("--master", required=True,
+                   help="FILE (CSV), sine:AMP@FREQ, chirp:AMP@F0-F1, ramp:RATE, "
+                        "hand:AMP@BANDWIDTH[,SEED]")
+    s.add_argument("--channel", default=None, help="column of the master in FILE")
+    s.add_argument("--duration", default=None, help="duration of a generated motion (s)")
+    s.add_argument("--fs", default=None, help="sample rate (Hz): generator, or FILE without time")
+    s.add_argument("--model", default="coulomb", choices=["coulomb", "equivalent", "none"])
+    s.add_argument("--out", default=None, help="CSV of time, r1, r2, v2, stuck")
+    s.add_argument("--plot", default=None, help="PNG of master, slave and stick intervals")
+    _common(s)
+    s.set_defaults(func=cmd_simulate)
+
+    s = sub.add_parser("paper", help="the paper's tables, recomputed, and its errata")
+    _common(s)
+    s.set_defaults(func=cmd_paper)
+
+    s = sub.add_parser("demo", help="HTML report of the paper's clamp (virtual experiments)")
+    s.add_argument("--out", default="magclamp-demo", help="output folder")
+    _common(s)
+    s.set_defaults(func=cmd_demo)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run ``magclamp``; return the exit status."""
+    args_list = list(sys.argv[1:] if argv is None else argv)
+    debug = "--debug" in args_list
+    try:
+        args = build_parser().parse_args(args_list)
+        out = args.func(args)
+    except SystemExit as exc:  # --help and --version
+        return int(exc.code or 0)
+    except (UsageError, MagclampError, InputError) as exc:
+        if debug:
+            raise
+        msg = str(exc).replace("\n", " ")
+        print(f"error: {msg}", file=sys.stderr)
+        return EXIT_USAGE
+    except Exception as exc:
+        if debug:
+            raise
+        print(f"error: internal error ({type(exc).__name__}: {exc}); rerun with --debug",
+              file=sys.stderr)
+        return EXIT_INTERNAL
+    print(out)
+    return EXIT_OK
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,178 @@
+"""Figures, each a function returning a :class:`matplotlib.figure.Figure` (no pyplot state)."""
+
+from __future__ import annotations
+
+import io
+import math
+from pathlib import Path
+
+import numpy as np
+from matplotlib.colors import ListedColormap
+from matplotlib.figure import Figure
+from matplotlib.patches import Patch
+
+from ..io import write_atomic
+from ..model import frequency_response, linearised_friction
+from ..parameters import ClampParameters
+from ..simulate import SimulationResult
+from ..steady import RegimeMap, steady_state
+
+__all__ = [
+    "amplitude_figure",
+    "bode_figure",
+    "png_bytes",
+    "regime_figure",
+    "save_figure",
+    "simulation_figure",
+    "stiffness_gap_figure",
+    "validation_figure",
+]
+
+REGIME_COLOURS = ["#d9d9d9", "#fdae61", "#abd9e9"]  # no-motion, stick-slip, continuous
+
+
+def png_bytes(fig: Figure, dpi: int = 110) -> bytes:
+    """The figure as PNG bytes."""
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight")
+    return buf.getvalue()
+
+
+def save_figure(fig: Figure, path: Path) -> None:
+    """Write the figure as PNG, atomically."""
+    write_atomic(path, png_bytes(fig))
+
+
+def _shade_stuck(ax, t: np.ndarray, stuck: np.ndarray, label: str = "slave stuck") -> None:  # type: ignore[no-untyped-def]
+    edges = np.flatnonzero(np.diff(np.r_[0, stuck.astype(np.int8), 0]))
+    first = True
+    for a, b in zip(edges[::2], edges[1::2], strict=True):
+        ax.axvspan(t[a], t[min(b, t.size - 1)], color="0.85", lw=0,
+                   label=label if first else None)
+        first = False
+
+
+def simulation_figure(res: SimulationResult, *, title: str = "") -> Figure:
+    """Master and slave displacement with stick intervals shaded, and the lag below."""
+    fig = Figure(figsize=(8, 5.2))
+    ax1, ax2 = fig.subplots(2, 1, sharex=True, height_ratios=[2, 1])
+    _shade_stuck(ax1, res.t, res.stuck)
+    ax1.plot(res.t, res.r1 * 1e3, label="master $r_1$", color="C0")
+    ax1.plot(res.t, res.r2 * 1e3, label=f"slave $r_2$ ({res.model})", color="C3")
+    ax1.set_ylabel("displacement (mm)")
+    ax1.legend(loc="upper right", fontsize=8)
+    ax1.set_title(title or f"Slave response, model '{res.model}'", fontsize=10)
+    _shade_stuck(ax2, res.t, res.stuck)
+    ax2.plot(res.t, res.lag * 1e3, color="k", lw=0.8)
+    ax2.axhline(res.params.dead_band * 1e3, color="C2", ls="--", lw=0.8, label="$\\pm F_k/K$")
+    ax2.axhline(-res.params.dead_band * 1e3, color="C2", ls="--", lw=0.8)
+    ax2.set_ylabel("lag $r_1 - r_2$ (mm)")
+    ax2.set_xlabel("time (s)")
+    ax2.legend(loc="upper right", fontsize=8)
+    fig.align_ylabels()
+    return fig
+
+
+def bode_figure(cases: list[tuple[str, ClampParameters, float]],
+                frequency: np.ndarray) -> Figure:
+    """Bode plot of ``R2/R1`` for each ``(label, params, equivalent_damping)``."""
+    fig = Figure(figsize=(8, 5.5))
+    ax1, ax2 = fig.subplots(2, 1, sharex=True)
+    for label, p, ceq in cases:
+        h = frequency_response(p, frequency, equivalent_damping=ceq)
+        ax1.loglog(frequency, np.abs(h), label=label)
+        ax2.semilogx(frequency, np.degrees(np.angle(h)))
+    ax1.set_ylabel("$|R_2/R_1|$")
+    ax1.legend(fontsize=7, ncol=2)
+    ax1.grid(True, which="both", alpha=0.3)
+    ax2.set_ylabel("phase (deg)")
+    ax2.set_xlabel("frequency (Hz)")
+    ax2.grid(True, which="both", alpha=0.3)
+    return fig
+
+
+def stiffness_gap_figure(gaps: np.ndarray, stiffness: np.ndarray,
+                         implied_gap: np.ndarray, implied: np.ndarray,
+                         eq8: tuple[float, float]) -> Figure:
+    """Stiffness versus gap (the paper's Fig. 12) beside the value Table 2 implies."""
+    fig = Figure(figsize=(7, 4.2))
+    ax = fig.subplots()
+    ax.plot(gaps * 1e3, stiffness, "o-", label="Table 1 (impact hammer, string rig)")
+    ax.plot([eq8[0] * 1e3], [eq8[1]], "s", label="Eq. (8) static test")
+    ax.plot(implied_gap * 1e3, implied, "--",
+            label="$-\\frac{1}{2} dF_z/dg$ from Table 2's axial forces (exp. fit)")
+    ax.set_xlabel("master-slave gap (mm)")
+    ax.set_ylabel("lateral stiffness $K_r$ (N/m)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig
+
+
+def regime_figure(rm: RegimeMap) -> Figure:
+    """Regime map over frequency and master amplitude, with exact ``X/Y`` contours."""
+    fig = Figure(figsize=(8, 5))
+    ax = fig.subplots()
+    f, a = rm.frequency, rm.amplitude * 1e3
+    ax.pcolormesh(f, a, rm.codes(), cmap=ListedColormap(REGIME_COLOURS), vmin=-0.5, vmax=2.5,
+                  shading="nearest")
+    cs = ax.contour(f, a, rm.amplitude_ratio, levels=[0.5, 0.9, 1.1, 2, 5], colors="k",
+                    linewidths=0.6)
+    ax.clabel(cs, fmt="X/Y=%g", fontsize=7)
+    p = rm.params
+    ax.axhline(p.breakaway_amplitude * 1e3, color="C3", ls="--", lw=0.8,
+               label="breakaway $4F_k/(\\pi K)$")
+    ax.axvline(p.omega_n / (2 * math.pi), color="C0", ls=":", lw=0.8, label="$f_n$")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("master frequency (Hz)")
+    ax.set_ylabel("master amplitude Y (mm)")
+    handles = [Patch(color=c, label=n) for c, n in
+               zip(REGIME_COLOURS, ["no motion", "stick-slip", "continuous"], strict=True)]
+    ax.legend(handles=handles + ax.get_legend_handles_labels()[0], fontsize=8,
+              loc="lower left")
+    return fig
+
+
+def amplitude_figure(p: ClampParameters, y: float, frequency: np.ndarray) -> Figure:
+    """Steady slave amplitude versus frequency: exact, simulated, equivalent, printed Eq. (6)."""
+    ex, sim, eq, pf = [], [], [], []
+    for f in frequency:
+        s = steady_state(p, y, float(f), samples_per_cycle=2000)
+        ex.append(np.nan if s.amplitude_exact is None else s.amplitude_exact)
+        sim.append(np.nan if s.amplitude_simulated is None else s.amplitude_simulated)
+        eq.append(linearised_friction(p, y, float(f)).amplitude)
+        pf.append(linearised_friction(p, y, float(f), formula="paper").amplitude)
+    fig = Figure(figsize=(7.5, 4.5))
+    ax = fig.subplots()
+    ax.loglog(frequency, np.array(sim) / y, "k-", lw=2, label="exact stick-slip (shooting)")
+    ax.loglog(frequency, np.array(ex) / y, "C2--", label="Den Hartog / Hundal (no stops)")
+    ax.loglog(frequency, np.array(eq) / y, "C0-.", label="equivalent damping, textbook")
+    ax.loglog(frequency, np.array(pf) / y, "C3:", label="Eq. (6) as printed")
+    ax.set_xlabel("master frequency (Hz)")
+    ax.set_ylabel("slave / master amplitude $X/Y$")
+    ax.set_title(f"Master amplitude Y = {y * 1e3:g} mm", fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig
+
+
+def validation_figure(results: list[tuple[SimulationResult, str]], measured: np.ndarray,
+                      measured_label: str) -> Figure:
+    """Master on top; measured slave and each model's simulated slave below (Fig. 17)."""
+    base = results[0][0]
+    fig = Figure(figsize=(8, 5.5))
+    ax1, ax2 = fig.subplots(2, 1, sharex=True)
+    ax1.plot(base.t, base.r1 * 1e3, color="C0")
+    ax1.set_ylabel("master (mm)")
+    for res, _ in results:
+        if res.model == "coulomb":
+            _shade_stuck(ax2, res.t, res.stuck, "stuck (stick-slip model)")
+    ax2.plot(base.t, measured * 1e3, color="k", lw=1.6, label=measured_label)
+    styles = {"coulomb": "C3-", "equivalent": "C0--", "none": "C2:"}
+    for res, label in results:
+        ax2.plot(res.t, res.r2 * 1e3, styles.get(res.model, "-"), lw=1.0, label=label)
+    ax2.set_ylabel("slave (mm)")
+    ax2.set_xlabel("time (s)")
+    ax2.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2)
+    fig.align_ylabels()
+    return fig
