@@ -31,7 +31,8 @@ class ClampParameters:
         Kinetic friction force ``F_k = mu_k F_z`` in N, >= 0 (default 0).
     static_friction_force : float, optional
         Static (breakaway) friction force ``F_s`` in N, >= ``friction_force``.
-        Defaults to ``friction_force``.
+        None (default) means equal to ``friction_force``; :attr:`static_friction`
+        always gives the value in force.
 
     Examples
     --------
@@ -64,14 +65,17 @@ class ClampParameters:
             ("stiffness", k),
             ("damping", c),
             ("friction_force", fk),
-            ("static_friction_force", fs),
         ):
             object.__setattr__(self, name, value)
+        if self.static_friction_force is not None:
+            # None stays None ("equal to the kinetic"), so with_(friction_force=...) follows
+            object.__setattr__(self, "static_friction_force", fs)
 
     @property
     def static_friction(self) -> float:
-        """Static friction force ``F_s`` in N (never None)."""
-        assert self.static_friction_force is not None
+        """Static friction force ``F_s`` in N: the given one, else the kinetic one."""
+        if self.static_friction_force is None:
+            return self.friction_force
         return self.static_friction_force
 
     @property

@@ -85,6 +85,7 @@ def periodic_orbit(
     tol: float = 1e-12,
     max_newton: int = 40,
     max_cycles: int = 20000,
+    start: tuple[float, float] | None = None,
 ) -> PeriodicOrbit:
     """Find the periodic steady state of the stick-slip model under harmonic master motion.
 
@@ -102,6 +103,11 @@ def periodic_orbit(
         Convergence tolerance on ``|P(z) - z|`` relative to ``Y``.
     max_newton, max_cycles : int, optional
         Limits on Newton iterations and on fallback cycles.
+    start : (float, float), optional
+        ``(t_start, x_start)``: the slave at rest at ``x_start`` (m) at time ``t_start``
+        (s, within the first period), e.g. a turning point of a known orbit, to follow
+        that orbit's branch where several coexist. Default: master and slave start at
+        rest together at ``t = 0`` (three cycles are run before shooting).
 
     Returns
     -------
@@ -133,9 +139,20 @@ def periodic_orbit(
         res = cycle(z)
         return np.array([res.r2[-1], res.v2[-1] / omega])
 
-    z = np.array([0.0, 0.0])
-    for _ in range(3):  # a few cycles from rest to leave the start-up transient
-        z = step(z)
+    if start is None:
+        z = np.array([0.0, 0.0])
+        for _ in range(3):  # a few cycles from rest to leave the start-up transient
+            z = step(z)
+    else:
+        t_s = check_scalar("start time", start[0], "s", ge=0.0, le=period)
+        m = max(16, math.ceil(n * (period - t_s) / period) + 1)
+        ts = np.linspace(t_s, period, m)
+        if ts.size and ts[-1] > ts[0]:
+            part = simulate(params, ts, y * np.sin(omega * ts), "coulomb",
+                            initial_position=float(start[1]))
+            z = np.array([part.r2[-1], part.v2[-1] / omega])
+        else:
+            z = np.array([float(start[1]), 0.0])
     iters = 0
     g = step(z) - z
     res_norm = float(np.max(np.abs(g)))

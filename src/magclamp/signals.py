@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy import optimize
 
 from .errors import InputError
 
@@ -35,9 +36,9 @@ class DominantComponent:
 def dominant_component(t: NDArray[np.float64], x: NDArray[np.float64]) -> DominantComponent:
     """Estimate amplitude and frequency of the dominant sinusoid of ``x(t)``.
 
-    The frequency is the peak of a Hann-windowed, 8x zero-padded spectrum, refined by
-    parabolic interpolation; the amplitude is then the least-squares fit of
-    ``a cos + b sin + offset`` at that frequency. This is how the equivalent-damping
+    The frequency is first the peak of a Hann-windowed, 8x zero-padded spectrum
+    (parabolic interpolation), then refined within one bin by a least-squares fit of
+    ``a cos + b sin + offset`` over the frequency as well; the amplitude is ``hypot(a, b)``. This is how the equivalent-damping
     model takes ``Y`` and ``omega`` from a general master motion.
 
     Parameters
@@ -77,8 +78,21 @@ def dominant_component(t: NDArray[np.float64], x: NDArray[np.float64]) -> Domina
         a, b, c = spec[i - 1], spec[i], spec[i + 1]
         den = a - 2.0 * b + c
         delta = 0.5 * (a - c) / den if den != 0.0 else 0.0
-    f = (i + delta) / (nfft * dt)
-    om = 2.0 * math.pi * f
-    basis = np.column_stack([np.cos(om * (tu - tu[0])), np.sin(om * (tu - tu[0])), np.ones(n)])
-    coef, *_ = np.linalg.lstsq(basis, xu, rcond=None)
-    return DominantComponent(float(math.hypot(coef[0], coef[1])), float(f), float(coef[2]))
+    f_peak = (i + delta) / (nfft * dt)
+    tt = tu - tu[0]
+
+    def fit(f: float) -> tuple[np.ndarray, float]:
+        om = 2.0 * math.pi * f
+        basis = np.column_stack([np.cos(om * tt), np.sin(om * tt), np.ones(n)])
+        coef, res, *_ = np.linalg.lstsq(basis, xu, rcond=None)
+        resid = float(res[0]) if res.size else float(np.sum((basis @ coef - xu) ** 2))
+        return coef, resid
+
+    # refine within one spectral bin: least-squares sine fit over the frequency too
+    df = 1.0 / (n * dt)
+    opt = optimize.minimize_scalar(lambda f: fit(f)[1], bounds=(max(f_peak - df, 0.25 * df),
+                                   f_peak + df), method="bounded",
+                                   options={"xatol": 1e-10 * f_peak})
+    f = float(opt.x)
+    coef, _ = fit(f)
+    return DominantComponent(float(math.hypot(coef[0], coef[1])), f, float(coef[2]))

@@ -147,7 +147,7 @@ def den_hartog(
     dyp = (1j * h * np.exp(1j * taus) * complex(cphi, sphi)).real
     if np.any(dyh + dyp >= 0.0):
         return DenHartogSolution(False, None, None, "velocity changes sign: stops")
-    return DenHartogSolution(True, x, phi)
+    return DenHartogSolution(True, float(x), phi)
 
 
 def nonstop_boundary(r: float) -> float:
@@ -204,6 +204,11 @@ class SteadyState:
         Fraction of the period stuck on the simulated orbit.
     max_lag : float or None
         Largest ``|r1 - r2|`` on the simulated orbit, m.
+    amplitude_from_rest : float or None
+        Amplitude of the orbit reached when master and slave start at rest together.
+    coexisting : bool or None
+        True where that orbit differs from the continuous one (with ``F_s > F_k`` a
+        stick-slip orbit can coexist with Den Hartog's continuous one).
     """
 
     regime: Regime
@@ -217,6 +222,8 @@ class SteadyState:
     stops_per_cycle: float | None = None
     stick_fraction: float | None = None
     max_lag: float | None = None
+    amplitude_from_rest: float | None = None
+    coexisting: bool | None = None
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready dict in SI, with the keys of ``magclamp steady-state --json``."""
@@ -241,20 +248,28 @@ class SteadyState:
             "stops_per_cycle": num(self.stops_per_cycle),
             "stick_fraction": num(self.stick_fraction),
             "max_lag": num(self.max_lag),
+            "amplitude_from_rest": num(self.amplitude_from_rest),
+            "coexisting": self.coexisting,
         }
 
 
-def _exact(params: ClampParameters, y: float, omega: float) -> tuple[Regime, float | None]:
+def _exact(
+    params: ClampParameters, y: float, omega: float
+) -> tuple[Regime, float | None, float | None]:
+    """Regime, exact amplitude (m) and the time (s, in ``[0, T)``) of its upper turning
+    point for ``r1 = Y sin(omega t)``."""
     k, c = params.stiffness, params.damping
     p0 = y * math.hypot(k, c * omega)
     if p0 <= params.static_friction:
-        return "no-motion", 0.0
+        return "no-motion", 0.0, None
     r = omega / params.omega_n
-    zeta = params.zeta
-    sol = den_hartog(r, zeta, params.friction_force / p0, params.static_friction / p0)
-    if not sol.exists or sol.amplitude_ratio is None:
-        return "stick-slip", None
-    return "continuous", sol.amplitude_ratio * p0 / k
+    sol = den_hartog(r, params.zeta, params.friction_force / p0, params.static_friction / p0)
+    if not sol.exists or sol.amplitude_ratio is None or sol.phase is None:
+        return "stick-slip", None, None
+    # the drive K r1 + C r1' = P0 cos(omega t - pi/2 + theta) has phase phi at the top
+    theta = math.atan2(c * omega, k)
+    t_top = ((sol.phase + math.pi / 2 - theta) / omega) % (2 * math.pi / omega)
+    return "continuous", sol.amplitude_ratio * p0 / k, t_top
 
 
 def steady_state(
@@ -288,6 +303,9 @@ def steady_state(
     -----
     Regimes: ``"no-motion"`` when ``Y sqrt(K^2 + (C omega)^2) <= F_s``; ``"continuous"``
     where Den Hartog's solution exists (:func:`den_hartog`); otherwise ``"stick-slip"``.
+    Where it is continuous the shooting starts on Den Hartog's orbit, so
+    ``amplitude_simulated`` checks ``amplitude_exact``; the orbit reached from rest is
+    found as well (``amplitude_from_rest``), since with ``F_s > F_k`` it may differ.
 
     Examples
     --------
@@ -299,21 +317,29 @@ def steady_state(
     y = check_scalar("amplitude", amplitude, "m", ge=0.0)
     f = check_scalar("frequency", frequency, "Hz", gt=0.0)
     omega = 2.0 * math.pi * f
-    regime, exact = _exact(params, y, omega)
+    regime, exact, t_top = _exact(params, y, omega)
     eq = linearised_friction(params, y, f, formula="textbook")
     pf = linearised_friction(params, y, f, formula="paper")
-    sim = stops = stick = lag = None
+    sim = stops = stick = lag = rest = None
+    coexist: bool | None = None
     if simulate:
         if regime == "no-motion":
-            sim, stops, stick, lag = 0.0, 0.0, 1.0, y
+            sim, stops, stick, lag, rest, coexist = 0.0, 0.0, 1.0, y, 0.0, False
         else:
             from .periodic import periodic_orbit
 
-            orb = periodic_orbit(params, y, f, samples_per_cycle=samples_per_cycle)
+            orb_rest = periodic_orbit(params, y, f, samples_per_cycle=samples_per_cycle)
+            orb = orb_rest
+            if regime == "continuous" and exact is not None and t_top is not None:
+                orb = periodic_orbit(params, y, f, samples_per_cycle=samples_per_cycle,
+                                     start=(t_top, exact))
+            rest = orb_rest.amplitude
+            coexist = bool(orb_rest.stops_per_cycle != orb.stops_per_cycle
+                           or abs(orb_rest.amplitude - orb.amplitude) > 1e-6 * orb.amplitude)
             sim, stops, stick, lag = (orb.amplitude, orb.stops_per_cycle, orb.stick_fraction,
                                       orb.max_lag)
     return SteadyState(regime, exact, eq.amplitude, pf.amplitude, sim, y, f, params,
-                       stops, stick, lag)
+                       stops, stick, lag, rest, coexist)
 
 
 @dataclass(frozen=True)
@@ -367,7 +393,7 @@ def regime_map(
     ratio = np.full((am.size, fr.size), np.nan)
     for i, y in enumerate(am):
         for j, f in enumerate(fr):
-            rg, x = _exact(params, float(y), 2.0 * math.pi * float(f))
+            rg, x, _ = _exact(params, float(y), 2.0 * math.pi * float(f))
             reg[i, j] = rg
             if rg == "continuous" and x is not None and y > 0:
                 ratio[i, j] = x / y
