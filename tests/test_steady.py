@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from magclamp import ClampParameters, den_hartog, nonstop_boundary, regime_map, steady_state
+from magclamp import den_hartog, nonstop_boundary, regime_map, steady_state
 
 
 @pytest.mark.parametrize(

@@ -72,7 +72,7 @@ def simulate_reference(
                         tc = t1
                         break
                     target = fs if f1 > 0 else -fs
-                    tc = brentq(lambda tt, tg=target: force(tt, x) - tg, tc, t1,
+                    tc = brentq(lambda tt, tg=target, xx=x: force(tt, xx) - tg, tc, t1,
                                 xtol=1e-15, rtol=1e-15)
                     mode = 1 if f1 > 0 else -1
                 v = 0.0

@@ -38,8 +38,9 @@ def dominant_component(t: NDArray[np.float64], x: NDArray[np.float64]) -> Domina
 
     The frequency is first the peak of a Hann-windowed, 8x zero-padded spectrum
     (parabolic interpolation), then refined within one bin by a least-squares fit of
-    ``a cos + b sin + offset`` over the frequency as well; the amplitude is ``hypot(a, b)``. This is how the equivalent-damping
-    model takes ``Y`` and ``omega`` from a general master motion.
+    ``a cos + b sin + offset`` over the frequency as well; the amplitude is
+    ``hypot(a, b)``. This is how the equivalent-damping model takes ``Y`` and ``omega``
+    from a general master motion.
 
     Parameters
     ----------

@@ -257,8 +257,8 @@ def simulate(
     >>> p = ClampParameters(mass=0.67, stiffness=14967.0, damping=0.909, friction_force=11.3)
     >>> t = np.arange(20001) / 10000.0
     >>> res = simulate(p, t, 0.002 * np.sin(2 * np.pi * 2.0 * t))
-    >>> res.events.n_stops > 0, round(res.max_lag * 1e3, 2) <= round(p.dead_band * 1e3, 2) + 0.1
-    (True, True)
+    >>> res.events.n_stops, round(res.max_lag * 1e3, 3), round(res.stick_fraction, 3)
+    (17, 0.92, 0.551)
     """
     ta, ra, dt = check_time(t, r1)
     x0 = ra[0] if initial_position is None else check_scalar(

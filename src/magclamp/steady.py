@@ -256,8 +256,10 @@ class SteadyState:
 def _exact(
     params: ClampParameters, y: float, omega: float
 ) -> tuple[Regime, float | None, float | None]:
-    """Regime, exact amplitude (m) and the time (s, in ``[0, T)``) of its upper turning
-    point for ``r1 = Y sin(omega t)``."""
+    """Regime, exact amplitude (m) and the time of its upper turning point.
+
+    The time is in s, within ``[0, T)``, for ``r1 = Y sin(omega t)``.
+    """
     k, c = params.stiffness, params.damping
     p0 = y * math.hypot(k, c * omega)
     if p0 <= params.static_friction:

@@ -1,0 +1,143 @@
+"""The command line: JSON keys, units, exit statuses, no partial output."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from magclamp.cli import main
+
+CLAMP = ["--mass", "0.67kg", "--stiffness", "14.967kN/m", "--damping", "0.9",
+         "--friction", "11.3N"]
+
+
+def run(args, capsys):
+    code = main(args)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_steady_state_json_keys_and_reference_value(capsys):
+    code, out, err = run(["steady-state", *CLAMP, "--amplitude", "2mm", "--frequency", "20Hz",
+                          "--json"], capsys)
+    assert code == 0 and err == ""
+    d = json.loads(out)
+    for key in ("regime", "amplitude_exact", "amplitude_equivalent", "amplitude_paper_formula",
+                "amplitude_simulated", "omega_n", "zeta", "breakaway_amplitude", "dead_band"):
+        assert key in d
+    assert d["regime"] == "continuous"
+    assert d["amplitude_exact"] == pytest.approx(6.0770e-3, abs=5e-8)  # physics notes
+
+
+def test_steady_state_stick_slip_has_null_exact(capsys):
+    code, out, _ = run(["steady-state", *CLAMP, "--amplitude", "0.002", "--frequency", "2",
+                        "--json"], capsys)
+    d = json.loads(out)
+    assert code == 0 and d["regime"] == "stick-slip" and d["amplitude_exact"] is None
+    assert d["amplitude_simulated"] > 0
+
+
+def test_steady_state_table(capsys):
+    code, out, _ = run(["steady-state", *CLAMP, "--amplitude", "2mm", "--frequency", "2Hz"],
+                       capsys)
+    assert code == 0 and "regime" in out and "stick-slip" in out and "mm" in out
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["steady-state", *CLAMP, "--amplitude", "2kg", "--frequency", "2"], "--amplitude"),
+        (["steady-state", *CLAMP, "--amplitude", "2mm", "--frequency", "-2"], "`frequency`"),
+        (["steady-state", "--mass", "-1", "--stiffness", "1", "--damping", "0",
+          "--amplitude", "1", "--frequency", "1"], "`mass` must be > 0 kg; got -1.0."),
+        (["steady-state", *CLAMP, "--static-friction", "1N", "--amplitude", "1mm",
+          "--frequency", "1"], "`static_friction_force` must be >="),
+        (["steady-state", *CLAMP], "required"),
+        (["nonsense"], "invalid choice"),
+        (["simulate", *CLAMP, "--master", "sine:2mm@2Hz"], "--duration and --fs"),
+        (["simulate", *CLAMP, "--master", "sine:2mm", "--duration", "1", "--fs", "1kHz"],
+         "expected sine:AMP@FREQ"),
+        (["simulate", *CLAMP, "--master", "/no/such.csv"], "no such file"),
+    ],
+)
+def test_bad_input_exits_2_with_one_line(capsys, args, message):
+    code, out, err = run(args, capsys)
+    assert code == 2
+    assert out == ""
+    assert err.startswith("error: ") and err.count("\n") == 1
+    assert message in err
+
+
+def test_simulate_writes_csv_and_json(tmp_path, capsys):
+    out_csv = tmp_path / "slave.csv"
+    png = tmp_path / "slave.png"
+    code, out, _ = run(["simulate", *CLAMP, "--master", "sine:3mm@2Hz", "--duration", "1s",
+                        "--fs", "2kHz", "--out", str(out_csv), "--plot", str(png), "--json"],
+                       capsys)
+    assert code == 0
+    d = json.loads(out)
+    assert d["n_stops"] > 0 and d["stops_per_cycle"] > 0 and d["model"] == "coulomb"
+    data = np.loadtxt(out_csv, delimiter=",", skiprows=1)
+    assert data.shape == (2001, 5)
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert out_csv.read_text().splitlines()[0] == "time,r1,r2,v2,stuck"
+
+
+def test_simulate_from_a_csv_master_leaves_it_untouched(tmp_path, capsys):
+    t = np.arange(1000) / 1000.0
+    src = tmp_path / "master.csv"
+    np.savetxt(src, np.column_stack([t, 2e-3 * np.sin(2 * np.pi * 3 * t)]), delimiter=",",
+               header="time,master", comments="")
+    before = src.read_bytes()
+    code, out, _ = run(["simulate", *CLAMP, "--master", str(src), "--model", "equivalent",
+                        "--json"], capsys)
+    assert code == 0 and json.loads(out)["equivalent_damping"] > 0
+    assert src.read_bytes() == before
+
+
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [
+        ("", "empty file"),
+        ("time,master\n0,1\n0,2\n", "not strictly increasing at row 3"),
+        ("time,master\n0,1\n1,nan\n", "row 3, column 'master'"),
+        ("time,master\n0,1\n1,abc\n", "is not a number"),
+        ("time,a,b\n0,1,2\n1,2,3\n", "choose a channel"),
+        ("a\n1\n2\n", "no 'time' column"),
+    ],
+)
+def test_bad_csv_files(tmp_path, capsys, content, message):
+    src = tmp_path / "m.csv"
+    src.write_text(content)
+    out_csv = tmp_path / "out.csv"
+    code, out, err = run(["simulate", *CLAMP, "--master", str(src), "--out", str(out_csv)],
+                         capsys)
+    assert code == 2 and out == "" and message in err
+    assert not out_csv.exists()
+    assert list(tmp_path.iterdir()) == [src]  # no temporary left behind
+
+
+def test_paper_json_and_table(capsys):
+    code, out, _ = run(["paper", "--json"], capsys)
+    d = json.loads(out)
+    assert code == 0 and {"table1", "eq8", "table2", "eq14", "errata"} <= set(d)
+    code, out, _ = run(["paper"], capsys)
+    assert code == 0 and "Table 1" in out and "Errata" in out
+
+
+def test_console_script_and_debug():
+    exe = [sys.executable, "-m", "magclamp.cli"]
+    ok = subprocess.run([*exe, "--version"], capture_output=True, text=True)
+    assert ok.returncode == 0 and "magclamp" in ok.stdout
+    bad = subprocess.run([*exe, "steady-state", "--mass", "0", "--stiffness", "1",
+                          "--damping", "0", "--amplitude", "1", "--frequency", "1"],
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and "Traceback" not in bad.stderr
+    dbg = subprocess.run([*exe, "steady-state", "--mass", "0", "--stiffness", "1",
+                          "--damping", "0", "--amplitude", "1", "--frequency", "1", "--debug"],
+                         capture_output=True, text=True)
+    assert dbg.returncode != 0 and "Traceback" in dbg.stderr

@@ -1,0 +1,25 @@
+"""The demo report: self-contained HTML with its figures."""
+
+from __future__ import annotations
+
+import html as html_lib
+import re
+
+from magclamp.cli import main
+
+
+def test_demo_writes_a_self_contained_report(tmp_path, capsys):
+    out = tmp_path / "demo"
+    assert main(["demo", "--out", str(out), "--quiet"]) == 0
+    html = (out / "report.html").read_text()
+    text = html_lib.unescape(html)
+    imgs = re.findall(r'<img alt="[^"]*" src="data:image/png;base64,([A-Za-z0-9+/=]+)"', html)
+    assert len(imgs) >= 5
+    # nothing is fetched from anywhere: no external URLs in src/href attributes
+    assert not re.search(r'(src|href)="(https?:)?//', html)
+    for heading in ("The paper's tables", "Transfer functions", "Stiffness versus gap",
+                    "Steady state", "Virtual experiment", "Errata"):
+        assert heading in text
+    assert "VIRTUAL EXPERIMENT" in text
+    assert "Figure 5." in text
+    assert list(out.iterdir()) == [out / "report.html"]
