@@ -1,0 +1,171 @@
+"""Stick-slip: magclamp's exact kernel against solve_ivp with events, lfilter, and itself.
+
+1. solve_ivp with events on the analytic sine master (its best case: a smooth input, one
+   integration per slip piece, dense output at 10 kHz), at the tolerance that gives the
+   same accuracy as magclamp; both errors measured against magclamp at 1 MHz sampling.
+   magclamp's error here is the linear interpolation of the sine at 10 kHz.
+1b. The problem magclamp solves, a sampled master linear between samples (a recording):
+   solve_ivp must restart at every sample (magclamp._reference, the test reference).
+2. 60 s of stick-slip at 10 kHz against scipy.signal.lfilter of a second-order filter of
+   the same length (the floor for a sequential recursion).
+3. The batch form: throughput per core, against the same cases run one by one.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+
+import numba
+import numpy as np
+import scipy.signal
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+
+from magclamp import ClampParameters, simulate, simulate_batch
+
+P = ClampParameters(mass=0.67, stiffness=14967.0, damping=0.909, friction_force=11.3,
+                    static_friction_force=13.0)
+Y, F = 3e-3, 3.0  # a hand-like 3 mm, 3 Hz push-pull: stick-slip, several stops per cycle
+
+
+def master(t):
+    return Y * np.sin(2 * np.pi * F * t)
+
+
+def ivp_smooth(p, t_out, rtol):
+    """solve_ivp with events on the analytic sine, integrating slip pieces only."""
+    m, k, c, fk, fs = p.mass, p.stiffness, p.damping, p.friction_force, p.static_friction
+    w = 2 * np.pi * F
+    out = np.empty(t_out.size)
+    x, v, mode, tc, i = 0.0, 0.0, 0, t_out[0], 0
+    tend = t_out[-1]
+
+    def force(tt, xx):
+        return k * (Y * np.sin(w * tt) - xx) + c * Y * w * np.cos(w * tt)
+
+    while tc < tend:
+        if mode == 0:
+            # stuck: scan up to one period ahead for |force| > F_s, then brentq the edge
+            grid = np.linspace(tc, min(tend, tc + 1.0 / F), 400)
+            over = np.flatnonzero(np.abs(force(grid, x)) > fs)
+            if over.size:
+                a, b = grid[max(over[0] - 1, 0)], grid[over[0]]
+                t_next = brentq(lambda tt, xx=x: abs(force(tt, xx)) - fs, a, b) if a < b else a
+            else:
+                t_next = grid[-1]
+            n = np.searchsorted(t_out, t_next, side="right")
+            out[i:n] = x
+            i, tc = n, t_next
+            if over.size:
+                mode = 1 if force(tc, x) > 0 else -1
+            continue
+        s = float(mode)
+
+        def rhs(tt, y, s=s):
+            return [y[1], (k * (Y * np.sin(w * tt) - y[0])
+                           + c * (Y * w * np.cos(w * tt) - y[1]) - s * fk) / m]
+
+        def stop(tt, y):
+            return y[1]
+
+        stop.terminal = True
+        stop.direction = -s
+        sol = solve_ivp(rhs, (tc, tend), [x, v], method="DOP853", rtol=rtol, atol=rtol * 1e-3,
+                        events=stop, dense_output=True)
+        t_stop = sol.t[-1]
+        n = np.searchsorted(t_out, t_stop, side="right")
+        out[i:n] = sol.sol(t_out[i:n])[0]
+        i = n
+        x, v, tc = float(sol.y[0, -1]), 0.0, t_stop
+        if sol.status == 1:
+            f = force(tc, x)
+            mode = 0 if abs(f) <= fs else (1 if f > 0 else -1)
+    return out
+
+
+def timed(fn):
+    t0 = time.perf_counter()
+    r = fn()
+    return time.perf_counter() - t0, r
+
+
+def part1():
+    dur, fs_out = 5.0, 10_000.0
+    t = np.arange(round(dur * fs_out) + 1) / fs_out
+    fine_t = np.arange(round(dur * 1e6) + 1) / 1e6
+    truth = simulate(P, fine_t, master(fine_t)).r2[::100]  # linear-interp error ~1e-11
+    simulate(P, t, master(t))
+    t_ours, res = timed(lambda: simulate(P, t, master(t)))
+    err_ours = np.max(np.abs(res.r2 - truth)) / Y
+    print(f"1. solve_ivp with events vs magclamp, {dur:g} s of stick-slip, output at 10 kHz")
+    print(f"   magclamp.simulate(model='coulomb')  {t_ours * 1e3:8.2f} ms   "
+          f"error {err_ours:.1e} Y")
+    for rtol in (1e-6, 1e-8, 1e-10):
+        t_ivp, y_ivp = timed(lambda rtol=rtol: ivp_smooth(P, t, rtol))
+        err = np.max(np.abs(y_ivp - truth)) / Y
+        print(f"   solve_ivp DOP853 rtol={rtol:.0e}         {t_ivp * 1e3:8.1f} ms   "
+              f"error {err:.1e} Y   ratio {t_ivp / t_ours:8.0f}x")
+
+
+def part1b():
+    from magclamp._reference import simulate_reference
+
+    dur = 1.0
+    t = np.arange(round(dur * 10_000) + 1) / 10_000.0
+    u = master(t)
+    simulate(P, t, u)
+    t_ours, res = timed(lambda: simulate(P, t, u))
+    truth = simulate_reference(P, t, u, rtol=1e-13, atol=1e-16).r2
+    print(f"1b. the same on a sampled master (a recording, linear between samples), {dur:g} s")
+    print(f"   magclamp.simulate(model='coulomb')  {t_ours * 1e3:8.2f} ms   error "
+          f"{np.max(np.abs(res.r2 - truth)) / Y:.1e} Y")
+    for rtol in (1e-6, 1e-9):
+        t_ivp, ref = timed(lambda rtol=rtol: simulate_reference(P, t, u, rtol=rtol,
+                                                                 atol=rtol * 1e-3))
+        err = np.max(np.abs(ref.r2 - truth)) / Y
+        print(f"   solve_ivp per sample rtol={rtol:.0e}      {t_ivp * 1e3:8.1f} ms   error "
+              f"{err:.1e} Y   ratio {t_ivp / t_ours:8.0f}x")
+
+
+def part2():
+    t = np.arange(600_000) / 10_000.0
+    u = master(t)
+    simulate(P, t, u)
+    t_ours = min(timed(lambda: simulate(P, t, u))[0] for _ in range(5))
+    res = simulate(P, t, u)
+    b, a = scipy.signal.butter(2, 0.01)
+    scipy.signal.lfilter(b, a, u)
+    t_lf = min(timed(lambda: scipy.signal.lfilter(b, a, u))[0] for _ in range(5))
+    print(f"2. 60 s at 10 kHz ({t.size} samples), {res.events.n_stops} stops, "
+          f"stick fraction {res.stick_fraction:.2f}")
+    print(f"   magclamp.simulate(model='coulomb')  {t_ours * 1e3:8.2f} ms")
+    print(f"   scipy.signal.lfilter (2nd order)    {t_lf * 1e3:8.2f} ms   magclamp / lfilter "
+          f"{t_ours / t_lf:5.2f}x (target <= 5x)")
+
+
+def part3():
+    t = np.arange(100_001) / 10_000.0  # 10 s at 10 kHz
+    u = master(t)
+    cases = [P.with_(stiffness=k, friction_force=f, static_friction_force=f * 1.15)
+             for k in np.linspace(3000, 15000, 8) for f in np.linspace(4.0, 12.0, 8)]
+    simulate_batch(cases[:2], t, u)
+    simulate(cases[0], t, u)
+    t_serial, _ = timed(lambda: [simulate(c, t, u) for c in cases])
+    t_batch, _ = timed(lambda: simulate_batch(cases, t, u))
+    cores = numba.get_num_threads()
+    n = len(cases)
+    print(f"3. batch: {n} parameter sets x 10 s at 10 kHz, {cores} threads "
+          f"({os.cpu_count()} cores)")
+    print(f"   one by one (simulate)   {t_serial:6.3f} s   {n / t_serial:7.1f} cases/s")
+    print(f"   simulate_batch          {t_batch:6.3f} s   {n / t_batch:7.1f} cases/s, "
+          f"{n / t_batch / cores:6.1f} cases/s per core, "
+          f"{n * t.size / t_batch / cores / 1e6:5.1f} M samples/s per core, "
+          f"speed-up {t_serial / t_batch:4.2f}x")
+
+
+if __name__ == "__main__":
+    part1()
+    part1b()
+    part2()
+    part3()
