@@ -141,3 +141,26 @@ def test_console_script_and_debug():
                           "--damping", "0", "--amplitude", "1", "--frequency", "1", "--debug"],
                          capture_output=True, text=True)
     assert dbg.returncode != 0 and "Traceback" in dbg.stderr
+
+
+def test_magnets_json_keys_and_reference(capsys):
+    code, out, _ = run(["magnets", "--gaps", "5mm,7mm", "--json"], capsys)
+    d = json.loads(out)
+    assert code == 0 and {"gaps", "axial_force", "lateral_stiffness"} <= set(d)
+    assert d["gaps"] == [0.005, 0.007]
+    assert d["axial_force"][0] == pytest.approx(17.58, abs=0.005)  # physics notes section 4
+    code, out, _ = run(["magnets", "--layout", "clamp", "--grade", "N42", "--gaps", "5mm",
+                        "--offset", "1mm", "--json"], capsys)
+    d = json.loads(out)
+    assert {"lateral_force", "rotational_stiffness"} <= set(d) and d["lateral_force"][0] > 0
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["magnets", "--gaps", "5kg"], "--gaps expects a length"),
+    (["magnets", "--gaps", "5mm", "--grade", "N42", "--polarization", "1.2T"], "not both"),
+    (["magnets", "--gaps", "5mm", "--grade", "N99"], "unknown grade"),
+    (["magnets", "--gaps", "0"], "`gaps` must be"),
+])
+def test_magnets_bad_input(capsys, args, message):
+    code, out, err = run(args, capsys)
+    assert code == 2 and out == "" and message in err

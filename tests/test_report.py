@@ -17,6 +17,7 @@ def test_demo_writes_a_self_contained_report(tmp_path, capsys):
     assert len(imgs) >= 5
     # nothing is fetched from anywhere: no external URLs in src/href attributes
     assert not re.search(r'(src|href)="(https?:)?//', html)
+    assert "cannot both describe" in text  # the magnet calibration's statement
     for heading in ("The paper's tables", "Transfer functions", "Stiffness versus gap",
                     "Steady state", "Virtual experiment", "Errata"):
         assert heading in text

@@ -222,6 +222,55 @@ def cmd_paper(a: argparse.Namespace) -> str:
     return "\n\n".join([s["source"], t1, eq8, t2, eq14, errs])
 
 
+def _list(text: str, kind: str, name: str) -> list[float]:
+    items = [x for x in text.split(",") if x.strip()]
+    if not items:
+        raise InputError(f"{name} needs at least one value.")
+    return [parse_quantity(x, kind, name) for x in items]
+
+
+def cmd_magnets(a: argparse.Namespace) -> str:
+    """Run ``magclamp magnets``."""
+    from .magnets import GRADES, MagnetLayout, magnet_forces
+
+    d = parse_quantity(a.diameter, "length", "--diameter")
+    h = parse_quantity(a.height, "length", "--height")
+    if a.grade is not None:
+        if a.polarization is not None:
+            raise InputError("give --grade or --polarization, not both.")
+        if a.grade.upper() not in GRADES:
+            raise InputError(f"--grade: unknown grade {a.grade!r}; known: {', '.join(GRADES)}.")
+        j = GRADES[a.grade.upper()]
+    else:
+        j = parse_quantity(a.polarization or "1.3T", "flux_density", "--polarization")
+    recess = parse_quantity(a.recess, "length", "--recess")
+    if a.layout == "pair":
+        layout = MagnetLayout.pair(d, h, j, recess=recess)
+    else:
+        layout = MagnetLayout.clamp(d, h, j, set_radius=parse_quantity(
+            a.set_radius, "length", "--set-radius"), recess=recess)
+    gaps = _list(a.gaps, "length", "--gaps")
+    offset = parse_quantity(a.offset, "length", "--offset") if a.offset else 0.0
+    res = magnet_forces(layout, gaps, offset)
+    if a.plot:
+        from .report.figures import magnets_figure, save_figure
+
+        save_figure(magnets_figure(res), Path(a.plot))
+    if a.json:
+        return json.dumps(res.as_dict())
+    head = ["gap mm", "F_z N", "K_r N/m"]
+    cols = [list(res.gaps * 1e3), list(res.axial_force), list(res.lateral_stiffness)]
+    if offset:
+        head.append("F_r N")
+        cols.append(list(res.restoring_force))
+    if layout.name != "pair":
+        head.append("K_theta N m/rad")
+        cols.append(list(res.rotational_stiffness))
+    title = (f"{layout.name}: {len(layout.master)} + {len(layout.slave)} magnets, "
+             f"{d * 1e3:g} x {h * 1e3:g} mm, J = {j:g} T")
+    return _grid_table(title, head, list(zip(*cols, strict=True)))
+
+
 def cmd_demo(a: argparse.Namespace) -> str:
     """Run ``magclamp demo``."""
     from .report.demo import build_demo
@@ -264,6 +313,20 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("paper", help="the paper's tables, recomputed, and its errata")
     _common(s)
     s.set_defaults(func=cmd_paper)
+
+    s = sub.add_parser("magnets", help="forces and stiffness from magnet geometry")
+    s.add_argument("--layout", default="pair", choices=["pair", "clamp"])
+    s.add_argument("--diameter", default="12.7mm", help="magnet diameter (m)")
+    s.add_argument("--height", default="12.7mm", help="magnet height (m)")
+    s.add_argument("--polarization", default=None, help="polarisation J (T), default 1.3T")
+    s.add_argument("--grade", default=None, help="NdFeB grade instead of J, e.g. N42")
+    s.add_argument("--set-radius", default="40mm", help="clamp: cutter axis to each set (m)")
+    s.add_argument("--recess", default="0", help="extra face distance beyond the gap (m)")
+    s.add_argument("--gaps", required=True, help="comma-separated gaps, e.g. 5mm,7mm,9mm")
+    s.add_argument("--offset", default=None, help="lateral offset of the slave (m)")
+    s.add_argument("--plot", default=None, help="PNG of force and stiffness versus gap")
+    _common(s)
+    s.set_defaults(func=cmd_magnets)
 
     s = sub.add_parser("demo", help="HTML report of the paper's clamp (virtual experiments)")
     s.add_argument("--out", default="magclamp-demo", help="output folder")

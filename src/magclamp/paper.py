@@ -11,8 +11,6 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
-
 from .parameters import ClampParameters
 
 __all__ = [
@@ -129,10 +127,10 @@ def axial_force_fit() -> tuple[float, float]:
     A, L : float
         Amplitude in N and decay length in m.
     """
-    g = np.array([r.gap for r in TABLE2])
-    f = np.array([r.axial_force for r in TABLE2])
-    slope, intercept = np.polyfit(g, np.log(f), 1)
-    return float(math.exp(intercept)), float(-1.0 / slope)
+    from .curves import fit_exponential
+
+    fit = fit_exponential([r.gap for r in TABLE2], [r.axial_force for r in TABLE2])
+    return float(fit.params[0]), float(fit.params[1])
 
 
 def errata() -> list[dict[str, str]]:

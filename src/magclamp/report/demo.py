@@ -109,6 +109,24 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
         f"axial forces fitted as F_z = {a:.1f} exp(-g / {length * 1e3:.2f} mm) N. The two "
         "disagree by 1.5-3.3x: see the errata.")
 
+    _progress(quiet, "magnets")
+    from ..calibration import calibrate_magnets
+    from ..magnets import magnet_forces
+
+    cal = calibrate_magnets()
+    gm = np.linspace(3e-3, 16e-3, 60)
+    rep.figure(figures.magnets_figure(magnet_forces(cal.layout, gm), calibration=cal),
+               "Axial attraction and lateral stiffness versus gap from the magnet model "
+               "(Bessel-integral pair sums over the 9 x 9 magnets of the clamp layout), with the "
+               "magnet size and recess fitted to Table 2 since the paper does not publish "
+               "them, beside the paper's measured points. " + cal.statement())
+    rep.table("Stiffness at the gaps of Table 1: measured, and predicted by magnets that "
+              "reproduce Table 2's attraction.",
+              ["gap (mm)", "Table 1 K_r (N/m)", "magnet model K_r (N/m)", "ratio"],
+              [[g * 1e3, k, kp, r] for g, k, kp, r in zip(
+                  cal.table1_gaps, cal.table1_stiffness, cal.predicted_stiffness,
+                  cal.stiffness_ratio, strict=True)])
+
     _progress(quiet, "steady state and regime map")
     rep.heading("5. Steady state under harmonic master motion")
     rows = []
@@ -173,8 +191,8 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
     rep.table("What the paper gets wrong or leaves implicit.", ["where", "what"],
               [[e["where"], e["what"]] for e in s["errata"]], left=2)
     rep.heading("8. Not yet in this report")
-    rep.paragraph("Identification from impact-hammer recordings, validation against "
-                  "master/slave recordings, and magnet-geometry models are planned; this "
-                  "report shows what the toolkit computes today.")
+    rep.paragraph("Identification from impact-hammer recordings and validation against "
+                  "master/slave recordings are planned; this report shows what the toolkit "
+                  "computes today.")
     _progress(quiet, "writing")
     return rep.write(out / "report.html")

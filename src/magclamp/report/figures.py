@@ -11,7 +11,9 @@ from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
+from ..calibration import MagnetCalibration
 from ..io import write_atomic
+from ..magnets import MagnetForces
 from ..model import frequency_response, linearised_friction
 from ..parameters import ClampParameters
 from ..simulate import SimulationResult
@@ -20,6 +22,7 @@ from ..steady import RegimeMap, steady_state
 __all__ = [
     "amplitude_figure",
     "bode_figure",
+    "magnets_figure",
     "png_bytes",
     "regime_figure",
     "save_figure",
@@ -153,6 +156,36 @@ def amplitude_figure(p: ClampParameters, y: float, frequency: np.ndarray) -> Fig
     ax.set_title(f"Master amplitude Y = {y * 1e3:g} mm", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
+    return fig
+
+
+def magnets_figure(forces: MagnetForces, *, calibration: MagnetCalibration | None = None
+                   ) -> Figure:
+    """Axial force and lateral stiffness versus gap; the paper's points for the clamp."""
+    from .. import paper
+
+    fig = Figure(figsize=(8, 3.8))
+    ax1, ax2 = fig.subplots(1, 2)
+    g = forces.gaps * 1e3
+    ax1.plot(g, forces.axial_force, "-", label=f"magnet model ({forces.layout.name})")
+    ax2.plot(g, forces.lateral_stiffness, "-", label=f"magnet model ({forces.layout.name})")
+    if forces.layout.name == "clamp":
+        ax1.plot([r.gap * 1e3 for r in paper.TABLE2], [r.axial_force for r in paper.TABLE2],
+                 "ks", label="paper, Table 2 (measured)")
+        ax2.plot([r.gap * 1e3 for r in paper.TABLE1], [r.stiffness for r in paper.TABLE1],
+                 "ko", label="paper, Table 1 (measured)")
+    ax1.set_xlabel("gap (mm)")
+    ax1.set_ylabel("axial attraction $F_z$ (N)")
+    ax2.set_xlabel("gap (mm)")
+    ax2.set_ylabel("lateral stiffness $K_r$ (N/m)")
+    for ax in (ax1, ax2):
+        ax.set_yscale("log")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7)
+    if calibration is not None:
+        fig.suptitle(f"magnets fitted to Table 2: {calibration.diameter * 1e3:.1f} mm, "
+                     f"recess {calibration.recess * 1e3:.1f} mm", fontsize=9)
+    fig.tight_layout()
     return fig
 
 

@@ -1,0 +1,335 @@
+"""Forces and stiffness between axially magnetised cylinders, from magnet geometry.
+
+For two coaxial-axis cylinders (polarisations ``J1, J2``, radii ``a, b``, heights
+``h1, h2``, face gap ``g``, lateral offset ``s``) with
+``E(k) = exp(-k g) (1 - exp(-k h1)) (1 - exp(-k h2))`` and ``c = pi J1 J2 a b / mu0``:
+
+    F_z(s)  = c Int J1(ka) J1(kb) J0(ks) E(k) dk/k      (attraction)
+    f(s)    = c Int J1(ka) J1(kb) J1(ks) E(k) dk/k      (lateral restoring force)
+    K_r     = (c/2) Int J1(ka) J1(kb) E(k) dk           (lateral stiffness at s = 0)
+
+(Vokoun et al. 2009, JMMM 321:3758, for equal magnets). Every pair of a layout is summed;
+the integrals share one composite Gauss-Legendre grid in ``k``, so all gaps and pair
+distances are matrix products.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy import special
+
+from ._validation import check_scalar
+from .errors import InputError
+
+__all__ = [
+    "GRADES",
+    "CylinderMagnet",
+    "MagnetForces",
+    "MagnetLayout",
+    "magnet_forces",
+]
+
+MU0 = 4e-7 * math.pi
+_REFINE = 1.0  # panels per shortest oscillation period (16 nodes each)
+
+#: Typical remanence (T) of sintered NdFeB grades, the middle of the usual range.
+GRADES: dict[str, float] = {
+    "N35": 1.19, "N38": 1.24, "N40": 1.27, "N42": 1.30, "N45": 1.35, "N48": 1.40,
+    "N50": 1.43, "N52": 1.46,
+}
+
+
+@dataclass(frozen=True)
+class CylinderMagnet:
+    """An axially magnetised cylinder, its axis normal to the panel. SI units.
+
+    Parameters
+    ----------
+    diameter, height : float
+        Size in m, > 0.
+    polarization : float
+        Magnetic polarisation ``J`` in T (remanence ``B_r``), > 0.
+    position : (float, float)
+        In-plane position of the axis in m, relative to the module's centre.
+    polarity : int
+        +1 or -1: the sign of the magnetisation along the common axis. A master and a
+        slave magnet of equal polarity attract.
+    """
+
+    diameter: float
+    height: float
+    polarization: float
+    position: tuple[float, float] = (0.0, 0.0)
+    polarity: int = 1
+
+    def __post_init__(self) -> None:
+        check_scalar("diameter", self.diameter, "m", gt=0.0)
+        check_scalar("height", self.height, "m", gt=0.0)
+        check_scalar("polarization", self.polarization, "T", gt=0.0)
+        if self.polarity not in (1, -1):
+            raise InputError(f"`polarity` must be +1 or -1; got {self.polarity!r}.")
+
+    @classmethod
+    def from_grade(cls, grade: str, diameter: float, height: float,
+                   position: tuple[float, float] = (0.0, 0.0), polarity: int = 1
+                   ) -> CylinderMagnet:
+        """A magnet of an NdFeB grade (``"N42"`` ...), see :data:`GRADES`."""
+        key = grade.upper()
+        if key not in GRADES:
+            raise InputError(f"unknown grade {grade!r}; known: {', '.join(GRADES)}.")
+        return cls(diameter, height, GRADES[key], position, polarity)
+
+
+@dataclass(frozen=True)
+class MagnetLayout:
+    """The magnets of the master and of the slave, facing each other across the gap.
+
+    Attributes
+    ----------
+    master, slave : tuple of CylinderMagnet
+    recess : float
+        Extra distance in m between magnet faces beyond the module-to-module gap (magnets
+        set back in their housings, both sides together), >= 0.
+    name : str
+    """
+
+    master: tuple[CylinderMagnet, ...]
+    slave: tuple[CylinderMagnet, ...]
+    recess: float = 0.0
+    name: str = "custom"
+
+    def __post_init__(self) -> None:
+        if not self.master or not self.slave:
+            raise InputError("a layout needs at least one master and one slave magnet.")
+        check_scalar("recess", self.recess, "m", ge=0.0)
+
+    @classmethod
+    def pair(cls, diameter: float = 12.7e-3, height: float = 12.7e-3,
+             polarization: float = 1.3, *, recess: float = 0.0) -> MagnetLayout:
+        """One master magnet facing one equal slave magnet."""
+        m = CylinderMagnet(diameter, height, polarization)
+        return cls((m,), (m,), recess, "pair")
+
+    @classmethod
+    def clamp(cls, diameter: float = 12.7e-3, height: float = 12.7e-3,
+              polarization: float = 1.3, *, set_radius: float = 40e-3,
+              spacing: float | None = None, recess: float = 0.0) -> MagnetLayout:
+        """The paper's layout: three sets of three magnets at the corners of a triangle.
+
+        Parameters
+        ----------
+        diameter, height, polarization : float
+            Each magnet's size (m) and polarisation (T).
+        set_radius : float
+            Distance in m from the cutter axis to the centre of each set.
+        spacing : float, optional
+            Centre-to-centre distance in m of the magnets within a set; default
+            ``1.1 * diameter`` (nearly touching).
+        recess : float
+            See :class:`MagnetLayout`.
+
+        Notes
+        -----
+        The paper (Fig. 2) shows the arrangement but publishes no dimensions; these
+        defaults are placeholders to be calibrated (:mod:`magclamp.calibration`).
+        """
+        check_scalar("set_radius", set_radius, "m", gt=0.0)
+        d = 1.1 * diameter if spacing is None else check_scalar("spacing", spacing, "m",
+                                                                ge=diameter)
+        r_in = d / math.sqrt(3.0)
+        mags = []
+        for i in range(3):
+            phi = math.pi / 2 + 2 * math.pi * i / 3
+            cx, cy = set_radius * math.cos(phi), set_radius * math.sin(phi)
+            for j in range(3):
+                psi = phi + 2 * math.pi * j / 3
+                mags.append(CylinderMagnet(diameter, height, polarization,
+                                           (cx + r_in * math.cos(psi), cy + r_in * math.sin(psi))))
+        return cls(tuple(mags), tuple(mags), recess, "clamp")
+
+
+@dataclass(frozen=True)
+class MagnetForces:
+    """Forces and stiffness on the slave at each gap, SI.
+
+    Attributes
+    ----------
+    gaps : ndarray, shape (n,)
+        Module-to-module gap (panel plus pads) in m.
+    offset : ndarray, shape (2,)
+        In-plane displacement of the slave from alignment, m.
+    axial_force : ndarray
+        Attraction ``F_z`` in N.
+    lateral_force : ndarray, shape (n, 2)
+        In-plane force on the slave in N (restoring: opposite to the offset).
+    stiffness : ndarray, shape (n, 3, 3)
+        In-plane stiffness matrix for (x, y, rotation about the slave's centre):
+        N/m, N/rad and N m/rad.
+    axial_stiffness : ndarray
+        ``dF_z/dg`` in N/m (negative: the axial direction is unstable, Earnshaw).
+    """
+
+    gaps: NDArray[np.float64]
+    offset: NDArray[np.float64]
+    axial_force: NDArray[np.float64]
+    lateral_force: NDArray[np.float64]
+    stiffness: NDArray[np.float64]
+    axial_stiffness: NDArray[np.float64]
+    layout: MagnetLayout = field(repr=False)
+
+    @property
+    def lateral_stiffness(self) -> NDArray[np.float64]:
+        """Lateral stiffness ``K_xx`` in N/m (along the offset, or x at no offset)."""
+        u = self._direction()
+        return np.einsum("i,nij,j->n", u, self.stiffness[:, :2, :2], u)
+
+    @property
+    def rotational_stiffness(self) -> NDArray[np.float64]:
+        """Stiffness against rotation about the slave's centre (the cutter axis), N m/rad."""
+        return self.stiffness[:, 2, 2]
+
+    @property
+    def restoring_force(self) -> NDArray[np.float64]:
+        """Lateral force component back toward alignment, N (positive restores)."""
+        return -self.lateral_force @ self._direction()
+
+    def _direction(self) -> NDArray[np.float64]:
+        n = float(np.hypot(*self.offset))
+        return self.offset / n if n > 0 else np.array([1.0, 0.0])
+
+    def as_dict(self) -> dict[str, object]:
+        """JSON-ready dict in SI (``magclamp magnets --json``)."""
+        d: dict[str, object] = {
+            "layout": self.layout.name,
+            "gaps": self.gaps.tolist(),
+            "axial_force": self.axial_force.tolist(),
+            "lateral_stiffness": self.lateral_stiffness.tolist(),
+        }
+        if np.any(self.offset != 0):
+            d["offset"] = self.offset.tolist()
+            d["lateral_force"] = self.restoring_force.tolist()
+        if self.layout.name != "pair":
+            d["rotational_stiffness"] = self.rotational_stiffness.tolist()
+        return d
+
+
+def _k_grid(kmax: float, width: float, nodes: int = 16) -> tuple[np.ndarray, np.ndarray]:
+    """Composite Gauss-Legendre nodes and weights on ``[0, kmax]``, panels ``<= width``."""
+    n_pan = max(4, math.ceil(kmax / width))
+    x, w = np.polynomial.legendre.leggauss(nodes)
+    edges = np.linspace(0.0, kmax, n_pan + 1)
+    half = 0.5 * np.diff(edges)
+    mid = 0.5 * (edges[1:] + edges[:-1])
+    k = (mid[:, None] + half[:, None] * x[None, :]).ravel()
+    wk = (half[:, None] * w[None, :]).ravel()
+    return k, wk
+
+
+def _j1_over_x(x: np.ndarray) -> np.ndarray:
+    out = np.full_like(x, 0.5)
+    nz = x != 0
+    out[nz] = special.j1(x[nz]) / x[nz]
+    return out
+
+
+def magnet_forces(layout: MagnetLayout, gaps: ArrayLike,
+                  offset: Sequence[float] | float = 0.0) -> MagnetForces:
+    """Axial and lateral forces and the in-plane stiffness of the slave at each gap.
+
+    Parameters
+    ----------
+    layout : MagnetLayout
+        Master and slave magnets.
+    gaps : array_like
+        Module-to-module gaps in m, > 0 (the magnet faces are ``gap + recess`` apart).
+    offset : float or (float, float)
+        In-plane displacement of the slave in m (a float is along x).
+
+    Returns
+    -------
+    MagnetForces
+
+    Notes
+    -----
+    Each master-slave pair contributes ``F_z(s)``, the restoring force ``-f(s) d/s``
+    and the stiffness tensor ``f'(s) dd^T/s^2 + (f(s)/s)(I - dd^T/s^2)`` at its axis
+    offset ``d``; rotation about the slave's centre adds, per slave magnet at ``p``,
+    ``(Jp)^T K (Jp) - f(s) d.p/s`` (``J`` the quarter turn). The integrals use one
+    composite Gauss-Legendre grid up to ``k = 40 / g_min`` with panels of a tenth of the
+    shortest oscillation period, accurate to ~1e-10.
+
+    Examples
+    --------
+    >>> f = magnet_forces(MagnetLayout.pair(12.7e-3, 12.7e-3, 1.3), [5e-3, 7e-3])
+    >>> [round(float(x), 2) for x in f.axial_force], [round(x) for x in f.lateral_stiffness]
+    ([17.58, 11.59], [1922, 1153])
+    """
+    g = np.atleast_1d(np.asarray(gaps, dtype=float))
+    if g.ndim != 1 or g.size == 0 or not np.isfinite(g).all() or (g <= 0).any():
+        raise InputError("`gaps` must be one or more finite gaps > 0 m.")
+    if isinstance(offset, int | float):
+        off = np.array([float(offset), 0.0])
+    else:
+        off = np.asarray(offset, dtype=float)
+    if off.shape != (2,) or not np.isfinite(off).all():
+        raise InputError("`offset` must be a distance in m or an (x, y) pair.")
+    faces = g + layout.recess
+    pm = np.array([m.position for m in layout.master])
+    ps = np.array([m.position for m in layout.slave]) + off
+    d = ps[None, :, :] - pm[:, None, :]  # (master, slave, 2)
+    s = np.hypot(d[..., 0], d[..., 1])
+    # distinct magnet geometries and distances share their integrals
+    keys: dict[tuple[float, ...], int] = {}
+    idx = np.empty(s.shape, dtype=int)
+    for i, mm in enumerate(layout.master):
+        for j, ms in enumerate(layout.slave):
+            sij = round(float(s[i, j]), 12)
+            key = (mm.diameter / 2, ms.diameter / 2, mm.height, ms.height, sij)
+            idx[i, j] = keys.setdefault(key, len(keys))
+    geo = np.array(list(keys))  # (u, 5): radii, heights, distance
+    a, b, h1, h2, su = (geo[:, i] for i in range(5))
+    kmax = 40.0 / float(faces.min())
+    width = 2 * math.pi / float(np.max(a + b + su)) / _REFINE
+    k, wk = _k_grid(kmax, width)
+    ka, kb, ks = k[None, :] * a[:, None], k[None, :] * b[:, None], k[None, :] * su[:, None]
+    base = special.j1(ka) * special.j1(kb) * (1 - np.exp(-k * h1[:, None])) \
+        * (1 - np.exp(-k * h2[:, None]))  # (u, N)
+    j0, j1 = special.j0(ks), special.j1(ks)
+    j1x = _j1_over_x(ks)
+    eg = np.exp(-np.outer(faces, k)) * wk  # (G, N)
+    i_fz = eg @ (base * j0 / k).T  # (G, u)
+    i_f = eg @ (base * j1 / k).T
+    i_fs = eg @ (base * j1x).T  # f/s
+    i_df = eg @ (base * (j0 - j1x)).T  # f'
+    i_dz = -eg @ (base * j0).T  # dF_z/dg
+    jj = np.array([[mm.polarization * mm.polarity * ms.polarization * ms.polarity
+                    for ms in layout.slave] for mm in layout.master])
+    cpair = math.pi * jj * np.array([[mm.diameter * ms.diameter / 4 for ms in layout.slave]
+                                     for mm in layout.master]) / MU0  # (M, S)
+
+    def per_pair(arr: np.ndarray) -> np.ndarray:
+        return arr[:, idx] * cpair[None]  # (G, M, S)
+
+    fz, fmag, fs_, df, dz = (per_pair(x) for x in (i_fz, i_f, i_fs, i_df, i_dz))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        dhat = np.where(s[..., None] > 0, d / s[..., None], 0.0)  # (M, S, 2)
+    lateral = -np.einsum("gms,msi->gi", fmag, dhat)
+    eye = np.eye(2)
+    dd = np.einsum("msi,msj->msij", dhat, dhat)
+    kt = (df[..., None, None] * dd[None] + fs_[..., None, None] * (eye - dd)[None])
+    kt = np.where((s == 0)[None, :, :, None, None], df[..., None, None] * eye, kt)
+    rot = np.array([[0.0, -1.0], [1.0, 0.0]])
+    jp = (rot @ (ps - off).T).T  # (S, 2): d(offset of pair)/d(theta)
+    k3 = np.zeros((g.size, 3, 3))
+    k3[:, :2, :2] = kt.sum(axis=(1, 2))
+    cross = np.einsum("gmsij,sj->gi", kt, jp)
+    k3[:, :2, 2] = cross
+    k3[:, 2, :2] = cross
+    k3[:, 2, 2] = (np.einsum("si,gmsij,sj->g", jp, kt, jp)
+                   - np.einsum("gms,msi,si->g", fmag, dhat, ps - off))
+    return MagnetForces(g, off, fz.sum(axis=(1, 2)), lateral, k3, dz.sum(axis=(1, 2)), layout)
