@@ -198,6 +198,7 @@ def _root_of_accel(
 def coulomb_kernel(
     t: np.ndarray,
     u: np.ndarray,
+    f_ext: np.ndarray,
     mass: float,
     stiffness: float,
     damping: float,
@@ -216,8 +217,10 @@ def coulomb_kernel(
     """Exact stick-slip response; returns the number of events (may exceed capacity).
 
     Friction acts on the slave's absolute velocity: kinetic ``F_k`` while sliding,
-    static ``F_s >= F_k`` to hold it while the spring-plus-damper force
-    ``K (u - x) + C u'`` stays within ``F_s``.
+    static ``F_s >= F_k`` to hold it while the force ``K (u - x) + C u' + F`` stays
+    within ``F_s``. ``f_ext`` is an external force on the slave (an impact hammer),
+    linear between samples like ``u``; with ``u`` and ``F`` linear in an interval the
+    particular solution is ``u + (F - sigma F_k)/K - C F'/K^2``.
     """
     n = t.shape[0]
     cap = ev_t.shape[0]
@@ -245,25 +248,28 @@ def coulomb_kernel(
     for k in range(n - 1):
         h = dt if dt > 0.0 else t[k + 1] - t[k]
         s = (u[k + 1] - u[k]) / h
+        f0 = f_ext[k]
+        phi = (f_ext[k + 1] - f0) / h
         tol = 4e-16 * (abs(t[k]) + h)
         tau = 0.0
         # the sample instant itself may hold a release (force jumps with the slope)
         while tau < h:
             if mode == 0:
-                force = stiffness * (u[k] + s * tau - x) + damping * s
+                force = stiffness * (u[k] + s * tau - x) + damping * s + f0 + phi * tau
                 if abs(force) > f_static:
                     mode = 1 if force > 0.0 else -1
                 else:
-                    if s == 0.0:
+                    rate = stiffness * s + phi
+                    if rate == 0.0:
                         tau = h
                         break
-                    target = f_static if s > 0.0 else -f_static
-                    tr = ((target - damping * s) / stiffness - u[k] + x) / s
+                    target = f_static if rate > 0.0 else -f_static
+                    tr = tau + (target - force) / rate
                     if tr >= h:
                         tau = h
                         break
                     tau = max(tr, tau)
-                    mode = 1 if s > 0.0 else -1
+                    mode = 1 if rate > 0.0 else -1
                 v = 0.0
                 if n_ev < cap:
                     ev_t[n_ev] = t[k] + tau
@@ -271,11 +277,12 @@ def coulomb_kernel(
                     ev_x[n_ev] = x
                 n_ev += 1
                 continue
-            # sliding in direction sigma from tau: deviation at tau
+            # sliding in direction sigma from tau: deviation from the particular solution
             sigma = float(mode)
-            d = -sigma * f_kinetic / stiffness
-            e0 = x - (u[k] + s * tau) - d
-            de0 = v - s
+            d = (f0 - sigma * f_kinetic) / stiffness - damping * phi / (stiffness * stiffness)
+            vp = s + phi / stiffness
+            e0 = x - (u[k] + s * tau + phi * tau / stiffness) - d
+            de0 = v - vp
             span = h - tau
             if tau == 0.0:
                 if h != h_prev:
@@ -288,47 +295,47 @@ def coulomb_kernel(
             troot = 0.0
             if span <= h_sub:
                 eb, deb = _advance(e0, de0, wn, zeta, ec, es)
-                fb = sigma * (s + deb)
+                fb = sigma * (vp + deb)
                 gb = sigma * (-wn * wn * eb - 2.0 * zeta * wn * deb)
                 ga = sigma * (-wn * wn * e0 - 2.0 * zeta * wn * de0)
                 if fb < 0.0:
-                    troot = _first_root(0.0, span, e0, de0, wn, zeta, s, sigma, tol)
+                    troot = _first_root(0.0, span, e0, de0, wn, zeta, vp, sigma, tol)
                     found = True
                 elif ga < 0.0 < gb:
-                    tm = _root_of_accel(0.0, span, e0, de0, wn, zeta, s, sigma, tol)
-                    _, _, fm, _ = _slip_state(tm, e0, de0, wn, zeta, s, sigma)
+                    tm = _root_of_accel(0.0, span, e0, de0, wn, zeta, vp, sigma, tol)
+                    _, _, fm, _ = _slip_state(tm, e0, de0, wn, zeta, vp, sigma)
                     if fm < 0.0:
-                        troot = _first_root(0.0, tm, e0, de0, wn, zeta, s, sigma, tol)
+                        troot = _first_root(0.0, tm, e0, de0, wn, zeta, vp, sigma, tol)
                         found = True
             else:
                 a_sub = 0.0
                 while a_sub < span:
                     b_sub = min(span, a_sub + h_sub)
-                    _, _, fb, gb = _slip_state(b_sub, e0, de0, wn, zeta, s, sigma)
+                    _, _, fb, gb = _slip_state(b_sub, e0, de0, wn, zeta, vp, sigma)
                     if fb < 0.0:
-                        troot = _first_root(a_sub, b_sub, e0, de0, wn, zeta, s, sigma, tol)
+                        troot = _first_root(a_sub, b_sub, e0, de0, wn, zeta, vp, sigma, tol)
                         found = True
                         break
-                    _, _, _, ga = _slip_state(a_sub, e0, de0, wn, zeta, s, sigma)
+                    _, _, _, ga = _slip_state(a_sub, e0, de0, wn, zeta, vp, sigma)
                     if ga < 0.0 < gb:
-                        tm = _root_of_accel(a_sub, b_sub, e0, de0, wn, zeta, s, sigma, tol)
-                        _, _, fm, _ = _slip_state(tm, e0, de0, wn, zeta, s, sigma)
+                        tm = _root_of_accel(a_sub, b_sub, e0, de0, wn, zeta, vp, sigma, tol)
+                        _, _, fm, _ = _slip_state(tm, e0, de0, wn, zeta, vp, sigma)
                         if fm < 0.0:
-                            troot = _first_root(a_sub, tm, e0, de0, wn, zeta, s, sigma, tol)
+                            troot = _first_root(a_sub, tm, e0, de0, wn, zeta, vp, sigma, tol)
                             found = True
                             break
                     a_sub = b_sub
                 eb, deb = _advance(e0, de0, wn, zeta, ec, es)
             if not found:
-                x = eb + u[k + 1] + d
-                v = deb + s
+                x = eb + u[k + 1] + phi * h / stiffness + d
+                v = deb + vp
                 tau = h
                 break
-            e, _, _, _ = _slip_state(troot, e0, de0, wn, zeta, s, sigma)
+            e, _, _, _ = _slip_state(troot, e0, de0, wn, zeta, vp, sigma)
             tau = tau + troot
-            x = e + u[k] + s * tau + d
+            x = e + u[k] + s * tau + phi * tau / stiffness + d
             v = 0.0
-            force = stiffness * (u[k] + s * tau - x) + damping * s
+            force = stiffness * (u[k] + s * tau - x) + damping * s + f0 + phi * tau
             if abs(force) <= f_static and f_static > 0.0:
                 mode = 0
             else:
@@ -368,8 +375,9 @@ def coulomb_batch(
     """
     ev_t = np.empty(0)
     ev_k = np.empty(0, dtype=np.int8)
+    f_ext = np.zeros(t.shape[0])
     for i in numba.prange(prm.shape[0]):
         n_events[i] = coulomb_kernel(
-            t, u[i], prm[i, 0], prm[i, 1], prm[i, 2], prm[i, 3], prm[i, 4],
+            t, u[i], f_ext, prm[i, 0], prm[i, 1], prm[i, 2], prm[i, 3], prm[i, 4],
             init[i, 0], init[i, 1], dt, x_out[i], v_out[i], stuck_out[i], ev_t, ev_k, ev_t,
         )

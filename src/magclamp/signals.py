@@ -7,11 +7,19 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy import optimize
+from scipy import optimize, signal
 
-from .errors import InputError
+from .errors import InputError, RecordingError
 
-__all__ = ["DominantComponent", "dominant_component"]
+__all__ = [
+    "DominantComponent",
+    "Impact",
+    "Integration",
+    "dominant_component",
+    "find_impacts",
+    "integrate",
+    "remove_baseline",
+]
 
 
 @dataclass(frozen=True)
@@ -97,3 +105,178 @@ def dominant_component(t: NDArray[np.float64], x: NDArray[np.float64]) -> Domina
     f = float(opt.x)
     coef, _ = fit(f)
     return DominantComponent(float(math.hypot(coef[0], coef[1])), f, float(coef[2]))
+
+
+def remove_baseline(x: NDArray[np.float64], n_pre: int) -> NDArray[np.float64]:
+    """Subtract the mean of the first ``n_pre`` samples (the pre-trigger) from ``x``."""
+    if n_pre < 1:
+        return x - x[0]
+    return x - float(np.mean(x[:n_pre]))
+
+
+@dataclass(frozen=True)
+class Impact:
+    """One hammer impact.
+
+    Attributes
+    ----------
+    index : int
+        Sample where the pulse starts.
+    time : float
+        Its time in s.
+    end_index : int
+        First sample after the pulse.
+    peak_force : float
+        Largest force of the pulse in N.
+    width : float
+        Pulse duration (above 5 % of its peak) in s.
+    double : bool
+        A second pulse followed within ``min_separation`` (a double hit).
+    overload : bool
+        The force channel was clipped during the pulse.
+    """
+
+    index: int
+    time: float
+    end_index: int
+    peak_force: float
+    width: float
+    double: bool = False
+    overload: bool = False
+
+
+def find_impacts(
+    t: NDArray[np.float64], force: NDArray[np.float64], *, threshold: float | None = None,
+    min_separation: float = 0.5,
+) -> list[Impact]:
+    """Detect hammer impacts on a force channel (N).
+
+    Parameters
+    ----------
+    t : ndarray
+        Times in s.
+    force : ndarray
+        Hammer force in N, baseline removed.
+    threshold : float, optional
+        Detection level in N; default ``max(8 sigma_pre, 5 % of the largest peak)``,
+        ``sigma_pre`` the noise of the first 5 % of the record.
+    min_separation : float
+        Pulses further apart than this (s) are separate hits; a pulse closer to the one
+        before marks that hit as a double hit.
+
+    Returns
+    -------
+    list of Impact
+
+    Raises
+    ------
+    RecordingError
+        If no pulse rises above the threshold.
+    """
+    n_pre = max(8, force.size // 20)
+    sigma = float(np.std(force[:n_pre]))
+    peak_all = float(np.max(np.abs(force)))
+    level = threshold if threshold is not None else max(8 * sigma, 0.05 * peak_all)
+    above = np.abs(force) > level
+    if peak_all == 0.0 or not above.any():
+        raise RecordingError("no impact found on the hammer channel.")
+    edges = np.flatnonzero(np.diff(np.r_[False, above, False].astype(np.int8)))
+    starts, ends = edges[::2], edges[1::2]
+    hits: list[Impact] = []
+    clip = peak_all
+    for a, b in zip(starts, ends, strict=True):
+        if hits and t[a] - hits[-1].time < min_separation:
+            last = hits[-1]  # a rebound inside the decay: the hit is a double hit
+            hits[-1] = Impact(last.index, last.time, last.end_index, last.peak_force,
+                              last.width, True, last.overload)
+            continue
+        pulse = np.abs(force[a:b])
+        pk = float(pulse.max())
+        lo = a
+        while lo > 0 and abs(force[lo - 1]) > 0.05 * pk:
+            lo -= 1
+        hi = b
+        while hi < force.size and abs(force[hi]) > 0.05 * pk:
+            hi += 1
+        flat = int(np.count_nonzero(np.abs(force[lo:hi]) == clip))
+        hits.append(Impact(int(lo), float(t[lo]), int(hi), pk, float(t[min(hi, t.size - 1)] -
+                           t[lo]), False, flat >= 3))
+    return hits
+
+
+@dataclass(frozen=True)
+class Integration:
+    """How acceleration is integrated to velocity and displacement without drift.
+
+    Attributes
+    ----------
+    method : {"highpass", "fft"}
+        ``"highpass"``: cumulative trapezoid, each stage followed by a zero-phase
+        Butterworth high-pass. ``"fft"``: division by ``(i omega)^n`` in the frequency
+        domain, bins below the cut-off set to zero.
+    cutoff : float
+        High-pass corner in Hz.
+    order : int
+        Butterworth order (``"highpass"``).
+    """
+
+    method: str = "highpass"
+    cutoff: float = 2.0
+    order: int = 2
+
+    def as_dict(self) -> dict[str, object]:
+        """JSON-ready settings."""
+        return {"method": self.method, "cutoff": self.cutoff, "order": self.order}
+
+
+def integrate(
+    t: NDArray[np.float64], a: NDArray[np.float64], settings: Integration | None = None
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Integrate acceleration to velocity and displacement without drift.
+
+    Parameters
+    ----------
+    t : ndarray
+        Uniform sample times in s.
+    a : ndarray
+        Acceleration in m/s^2.
+    settings : Integration, optional
+        Method and cut-off (default: zero-phase 2nd-order high-pass at 2 Hz).
+
+    Returns
+    -------
+    velocity, displacement : ndarray
+        In m/s and m.
+
+    Notes
+    -----
+    Double integration amplifies low-frequency noise and offsets as ``1/omega^2``; the
+    high-pass removes them, at the price of everything below the cut-off. Choose the
+    cut-off well below the motion of interest (the clamp: ~24 Hz natural frequency).
+    """
+    st = settings or Integration()
+    if st.cutoff <= 0:
+        raise InputError(f"integration cut-off must be > 0 Hz; got {st.cutoff!r}.")
+    fs = (t.size - 1) / (t[-1] - t[0])
+    if st.cutoff >= fs / 2:
+        raise InputError(f"integration cut-off {st.cutoff:g} Hz must be below fs/2.")
+    if st.method == "highpass":
+        from scipy.integrate import cumulative_trapezoid
+
+        sos = signal.butter(st.order, st.cutoff, btype="highpass", fs=fs, output="sos")
+        pad = min(a.size - 1, int(3 * fs / st.cutoff))
+        a0 = signal.sosfiltfilt(sos, a - a.mean(), padlen=pad)
+        v = signal.sosfiltfilt(sos, cumulative_trapezoid(a0, t, initial=0.0), padlen=pad)
+        x = signal.sosfiltfilt(sos, cumulative_trapezoid(v, t, initial=0.0), padlen=pad)
+        return v, x
+    if st.method == "fft":
+        n = a.size
+        nfft = 1 << math.ceil(math.log2(2 * n))
+        spec = np.fft.rfft(a - a.mean(), nfft)
+        w = 2 * math.pi * np.fft.rfftfreq(nfft, 1.0 / fs)
+        keep = w >= 2 * math.pi * st.cutoff
+        iw = np.where(keep, 1j * w, 1.0)
+        v = np.fft.irfft(np.where(keep, spec / iw, 0.0), nfft)[:n]
+        x = np.fft.irfft(np.where(keep, spec / iw**2, 0.0), nfft)[:n]
+        return v, x
+    raise InputError(f"integration method must be 'highpass' or 'fft'; got {st.method!r}.")

@@ -178,8 +178,8 @@ def _run_linear(t: NDArray[np.float64], r1: NDArray[np.float64], dt: float,
     return x, v
 
 
-def _run_coulomb(t: NDArray[np.float64], r1: NDArray[np.float64], dt: float,
-                 params: ClampParameters, x0: float, v0: float
+def _run_coulomb(t: NDArray[np.float64], r1: NDArray[np.float64], f_ext: NDArray[np.float64],
+                 dt: float, params: ClampParameters, x0: float, v0: float
                  ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_], Events]:
     x = np.empty_like(t)
     v = np.empty_like(t)
@@ -190,7 +190,7 @@ def _run_coulomb(t: NDArray[np.float64], r1: NDArray[np.float64], dt: float,
         ev_k = np.empty(cap, dtype=np.int8)
         ev_x = np.empty(cap)
         n = _kernels.coulomb_kernel(
-            t, r1, params.mass, params.stiffness, params.damping, params.friction_force,
+            t, r1, f_ext, params.mass, params.stiffness, params.damping, params.friction_force,
             params.static_friction, x0, v0, dt, x, v, st, ev_t, ev_k, ev_x,
         )
         if n <= cap:
@@ -210,6 +210,7 @@ def simulate(
     frequency: float | None = None,
     formula: AmplitudeFormula = "textbook",
     coupling: Coupling = "paper",
+    force: ArrayLike | None = None,
 ) -> SimulationResult:
     """Simulate the slave's lateral motion for a sampled master motion.
 
@@ -238,6 +239,10 @@ def simulate(
         Amplitude formula behind ``C_eq`` (see :func:`magclamp.linearised_friction`).
     coupling : {"paper", "grounded"}
         Where ``C_eq`` acts (see :func:`magclamp.equivalent_transfer_function`).
+    force : array_like, optional
+        External force on the slave in N at ``t`` (e.g. an impact hammer), linear
+        between samples; ``"coulomb"`` model only (set the friction to 0 for a linear
+        force response).
 
     Returns
     -------
@@ -264,6 +269,12 @@ def simulate(
     x0 = ra[0] if initial_position is None else check_scalar(
         "initial_position", initial_position, "m")
     v0 = check_scalar("initial_velocity", initial_velocity, "m/s")
+    f_ext = np.zeros_like(ta)
+    if force is not None:
+        if model != "coulomb":
+            raise InputError("`force` is supported by model='coulomb' (set friction to 0 "
+                             "for a linear response).")
+        _, f_ext, _ = check_time(ta, force)
     if model == "none":
         x, v = _run_linear(ta, ra, dt, params, params.damping, 0.0, x0, v0)
         return SimulationResult(ta, ra, x, v, np.zeros(ta.size, bool), "none", params)
@@ -290,10 +301,10 @@ def simulate(
         return SimulationResult(ta, ra, x, v, np.zeros(ta.size, bool), "equivalent", params,
                                 equivalent=lf)
     if model == "coulomb":
-        if params.static_friction == 0.0:
+        if params.static_friction == 0.0 and force is None:
             x, v = _run_linear(ta, ra, dt, params, params.damping, 0.0, x0, v0)
             return SimulationResult(ta, ra, x, v, np.zeros(ta.size, bool), "coulomb", params)
-        x, v, st, ev = _run_coulomb(ta, ra, dt, params, x0, v0)
+        x, v, st, ev = _run_coulomb(ta, ra, f_ext, dt, params, x0, v0)
         return SimulationResult(ta, ra, x, v, st, "coulomb", params, events=ev)
     raise InputError(f"`model` must be one of {', '.join(MODELS)}; got {model!r}.")
 
