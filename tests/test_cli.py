@@ -164,3 +164,46 @@ def test_magnets_json_keys_and_reference(capsys):
 def test_magnets_bad_input(capsys, args, message):
     code, out, err = run(args, capsys)
     assert code == 2 and out == "" and message in err
+
+
+def test_synth_then_identify(tmp_path, capsys):
+    path = tmp_path / "hit.tdms"
+    code, out, _ = run(["synth", "impact", "--mass", "0.67", "--stiffness", "14967",
+                        "--damping", "0.909", "--out", str(path), "--json"], capsys)
+    assert code == 0 and json.loads(out)["synthetic"] is True
+    png = tmp_path / "decay.png"
+    code, out, err = run(["identify", str(path), "--mass", "0.67kg", "--channel", "slave",
+                          "--hammer", "hammer", "--sensitivity", "10mV/g",
+                          "--hammer-sensitivity", "0.23mV/N", "--plot", str(png), "--json"],
+                         capsys)
+    assert code == 0, err
+    d = json.loads(out)
+    for key in ("omega_n", "omega_d", "zeta", "stiffness", "damping", "friction_force",
+                "decay", "method", "hits", "confidence_intervals", "warnings"):
+        assert key in d
+    assert d["stiffness"] == pytest.approx(14967.0, rel=3e-3)  # the synthesised clamp
+    assert png.read_bytes()[:4] == b"\x89PNG"
+    # a folder: one row per file
+    code, out, _ = run(["identify", str(tmp_path), "--mass", "0.67", "--hammer", "hammer",
+                        "--channel", "slave", "--sensitivity", "10mV/g",
+                        "--hammer-sensitivity", "0.23mV/N"], capsys)
+    assert code == 0 and "hit.tdms" in out
+
+
+def test_identify_bad_input(tmp_path, capsys):
+    path = tmp_path / "hit.csv"
+    path.write_text("time,slave [V]\n0,1\n0.1,2\n0.2,3\n")
+    code, out, err = run(["identify", str(path), "--mass", "0.67"], capsys)
+    assert code == 2 and out == "" and "give its sensitivity" in err
+    code, _, err = run(["identify", str(path), "--mass", "0.67", "--sensitivity", "10mV"],
+                       capsys)
+    assert code == 2 and "--sensitivity expects volts per" in err
+    code, _, err = run(["identify", str(path), "--mass", "0.67", "--hammer", "nope",
+                        "--sensitivity", "10mV/g"], capsys)
+    assert code == 2 and "no channel 'nope'" in err
+
+
+def test_stiffness_command(capsys):
+    code, out, _ = run(["stiffness", "--force", "43.51N", "--displacement", "3mm", "--mass",
+                        "0.67kg", "--json"], capsys)
+    assert code == 0 and json.loads(out)["stiffness"] == pytest.approx(14503.33, abs=0.01)

@@ -18,6 +18,7 @@ from .errors import InputError, MagclampError
 from .units import parse_quantity
 
 EXIT_OK, EXIT_INTERNAL, EXIT_USAGE = 0, 1, 2
+METHOD_CHOICES = ("auto", "all", "nls", "logdec", "hilbert", "paper", "frf", "decay-fit")
 
 
 class UsageError(Exception):
@@ -271,6 +272,134 @@ def cmd_magnets(a: argparse.Namespace) -> str:
     return _grid_table(title, head, list(zip(*cols, strict=True)))
 
 
+def _sensitivities(a: argparse.Namespace) -> tuple[float | None, float | None]:
+    from .recordings import parse_sensitivity
+
+    s = None if a.sensitivity is None else parse_sensitivity(a.sensitivity, "acceleration")
+    h = None if a.hammer_sensitivity is None else parse_sensitivity(
+        a.hammer_sensitivity, "force", "--hammer-sensitivity")
+    return s, h
+
+
+def _progress(items: list[Path], quiet: bool):  # type: ignore[no-untyped-def]
+    show = not quiet and sys.stderr.isatty()
+    for i, item in enumerate(items, 1):
+        if show:
+            bar = "#" * (30 * i // len(items))
+            print(f"\r[{bar:<30}] {i}/{len(items)} {item.name[:30]:<30}", end="",
+                  file=sys.stderr, flush=True)
+        yield item
+    if show:
+        print(file=sys.stderr)
+
+
+def cmd_identify(a: argparse.Namespace) -> str:
+    """Run ``magclamp identify``."""
+    from .identify import identify
+    from .recordings import read_recording
+
+    mass = parse_quantity(a.mass, "mass", "--mass")
+    sens, hsens = _sensitivities(a)
+    fs = parse_quantity(a.fs, "frequency", "--fs") if a.fs else None
+    path = Path(a.file)
+    if path.is_dir():
+        files = sorted(p for p in path.iterdir()
+                       if p.suffix.lower() in (".csv", ".tdms", ".uff", ".unv", ".mat"))
+        if not files:
+            raise InputError(f"{path}: no recordings (.csv, .tdms, .uff, .unv, .mat) in folder.")
+        rows, out = [], []
+        for f in _progress(files, a.quiet):
+            try:
+                r = identify(read_recording(f, fs=fs), mass, channel=a.channel, hammer=a.hammer,
+                             sensitivity=sens, hammer_sensitivity=hsens, method=a.method)
+            except MagclampError as exc:
+                out.append({"file": str(f), "error": str(exc)})
+                rows.append([f.name, "-", "-", "-", "-", "-", str(exc)[:40]])
+                continue
+            d = r.as_dict()
+            d["file"] = str(f)
+            out.append(d)
+            rows.append([f.name, r.omega_n, r.zeta, r.stiffness, r.damping, r.friction_force,
+                         r.decay])
+        if a.json:
+            return json.dumps({"files": out})
+        return _grid_table(f"{path}: one row per recording",
+                           ["file", "omega_n rad/s", "zeta", "K N/m", "C N s/m", "F_k N",
+                            "decay"], rows)
+    res = identify(read_recording(path, fs=fs), mass, channel=a.channel, hammer=a.hammer,
+                   sensitivity=sens, hammer_sensitivity=hsens, method=a.method)
+    if a.plot:
+        from .report.figures import decay_figure, save_figure
+
+        save_figure(decay_figure(res), Path(a.plot))
+    if a.json:
+        return json.dumps(res.as_dict())
+    ci = res.intervals
+
+    def row(name: str, key: str, unit: str) -> tuple[str, str, str]:
+        v = getattr(res, key)
+        iv = ci.get(key)
+        txt = f"{v:.6g}" + (f"  [{iv[0]:.6g}, {iv[1]:.6g}]" if iv else "")
+        return (name, txt, unit)
+
+    lines = [row("omega_n", "omega_n", "rad/s"), row("omega_d", "omega_d", "rad/s"),
+             row("zeta", "zeta", ""), row("stiffness", "stiffness", "N/m"),
+             row("damping", "damping", "N s/m"), row("friction force", "friction_force", "N"),
+             ("decay", res.decay, ""), ("method", res.method, ""), ("reason", res.reason, ""),
+             ("hits", str(len(res.hits)), "")]
+    text = _table(lines) + "\n(95 % confidence intervals in brackets)"
+    if len(res.hits) > 1:
+        text += "\n\n" + _grid_table("per hit", ["time s", "peak force N", "omega_n rad/s",
+                                                  "zeta", "K N/m", "F_k N"],
+                                       [[h.impact.time, h.impact.peak_force,
+                                         h.estimate.omega_n, h.estimate.zeta,
+                                         h.estimate.stiffness, h.estimate.friction_force]
+                                        for h in res.hits])
+    if res.warnings:
+        text += "\n\nwarnings:\n" + "\n".join(f"- {w}" for w in res.warnings)
+    return text
+
+
+def cmd_stiffness(a: argparse.Namespace) -> str:
+    """Run ``magclamp stiffness``."""
+    from .identify import static_stiffness
+
+    d = static_stiffness(parse_quantity(a.force, "force", "--force"),
+                         parse_quantity(a.displacement, "length", "--displacement"),
+                         parse_quantity(a.mass, "mass", "--mass"))
+    if a.json:
+        return json.dumps(d)
+    return _table([("stiffness K = F/delta (Eq. 8)", d["stiffness"], "N/m"),
+                   ("omega_n = sqrt(K/m)", d["omega_n"], "rad/s"),
+                   ("natural frequency", d["frequency"], "Hz")])
+
+
+def cmd_synth_impact(a: argparse.Namespace) -> str:
+    """Run ``magclamp synth impact``."""
+    from .recordings import parse_sensitivity
+    from .synth import synth_impact, write_recording
+
+    params = _params(a)
+    test = synth_impact(
+        params, duration=parse_quantity(a.duration, "time", "--duration"),
+        fs=parse_quantity(a.fs, "frequency", "--fs"),
+        peak_force=parse_quantity(a.peak_force, "force", "--peak-force"),
+        noise=float(a.noise), hits=int(a.hits), seed=int(a.seed),
+        double_hit=parse_quantity(a.double_hit, "time", "--double-hit") if a.double_hit
+        else None,
+        accel_sensitivity=parse_sensitivity(a.sensitivity, "acceleration"),
+        hammer_sensitivity=parse_sensitivity(a.hammer_sensitivity, "force",
+                                             "--hammer-sensitivity"))
+    write_recording(test.recording, Path(a.out))
+    d = {"out": a.out, "samples": int(test.recording.t.size), "hits": test.hit_times,
+         "channels": test.recording.units, "parameters": params.as_dict(),
+         "synthetic": True}
+    if a.json:
+        return json.dumps(d)
+    return (f"synthetic impact test (virtual experiment) written to {a.out}: "
+            f"{len(test.hit_times)} hit(s), channels hammer and slave in V")
+
+
 def cmd_demo(a: argparse.Namespace) -> str:
     """Run ``magclamp demo``."""
     from .report.demo import build_demo
@@ -327,6 +456,43 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--plot", default=None, help="PNG of force and stiffness versus gap")
     _common(s)
     s.set_defaults(func=cmd_magnets)
+
+    s = sub.add_parser("identify", help="identify stiffness, damping, friction from impacts")
+    s.add_argument("file", help="recording (.csv, .tdms, .uff, .mat) or a folder of them")
+    s.add_argument("--mass", required=True, help="slave mass (kg)")
+    s.add_argument("--channel", default=None, help="accelerometer channel")
+    s.add_argument("--hammer", default=None, help="hammer force channel")
+    s.add_argument("--sensitivity", default=None, help="accelerometer, e.g. 10mV/g")
+    s.add_argument("--hammer-sensitivity", default=None, help="hammer, e.g. 0.23mV/N")
+    s.add_argument("--method", default="auto", choices=list(METHOD_CHOICES))
+    s.add_argument("--fs", default=None, help="sample rate for files without a time base")
+    s.add_argument("--plot", default=None, help="PNG of the decay, fit and peaks (Fig. 10)")
+    _common(s)
+    s.set_defaults(func=cmd_identify)
+
+    s = sub.add_parser("stiffness", help="static stiffness from a spring balance (Eq. 8)")
+    s.add_argument("--force", required=True, help="lateral force (N)")
+    s.add_argument("--displacement", required=True, help="lateral displacement (m)")
+    s.add_argument("--mass", required=True, help="slave mass (kg)")
+    _common(s)
+    s.set_defaults(func=cmd_stiffness)
+
+    s = sub.add_parser("synth", help="write a synthetic recording (a virtual experiment)")
+    kinds = s.add_subparsers(dest="kind", required=True, parser_class=_Parser)
+    k = kinds.add_parser("impact", help="impact-hammer test of a known clamp")
+    _params_args(k)
+    k.add_argument("--out", required=True, help="file: .csv, .tdms or .uff")
+    k.add_argument("--duration", default="4s", help="record length per hit (s)")
+    k.add_argument("--fs", default="10kHz", help="sample rate (Hz)")
+    k.add_argument("--peak-force", default="50N", help="hammer pulse peak (N)")
+    k.add_argument("--noise", default="0.01", help="noise, fraction of the peak signal")
+    k.add_argument("--hits", default="1", help="number of hits")
+    k.add_argument("--double-hit", default=None, help="delay of a rebound hit (s)")
+    k.add_argument("--sensitivity", default="10mV/g", help="accelerometer sensitivity")
+    k.add_argument("--hammer-sensitivity", default="0.23mV/N", help="hammer sensitivity")
+    k.add_argument("--seed", default="0", help="noise seed")
+    _common(k)
+    k.set_defaults(func=cmd_synth_impact)
 
     s = sub.add_parser("demo", help="HTML report of the paper's clamp (virtual experiments)")
     s.add_argument("--out", default="magclamp-demo", help="output folder")

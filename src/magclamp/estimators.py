@@ -9,6 +9,7 @@ index ``start`` where the free decay begins (after the hammer pulse), and return
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -19,7 +20,7 @@ from .errors import RecordingError
 from .parameters import ClampParameters
 from .signals import Integration, integrate
 
-__all__ = ["Estimate", "METHODS"]
+__all__ = ["METHODS", "Estimate"]
 
 Z95 = 1.959963984540054
 
@@ -45,8 +46,10 @@ class Estimate:
 
 def _from_modal(method: str, mass: float, omega_d: float, sigma: float,
                 cov: NDArray[np.float64] | None, dof: int, **kw: object) -> Estimate:
-    """Estimate from the decay rate ``sigma`` and damped frequency, intervals by the delta
-    method from the covariance of ``(omega_d, sigma)``."""
+    """Estimate from the decay rate ``sigma`` and the damped frequency.
+
+    Intervals come by the delta method from the covariance of ``(omega_d, sigma)``.
+    """
     wn = math.hypot(omega_d, sigma)
     vals = {"omega_n": wn, "omega_d": omega_d, "zeta": sigma / wn,
             "stiffness": mass * wn * wn, "damping": 2.0 * mass * sigma}
@@ -128,7 +131,7 @@ def _usable(tp: NDArray[np.float64], yp: NDArray[np.float64], fraction: float = 
 
 
 def logdec(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start: int = 0,
-           **_: object) -> Estimate:
+           **_kw: object) -> Estimate:
     """Least-squares fit of log peak amplitudes of the band-passed acceleration."""
     t, a = t[start:], a[start:]
     f0 = _decay_frequency(t, a)
@@ -143,7 +146,7 @@ def logdec(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start
 
 
 def hilbert(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start: int = 0,
-            **_: object) -> Estimate:
+            **_kw: object) -> Estimate:
     """Hilbert envelope and phase of the band-passed acceleration."""
     t, a = t[start:], a[start:]
     f0 = _decay_frequency(t, a)
@@ -176,7 +179,7 @@ def _sinusoid(t: NDArray[np.float64], a: NDArray[np.float64], sigma: float, wd: 
 
 
 def nls(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start: int = 0,
-        **_: object) -> Estimate:
+        **_kw: object) -> Estimate:
     """Nonlinear least squares of a damped sinusoid on the acceleration itself.
 
     ``a(t) = exp(-sigma t) (p cos(omega_d t) + q sin(omega_d t)) + c``; the linear
@@ -210,7 +213,7 @@ def nls(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start: i
 
 
 def paper(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start: int = 0,
-          integration: Integration | None = None, **_: object) -> Estimate:
+          integration: Integration | None = None, **_kw: object) -> Estimate:
     """The paper's procedure, exactly as printed (Eq. 9-13), on integrated displacement.
 
     Peaks of the doubly integrated acceleration; ``delta = ln(x_0 / x_k) / k``,
@@ -218,10 +221,16 @@ def paper(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start:
     ``omega_d = sqrt(4 pi^2 + delta^2) / T`` (Eq. 11, which is in fact ``omega_n``),
     ``omega_n = omega_d / sqrt(1 - zeta^2)`` (Eq. 12), ``K = omega_n^2 m``,
     ``C = 2 sqrt(K m) zeta`` (Eq. 13). No confidence intervals.
+
+    The whole window is integrated (as the paper did) and the peaks are taken after
+    ``start``. Without ``integration`` settings the high-pass is at a fifth of the decay
+    frequency: integrated noise wanders at low frequency, and a lower corner lets it bias
+    the late peaks (at 1 % noise, a 2 Hz corner on a 24 Hz decay biases zeta by +6 %, a
+    5 Hz corner by 0.2 %).
     """
-    _, x = integrate(t, a, integration)
-    f0 = _decay_frequency(t, a)
-    tp, yp = _usable(*_peaks(t, x, f0))
+    f0 = _decay_frequency(t[start:], a[start:])
+    _, x = integrate(t, a, integration or Integration("highpass", f0 / 5.0, 2))
+    tp, yp = _usable(*_peaks(t[start:], x[start:], f0))
     k = tp.size - 1
     delta = math.log(yp[0] / yp[k]) / k
     period = (tp[k] - tp[0]) / k
@@ -235,7 +244,7 @@ def paper(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start:
 
 
 def frf(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start: int = 0,
-        force: NDArray[np.float64] | None = None, **_: object) -> Estimate:
+        force: NDArray[np.float64] | None = None, **_kw: object) -> Estimate:
     """H1 accelerance from hammer and accelerometer, and a single-mode fit.
 
     The hammer channel gets a force window (zero outside the pulse, 1 ms margins), both
@@ -304,7 +313,7 @@ def _free_decay(t: NDArray[np.float64], theta: NDArray[np.float64], mass: float,
 
 
 def decay_fit(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start: int = 0,
-              **_: object) -> Estimate:
+              **_kw: object) -> Estimate:
     """Friction-aware decay: viscous, Coulomb and mixed models fitted, chosen by AIC.
 
     Each model is the exact stick-slip simulator's free decay (master held still) from
@@ -359,20 +368,23 @@ def decay_fit(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, st
     best = "viscous"
     if min(fits["coulomb"][0], fits["mixed"][0]) < fits["viscous"][0] - 10:
         best = "mixed" if fits["mixed"][0] < fits["coulomb"][0] - 10 else "coulomb"
-    aic, th, cov, dof = fits[best]
+    _, th, cov, dof = fits[best]
     wn, zeta, beta = th[0], th[1], th[2]
     sigma = zeta * wn
     wd = wn * math.sqrt(max(1 - zeta * zeta, 0.0))
-    j = np.array([[math.sqrt(max(1 - zeta**2, 0)), -wn * zeta / math.sqrt(max(1 - zeta**2, 1e-300))],
-                  [zeta, wn]])  # d(omega_d, sigma)/d(omega_n, zeta)
+    root = math.sqrt(max(1 - zeta**2, 1e-300))
+    j = np.array([[root, -wn * zeta / root], [zeta, wn]])  # d(omega_d, sigma)/d(omega_n, zeta)
     cov2 = j @ cov[:2, :2] @ j.T
     q = float(stats.t.ppf(0.975, max(dof, 1)))
     fk = beta * mass
     sd_fk = math.sqrt(max(cov[2, 2], 0.0)) * mass
     return _from_modal("decay-fit", mass, wd, sigma, cov2, dof, friction_force=fk, decay=best,
                        intervals={"friction_force": (fk - q * sd_fk, fk + q * sd_fk)},
-                       info={"aic": {k: v[0] for k, v in fits.items()}})
+                       info={"aic": {k: v[0] for k, v in fits.items()},
+                             "theta": [float(v) for v in th]})
 
 
-METHODS = {"nls": nls, "logdec": logdec, "hilbert": hilbert, "paper": paper, "frf": frf,
-           "decay-fit": decay_fit}
+METHODS: dict[str, Callable[..., Estimate]] = {
+    "nls": nls, "logdec": logdec, "hilbert": hilbert, "paper": paper, "frf": frf,
+    "decay-fit": decay_fit,
+}

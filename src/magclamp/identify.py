@@ -76,7 +76,7 @@ class IdentificationResult:
     hits: list[HitResult]
     warnings: list[str]
     mass: float
-    integration: Integration
+    integration: Integration | None
     source: str = ""
 
     def as_dict(self) -> dict[str, Any]:
@@ -102,7 +102,9 @@ class IdentificationResult:
         out.update(decay=self.decay, method=self.method, reason=self.reason,
                    confidence_intervals={k: list(v) for k, v in self.intervals.items()},
                    hits=hits, warnings=list(self.warnings), mass=self.mass,
-                   integration=self.integration.as_dict(), source=self.source)
+                   integration=(self.integration.as_dict() if self.integration else
+                                {"method": "highpass", "cutoff": "decay frequency / 5",
+                                 "order": 2}), source=self.source)
         return out
 
 
@@ -156,7 +158,8 @@ def identify(
         ``"auto"`` (default), ``"all"``, or one of ``nls``, ``logdec``, ``hilbert``,
         ``paper``, ``frf``, ``decay-fit``.
     integration : Integration, optional
-        Integration settings for the methods that need displacement (``paper``).
+        Integration settings for the methods that need displacement (``paper``);
+        default a zero-phase high-pass at a fifth of the decay frequency.
     pre_trigger : float
         Seconds before each hit used for the baseline.
     guard : float
@@ -176,7 +179,7 @@ def identify(
     m = check_scalar("mass", mass, "kg", gt=0.0)
     if method not in METHOD_NAMES:
         raise InputError(f"`method` must be one of {', '.join(METHOD_NAMES)}; got {method!r}.")
-    integ = integration or Integration()
+    integ = integration
     rec = recording
     ch = channel if channel is not None or "slave" not in rec.channels else "slave"
     if ch is None and hammer is not None:
@@ -219,7 +222,7 @@ def identify(
         if tw.size - start < 32:
             raise RecordingError(f"{rec.source}: the record after the hit at {imp.time:.3f} s "
                                  "is too short to analyse.")
-        kw = {"start": start, "force": fw, "integration": integ}
+        kw: dict[str, Any] = {"start": start, "force": fw, "integration": integ}
         others: dict[str, Estimate | str] = {}
         if method in ("auto", "all"):
             df = estimators.decay_fit(tw, aw, m, **kw)

@@ -167,6 +167,11 @@ def errata() -> list[dict[str, str]]:
         {"where": "Eq. (8)",
          "what": f"43.51 N / 3 mm = {k8:.0f} N/m; the text rounds it to 14500 N/m and Eq. (8) "
                  f"uses 1.4504E+04 N/m, giving omega_n = {math.sqrt(1.4504e4 / MASS):.2f} rad/s."},
+        {"where": "Eq. (11)-(12)",
+         "what": "sqrt(4 pi^2 + delta^2) / T is omega_n, not omega_d (delta = zeta omega_n T and "
+                 "2 pi = omega_d T give 4 pi^2 + delta^2 = omega_n^2 T^2); Eq. (12) then divides "
+                 "by sqrt(1 - zeta^2) once more, overestimating omega_n by that factor: 1e-5 at "
+                 "zeta = 0.0045, 0.5 % at zeta = 0.1. method='paper' reproduces it as printed."},
         {"where": "Table 1",
          "what": "K = omega_n^2 m reproduces the printed stiffness to 1 N/m in every row, but "
                  "the printed C follows from unrounded zeta: at 5 mm "

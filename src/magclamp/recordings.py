@@ -168,6 +168,9 @@ def _read_tdms(path: Path, fs: float | None) -> Recording:
     from nptdms import TdmsFile
 
     src = str(path)
+    with open(path, "rb") as fh:
+        if fh.read(4) != b"TDSm":
+            raise RecordingError(f"{src}: not a readable TDMS file (no TDSm lead-in).")
     try:
         f = TdmsFile.read(path)
     except Exception as exc:
@@ -192,7 +195,8 @@ def _read_tdms(path: Path, fs: float | None) -> Recording:
     if len(n) != 1:
         raise RecordingError(f"{src}: channels have different lengths {sorted(n)} (truncated?).")
     size = n.pop()
-    t = np.arange(size) * dt if dt else _time_base(src, size, fs, "wf_increment")
+    t = np.arange(size, dtype=np.float64) * dt if dt else _time_base(src, size, fs,
+                                                                     "wf_increment")
     return _checked(src, t, chans, units)
 
 
@@ -222,7 +226,7 @@ def _read_uff(path: Path, fs: float | None) -> Recording:
         lab = str(s.get("ordinate_axis_units_lab", "")).strip()
         units[name] = lab or UFF_TYPES.get(int(s.get("ordinate_spec_data_type", 0)), "")
         if t is None:
-            t = np.asarray(s["x"], dtype=float)
+            t = np.asarray(s["x"], dtype=np.float64)
     assert t is not None
     return _checked(src, t, chans, units)
 
@@ -234,7 +238,8 @@ def _read_mat(path: Path, fs: float | None) -> Recording:
     try:
         d = io.loadmat(path, squeeze_me=True)
     except Exception as exc:
-        raise RecordingError(f"{src}: not a readable MATLAB file ({type(exc).__name__}).") from None
+        raise RecordingError(
+            f"{src}: not a readable MATLAB file ({type(exc).__name__}).") from None
     arrays = {k: np.asarray(v) for k, v in d.items() if not k.startswith("__")}
     rate = next((float(arrays.pop(k)) for k in ("fs", "Fs") if k in arrays), fs)
     tkey = next((k for k in ("time", "t") if k in arrays), None)
@@ -370,6 +375,9 @@ def channel_si(rec: Recording, name: str | None, kind: str, *, sensitivity: floa
 
 
 def _refuse_clipped(src: str, key: str, x: NDArray[np.float64]) -> None:
+    if np.ptp(x) == 0:
+        raise RecordingError(f"{src}: channel {key!r} is constant ({x[0]:g}): a dead or "
+                             "unconnected sensor.")
     for extreme in (x.max(), x.min()):
         if extreme == 0:
             continue
@@ -378,7 +386,8 @@ def _refuse_clipped(src: str, key: str, x: NDArray[np.float64]) -> None:
         if runs.size and runs.max() >= 4:
             i = int(np.flatnonzero(at)[0])
             raise RecordingError(f"{src}: channel {key!r} is clipped (overloaded): "
-                                 f"{int(runs.max())} samples stuck at {extreme:g} from sample {i}.")
+                                 f"{int(runs.max())} samples stuck at {extreme:g} from "
+                                 f"sample {i}.")
 
 
 def read_csv_channel(path: Path, channel: str | None, *, fs: float | None = None

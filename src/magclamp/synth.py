@@ -147,7 +147,8 @@ def synth_impact(
     def sensor(x: NDArray[np.float64], sens: float, where: NDArray[np.bool_]
                ) -> NDArray[np.float64]:
         y = x * sens
-        y = y + noise * float(np.max(np.abs(y[where]))) * rng.standard_normal(n) + offset
+        ref = np.abs(y[where])
+        y = y + noise * (float(ref.max()) if ref.size else 0.0) * rng.standard_normal(n) + offset
         return np.clip(np.round(y / lsb) * lsb, -full_scale, full_scale - lsb)
 
     rec = Recording(t, {"hammer": sensor(force, hammer_sensitivity, ~free),

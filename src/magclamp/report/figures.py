@@ -12,6 +12,8 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
 from ..calibration import MagnetCalibration
+from ..errors import MagclampError
+from ..identify import IdentificationResult
 from ..io import write_atomic
 from ..magnets import MagnetForces
 from ..model import frequency_response, linearised_friction
@@ -22,6 +24,7 @@ from ..steady import RegimeMap, steady_state
 __all__ = [
     "amplitude_figure",
     "bode_figure",
+    "decay_figure",
     "magnets_figure",
     "png_bytes",
     "regime_figure",
@@ -186,6 +189,62 @@ def magnets_figure(forces: MagnetForces, *, calibration: MagnetCalibration | Non
         fig.suptitle(f"magnets fitted to Table 2: {calibration.diameter * 1e3:.1f} mm, "
                      f"recess {calibration.recess * 1e3:.1f} mm", fontsize=9)
     fig.tight_layout()
+    return fig
+
+
+def decay_figure(res: IdentificationResult) -> Figure:
+    """The decay after the first hit (the paper's Fig. 10): fit, envelope and peaks."""
+    from ..estimators import _free_decay
+    from ..signals import integrate
+
+    h = res.hits[0]
+    e = h.estimate
+    t, a, st = h.t, h.acceleration, h.start
+    fig = Figure(figsize=(8, 5.5))
+    ax1, ax2 = fig.subplots(2, 1, sharex=True)
+    ax1.plot(t, a, color="0.5", lw=0.6, label="measured acceleration")
+    sigma = e.zeta * e.omega_n
+    tt = t[st:] - t[st]
+    theta = e.info.get("theta")
+    if isinstance(theta, list):
+        fit = _free_decay(t[st:], np.asarray(theta), res.mass)
+    else:
+        from ..estimators import _sinusoid
+
+        _, r = _sinusoid(tt, a[st:], sigma, e.omega_d)
+        fit = r + a[st:]
+    ax1.plot(t[st:], fit, "C3", lw=0.8, label=f"fit ({e.method}, {e.decay})")
+    ax1.set_ylabel("acceleration (m/s$^2$)")
+    ax1.legend(fontsize=8, loc="upper right")
+    from ..signals import Integration
+
+    _, x = integrate(t, a, res.integration or Integration("highpass", e.omega_d / (10 * np.pi)))
+    ax2.plot(t, x * 1e3, color="k", lw=0.7, label="displacement (integrated)")
+    x0 = float(np.max(np.abs(x[st:st + int(0.2 * (t.size - st))])))
+    if e.decay == "viscous":
+        env = x0 * np.exp(-sigma * tt)
+    else:
+        env = np.maximum(x0 * np.exp(-sigma * tt) - 2 * e.friction_force / e.stiffness
+                         * e.omega_d / np.pi * tt, 0.0)
+    ax2.plot(t[st:], env * 1e3, "C0--", lw=1, label="fitted envelope")
+    ax2.plot(t[st:], -env * 1e3, "C0--", lw=1)
+    try:
+        from ..estimators import paper as paper_method
+
+        pk = paper_method(t, a, res.mass, start=st, integration=res.integration)
+        ax2.plot(np.array(pk.info["peak_times"]), np.array(pk.info["peak_values"]) * 1e3, "C3o",
+                 ms=3, label="peaks (paper's method)")
+    except MagclampError:
+        pass
+    ax2.set_ylabel("displacement (mm)")
+    ax2.set_xlabel("time (s)")
+    ax2.legend(fontsize=8, loc="upper right")
+    gone = np.flatnonzero(env < 0.02 * x0)
+    if gone.size:  # zoom onto the decay
+        ax2.set_xlim(t[0], min(t[-1], t[st] + 1.3 * tt[gone[0]]))
+    ax1.set_title(f"omega_n = {e.omega_n:.2f} rad/s, zeta = {e.zeta:.4f}, "
+                  f"K = {e.stiffness:.0f} N/m, F_k = {e.friction_force:.3g} N ({e.decay})",
+                  fontsize=9)
     return fig
 
 

@@ -1,0 +1,206 @@
+"""Identification: synthesise-and-identify round trips, formats, bad files."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import scipy.io
+
+from magclamp import ClampParameters, paper
+from magclamp.errors import RecordingError
+from magclamp.identify import identify, static_stiffness
+from magclamp.recordings import channel_si, parse_sensitivity, read_recording
+from magclamp.signals import Integration, integrate
+from magclamp.synth import synth_impact, write_recording
+
+MASS = paper.MASS
+
+
+def _identify(test, **kw):
+    return identify(test.recording, MASS, hammer="hammer", sensitivity=test.accel_sensitivity,
+                    hammer_sensitivity=test.hammer_sensitivity, **kw)
+
+
+@pytest.mark.parametrize("row", paper.TABLE1, ids=lambda r: f"{r.gap * 1e3:g}mm")
+def test_round_trip_table1_rows_at_1_percent_noise(row):
+    # issue 4: omega_n within 0.1 %, zeta 3 %, stiffness 0.3 %, damping 3 %
+    p = ClampParameters(mass=MASS, stiffness=row.stiffness, damping=row.damping)
+    res = _identify(synth_impact(p, noise=0.01, seed=11))
+    assert res.decay == "viscous" and res.method == "nls"
+    assert res.omega_n == pytest.approx(p.omega_n, rel=1e-3)
+    assert res.zeta == pytest.approx(p.zeta, rel=0.03)
+    assert res.stiffness == pytest.approx(p.stiffness, rel=3e-3)
+    assert res.damping == pytest.approx(p.damping, rel=0.03)
+    assert res.friction_force == 0.0
+    lo, hi = res.intervals["stiffness"]
+    assert lo < res.stiffness < hi
+
+
+@pytest.mark.parametrize("row", paper.TABLE1[:4], ids=lambda r: f"{r.gap * 1e3:g}mm")
+def test_round_trip_with_coulomb_friction(row):
+    # issue 4: friction_force within 10 %; a 200 N hit gives >= 10 cycles before the stop
+    p = ClampParameters(mass=MASS, stiffness=row.stiffness, damping=row.damping,
+                        friction_force=0.3)
+    res = _identify(synth_impact(p, noise=0.01, seed=5, peak_force=200.0))
+    assert res.decay in ("mixed", "coulomb")
+    assert res.friction_force == pytest.approx(0.3, rel=0.10)
+    assert res.omega_n == pytest.approx(p.omega_n, rel=1e-3)
+    lo, hi = res.intervals["friction_force"]
+    assert lo < 0.3 < hi or abs(res.friction_force - 0.3) < 0.01
+
+
+def test_pure_coulomb_decay_is_recognised():
+    p = ClampParameters(mass=MASS, stiffness=14967.0, damping=0.0, friction_force=0.3)
+    res = _identify(synth_impact(p, noise=0.01, seed=2, peak_force=200.0))
+    assert res.decay == "coulomb"
+    assert res.friction_force == pytest.approx(0.3, rel=0.05)
+
+
+def test_every_method_on_a_clean_viscous_decay():
+    p = ClampParameters(mass=MASS, stiffness=14967.0, damping=0.909)
+    res = _identify(synth_impact(p, noise=0.01, seed=4, peak_force=200.0), method="all")
+    others = res.hits[0].others
+    for name in ("nls", "logdec", "hilbert", "frf", "decay-fit", "paper"):
+        est = others[name]
+        assert not isinstance(est, str), est
+        assert est.omega_n == pytest.approx(p.omega_n, rel=1e-3), name
+        assert est.zeta == pytest.approx(p.zeta, rel=0.03), name
+    assert others["frf"].info["modal_mass"] == pytest.approx(MASS, rel=0.02)
+
+
+def test_paper_method_is_applied_as_printed():
+    # Eq. (11) gives sqrt(4 pi^2 + delta^2) / T, which is omega_n, and Eq. (12) divides it by
+    # sqrt(1 - zeta^2) once more: the printed procedure overestimates omega_n by that factor
+    p = ClampParameters(mass=MASS, stiffness=14967.0, damping=0.909)
+    est = _identify(synth_impact(p, noise=0.0, seed=0, peak_force=200.0),
+                    method="paper").hits[0].estimate
+    d, period = est.info["delta"], est.info["period"]
+    assert est.zeta == pytest.approx(d / math.sqrt(4 * math.pi**2 + d**2), rel=1e-12)
+    assert est.omega_d == pytest.approx(math.sqrt(4 * math.pi**2 + d**2) / period, rel=1e-12)
+    assert est.omega_n == pytest.approx(est.omega_d / math.sqrt(1 - est.zeta**2), rel=1e-12)
+    assert est.stiffness == pytest.approx(est.omega_n**2 * MASS, rel=1e-12)
+
+
+def test_several_hits_and_warnings():
+    p = ClampParameters(mass=MASS, stiffness=7870.0, damping=0.6869)
+    res = _identify(synth_impact(p, noise=0.01, seed=9, hits=3, duration=3.0))
+    assert len(res.hits) == 3
+    assert res.omega_n == pytest.approx(p.omega_n, rel=1e-3)
+    d = res.as_dict()
+    assert len(d["hits"]) == 3
+    for key in ("omega_n", "omega_d", "zeta", "stiffness", "damping", "friction_force",
+                "decay", "method", "hits", "confidence_intervals", "warnings"):
+        assert key in d
+    dbl = _identify(synth_impact(p, noise=0.01, seed=9, double_hit=0.05))
+    assert any("double hit" in w for w in dbl.warnings)
+
+
+def test_identify_without_hammer_channel():
+    p = ClampParameters(mass=MASS, stiffness=14967.0, damping=0.909)
+    test = synth_impact(p, noise=0.01, seed=1)
+    res = identify(test.recording, MASS, channel="slave", sensitivity=test.accel_sensitivity)
+    assert res.omega_n == pytest.approx(p.omega_n, rel=1e-3)
+
+
+@pytest.mark.parametrize("ext", ["csv", "tdms", "uff", "mat"])
+def test_formats_round_trip(tmp_path, ext):
+    p = ClampParameters(mass=MASS, stiffness=14967.0, damping=0.909)
+    test = synth_impact(p, noise=0.01, seed=1, duration=2.0)
+    path = tmp_path / f"hit.{ext}"
+    if ext == "mat":
+        scipy.io.savemat(path, {"time": test.recording.t, **test.recording.channels})
+    else:
+        write_recording(test.recording, path)
+    rec = read_recording(path)
+    assert rec.fs == pytest.approx(10_000.0, rel=1e-9)
+    for k, v in test.recording.channels.items():
+        np.testing.assert_allclose(rec.channels[k], v, rtol=0, atol=1e-8)
+    if ext != "mat":
+        assert rec.units["slave"] == "V"
+    res = identify(rec, MASS, hammer="hammer", sensitivity=test.accel_sensitivity,
+                   hammer_sensitivity=test.hammer_sensitivity)
+    assert res.omega_n == pytest.approx(p.omega_n, rel=1e-3)
+
+
+def test_sensitivities_and_units():
+    # 10 mV/g = 0.010 V / 9.80665 m/s^2; 0.23 mV/N
+    assert parse_sensitivity("10mV/g", "acceleration") == pytest.approx(0.010 / 9.80665)
+    assert parse_sensitivity("0.23mV/N", "force") == pytest.approx(0.23e-3)
+    from magclamp.recordings import Recording
+
+    rec = Recording(np.arange(4) / 10.0, {"a": np.array([1.0, 2.0, 3.0, 4.0])}, {"a": "g"}, "x")
+    assert channel_si(rec, "a", "acceleration")[1][0] == pytest.approx(9.80665)
+    volts = Recording(rec.t, rec.channels, {"a": "V"}, "x")
+    with pytest.raises(RecordingError, match="give its sensitivity"):
+        channel_si(volts, "a", "acceleration")
+    with pytest.raises(RecordingError, match="not a unit of acceleration"):
+        channel_si(Recording(rec.t, rec.channels, {"a": "N"}, "x"), "a", "acceleration")
+
+
+@pytest.mark.parametrize(("content", "message"), [
+    (b"", "empty file"),
+    (b"\x00\x01garbage", "not a readable"),
+])
+@pytest.mark.parametrize("ext", ["tdms", "mat"])
+def test_bad_binary_files(tmp_path, content, message, ext):
+    path = tmp_path / f"bad.{ext}"
+    path.write_bytes(content)
+    with pytest.raises(RecordingError, match=message):
+        read_recording(path)
+
+
+def test_bad_uff_and_unknown_format(tmp_path):
+    bad = tmp_path / "bad.uff"
+    bad.write_text("not a universal file\n")
+    with pytest.raises(RecordingError, match="UFF"):
+        read_recording(bad)
+    other = tmp_path / "x.wav"
+    other.write_text("x")
+    with pytest.raises(RecordingError, match="unknown format"):
+        read_recording(other)
+
+
+def test_clipped_and_no_impact(tmp_path):
+    p = ClampParameters(mass=MASS, stiffness=14967.0, damping=0.909)
+    test = synth_impact(p, noise=0.01, seed=1, duration=1.0, full_scale=0.05)
+    with pytest.raises(RecordingError, match="clipped"):
+        _identify(test)
+    from magclamp.recordings import Recording
+
+    rng = np.random.default_rng(0)
+    t = np.arange(10_000) / 10_000.0
+    noise_only = Recording(t, {"hammer": rng.normal(0, 1e-4, t.size),
+                               "slave": rng.normal(0, 1e-4, t.size)},
+                           {"hammer": "V", "slave": "V"}, "noise.csv")
+    with pytest.raises(RecordingError, match="no impact found"):
+        identify(noise_only, MASS, hammer="hammer", sensitivity=1e-3, hammer_sensitivity=1e-3)
+    dead = Recording(t, {"slave": np.full(t.size, 0.02)}, {"slave": "V"}, "dead.csv")
+    with pytest.raises(RecordingError, match="constant"):
+        identify(dead, MASS, sensitivity=1e-3)
+
+
+def test_integration_without_drift():
+    # a 20 Hz, 1 mm motion that starts and ends at rest (as a recording with a pre-trigger
+    # does), its acceleration analytic, with a DC offset that naive integration turns into
+    # a parabola; both methods recover the displacement to 1e-3 of the amplitude
+    fs, amp, tf = 10_000.0, 1e-3, 0.5
+    t = np.arange(40_000) / fs
+    w = 2 * np.pi * 20.0
+    ph = np.clip(np.minimum(t, t[-1] - t) / tf, 0.0, 1.0)
+    sgn = np.where(t < t[-1] / 2, 1.0, -1.0) * (ph < 1)
+    s = 0.5 * (1 - np.cos(np.pi * ph))
+    ds = sgn * 0.5 * np.pi / tf * np.sin(np.pi * ph)
+    dds = 0.5 * (np.pi / tf) ** 2 * np.cos(np.pi * ph) * (ph < 1)
+    x = amp * np.sin(w * t) * s
+    a = amp * (-(w**2) * np.sin(w * t) * s + 2 * w * np.cos(w * t) * ds + np.sin(w * t) * dds)
+    for st in (Integration("highpass", 2.0, 2), Integration("fft", 2.0)):
+        _, xi = integrate(t, a + 0.05, st)
+        assert np.max(np.abs(xi - x)) < 1e-3 * amp, st
+
+
+def test_static_stiffness_eq8():
+    d = static_stiffness(43.51, 3e-3, 0.67)  # the paper: 14503 N/m, omega_n = 147.13 rad/s
+    assert d["stiffness"] == pytest.approx(14503.33, abs=0.01)
+    assert d["omega_n"] == pytest.approx(147.13, abs=0.005)
