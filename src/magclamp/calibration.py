@@ -22,7 +22,8 @@ from .errors import InputError
 from .magnets import MagnetLayout, magnet_forces
 from .parameters import ClampParameters
 
-__all__ = ["GapParameters", "MagnetCalibration", "calibrate_magnets", "gap_parameters"]
+__all__ = ["GapParameters", "MagnetCalibration", "calibrate_magnets", "gap_parameters",
+           "paper_gap_parameters"]
 
 
 @dataclass(frozen=True)
@@ -208,3 +209,34 @@ def gap_parameters(
     params = ClampParameters(mass=mass, stiffness=k, damping=damping,
                              friction_force=mu * max(fz, 0.0))
     return GapParameters(params, g, fz, sources)
+
+
+def paper_gap_parameters(gap: float) -> GapParameters:
+    """The paper's own parameters at a gap: a Table 2 row where one matches, else the fits.
+
+    Parameters
+    ----------
+    gap : float
+        Module-to-module gap in m (5.04 mm: Eq. 14; 7.55 mm: the 7 mm row, as the paper).
+
+    Returns
+    -------
+    GapParameters
+
+    Examples
+    --------
+    >>> gp = paper_gap_parameters(5.04e-3)
+    >>> gp.params.stiffness, gp.params.friction_force, gp.params.damping
+    (14966.0, 11.3, 0.909)
+    """
+    g = check_scalar("gap", gap, "m", gt=0.0)
+    for row in paper.TABLE2:
+        if abs(row.gap - g) < 1e-7:
+            near = min(paper.TABLE1, key=lambda r: abs(r.gap - g))
+            p = ClampParameters(mass=paper.MASS, stiffness=row.stiffness, damping=near.damping,
+                                friction_force=row.friction_force)
+            return GapParameters(p, g, row.axial_force, {
+                "stiffness": row.stiffness_source,
+                "friction_force": f"Table 2 at {row.gap * 1e3:g} mm",
+                "damping": f"Table 1 row {near.gap * 1e3:g} mm"})
+    return gap_parameters(max(g - 2.5e-3, 0.0), min(g, 2.5e-3))

@@ -400,6 +400,91 @@ def cmd_synth_impact(a: argparse.Namespace) -> str:
             f"{len(test.hit_times)} hit(s), channels hammer and slave in V")
 
 
+def _validation_params(a: argparse.Namespace) -> Any:
+    given = [x for x in (a.params, a.gap, a.stiffness) if x is not None]
+    if len(given) != 1:
+        raise InputError("give the clamp as --params FILE, --gap G, or --mass --stiffness "
+                         "--damping --friction (one of them).")
+    if a.params is not None:
+        from .parameters import ClampParameters
+
+        try:
+            d = json.loads(Path(a.params).read_text())
+        except (OSError, ValueError) as exc:
+            raise InputError(f"{a.params}: cannot read identification JSON ({exc}).") from None
+        try:
+            mass = parse_quantity(a.mass, "mass", "--mass") if a.mass else float(d["mass"])
+            fk = parse_quantity(a.friction, "force", "--friction") if a.friction != "0" \
+                else float(d.get("friction_force", 0.0))
+            return ClampParameters(mass=mass, stiffness=float(d["stiffness"]),
+                                   damping=float(d["damping"]), friction_force=fk)
+        except (KeyError, TypeError):
+            raise InputError(f"{a.params}: not the JSON of magclamp identify (needs mass, "
+                             "stiffness, damping).") from None
+    if a.gap is not None:
+        from .calibration import paper_gap_parameters
+
+        return paper_gap_parameters(parse_quantity(a.gap, "length", "--gap")).params
+    if a.mass is None or a.damping is None:
+        raise InputError("--stiffness needs --mass and --damping too.")
+    return _params(a)
+
+
+def cmd_validate(a: argparse.Namespace) -> str:
+    """Run ``magclamp validate``."""
+    from .recordings import parse_sensitivity, read_recording
+    from .validate import validate
+
+    params = _validation_params(a)
+    sens = None if a.sensitivity is None else parse_sensitivity(a.sensitivity, "acceleration")
+    fit = tuple(x.strip() for x in a.fit.split(",")) if a.fit else None
+    res = validate(read_recording(Path(a.file)), params, master=a.master, slave=a.slave,
+                   sensitivity=sens, fit=fit)
+    if a.plot:
+        from .report.figures import save_figure, validation_figure
+
+        save_figure(validation_figure(
+            [(s.simulation, f"{k}: R^2 = {s.r_squared:.3f}") for k, s in res.scores.items()],
+            res.slave, "measured slave (integrated)"), Path(a.plot))
+    d = res.as_dict()
+    if a.json:
+        return json.dumps(d)
+    rows = [[k, v["r_squared"], v["nrmse"], v["r_squared_acceleration"]]
+            for k, v in d["models"].items()]
+    text = _grid_table(f"{a.file}: measured slave against each model",
+                       ["model", "R^2 (displacement)", "NRMSE", "R^2 (acceleration)"], rows)
+    if "equivalent_damping" in d:
+        text += (f"\n\nequivalent damping {_fmt(d['equivalent_damping'])} N s/m from the "
+                 f"master's {d['equivalent_amplitude'] * 1e3:.3g} mm at "
+                 f"{d['equivalent_frequency']:.3g} Hz")
+    text += (f"\nstick-slip model: stuck {d['stuck_fraction']:.0%} of the time, max lag "
+             f"{d['max_lag'] * 1e3:.3g} mm")
+    if res.fit is not None:
+        text += "\nfitted: " + ", ".join(
+            f"{k} = {v:.4g} [{res.fit.intervals[k][0]:.4g}, {res.fit.intervals[k][1]:.4g}]"
+            for k, v in res.fit.fitted.items())
+    return text
+
+
+def cmd_synth_hand(a: argparse.Namespace) -> str:
+    """Run ``magclamp synth hand``."""
+    from .recordings import parse_sensitivity
+    from .synth import synth_hand, write_recording
+
+    params = _params(a)
+    test = synth_hand(params, duration=parse_quantity(a.duration, "time", "--duration"),
+                      fs=parse_quantity(a.fs, "frequency", "--fs"),
+                      amplitude=parse_quantity(a.amplitude, "length", "--amplitude"),
+                      noise=float(a.noise), seed=int(a.seed),
+                      sensitivity=parse_sensitivity(a.sensitivity, "acceleration"))
+    write_recording(test.recording, Path(a.out))
+    d = {"out": a.out, "samples": int(test.recording.t.size), "parameters": params.as_dict(),
+         "synthetic": True}
+    if a.json:
+        return json.dumps(d)
+    return f"synthetic hand-driven test (virtual experiment) written to {a.out}"
+
+
 def cmd_demo(a: argparse.Namespace) -> str:
     """Run ``magclamp demo``."""
     from .report.demo import build_demo
@@ -493,6 +578,34 @@ def build_parser() -> argparse.ArgumentParser:
     k.add_argument("--seed", default="0", help="noise seed")
     _common(k)
     k.set_defaults(func=cmd_synth_impact)
+    k = kinds.add_parser("hand", help="master pushed by hand, accelerometers on both modules")
+    _params_args(k)
+    k.add_argument("--out", required=True, help="file: .csv, .tdms or .uff")
+    k.add_argument("--duration", default="10s", help="length (s)")
+    k.add_argument("--fs", default="10kHz", help="sample rate (Hz)")
+    k.add_argument("--amplitude", default="8mm", help="peak master displacement (m)")
+    k.add_argument("--noise", default="0.01", help="noise, fraction of the peak signal")
+    k.add_argument("--sensitivity", default="10mV/g", help="accelerometer sensitivity")
+    k.add_argument("--seed", default="0", help="seed")
+    _common(k)
+    k.set_defaults(func=cmd_synth_hand)
+
+    s = sub.add_parser("validate", help="measured slave against every model (Figs. 17-18)")
+    s.add_argument("file", help="recording with master and slave accelerometers")
+    s.add_argument("--master", default="master", help="master accelerometer channel")
+    s.add_argument("--slave", default="slave", help="slave accelerometer channel")
+    s.add_argument("--sensitivity", default=None, help="accelerometers, e.g. 10mV/g")
+    s.add_argument("--mass", default=None, help="slave mass (kg)")
+    s.add_argument("--stiffness", default=None, help="lateral stiffness (N/m)")
+    s.add_argument("--damping", default=None, help="viscous damping (N s/m)")
+    s.add_argument("--friction", default="0", help="kinetic friction F_k (N)")
+    s.add_argument("--static-friction", default=None, help="static friction F_s (N)")
+    s.add_argument("--params", default=None, help="JSON written by magclamp identify")
+    s.add_argument("--gap", default=None, help="parameters from the paper's tables at a gap")
+    s.add_argument("--fit", default=None, help="fit friction[,stiffness,damping]")
+    s.add_argument("--plot", default=None, help="PNG like the paper's Fig. 17")
+    _common(s)
+    s.set_defaults(func=cmd_validate)
 
     s = sub.add_parser("demo", help="HTML report of the paper's clamp (virtual experiments)")
     s.add_argument("--out", default="magclamp-demo", help="output folder")

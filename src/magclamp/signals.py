@@ -15,6 +15,7 @@ __all__ = [
     "DominantComponent",
     "Impact",
     "Integration",
+    "displacement_filter",
     "dominant_component",
     "find_impacts",
     "integrate",
@@ -264,10 +265,11 @@ def integrate(
         from scipy.integrate import cumulative_trapezoid
 
         sos = signal.butter(st.order, st.cutoff, btype="highpass", fs=fs, output="sos")
-        pad = min(a.size - 1, int(3 * fs / st.cutoff))
-        a0 = signal.sosfiltfilt(sos, a - a.mean(), padlen=pad)
-        v = signal.sosfiltfilt(sos, cumulative_trapezoid(a0, t, initial=0.0), padlen=pad)
-        x = signal.sosfiltfilt(sos, cumulative_trapezoid(v, t, initial=0.0), padlen=pad)
+        # scipy's short odd-extension padding: padding over the whole record (tried) lets
+        # the extension's own low-frequency content leak in (R^2 0.78 against 0.9996)
+        a0 = signal.sosfiltfilt(sos, a - a.mean())
+        v = signal.sosfiltfilt(sos, cumulative_trapezoid(a0, t, initial=0.0))
+        x = signal.sosfiltfilt(sos, cumulative_trapezoid(v, t, initial=0.0))
         return v, x
     if st.method == "fft":
         n = a.size
@@ -279,4 +281,30 @@ def integrate(
         v = np.fft.irfft(np.where(keep, spec / iw, 0.0), nfft)[:n]
         x = np.fft.irfft(np.where(keep, spec / iw**2, 0.0), nfft)[:n]
         return v, x
+    raise InputError(f"integration method must be 'highpass' or 'fft'; got {st.method!r}.")
+
+
+def displacement_filter(
+    t: NDArray[np.float64], x: NDArray[np.float64], settings: Integration | None = None
+) -> NDArray[np.float64]:
+    """What :func:`integrate` does to a displacement: its high-pass, applied to ``x``.
+
+    A displacement known directly (a simulation) filtered so that it compares like for
+    like with one integrated from acceleration; the offsets that friction leaves when the
+    motion stops are removed from both.
+    """
+    st = settings or Integration()
+    fs = (t.size - 1) / (t[-1] - t[0])
+    if st.method == "fft":
+        n = x.size
+        nfft = 1 << math.ceil(math.log2(2 * n))
+        spec = np.fft.rfft(x - x.mean(), nfft)
+        keep = np.fft.rfftfreq(nfft, 1.0 / fs) >= st.cutoff
+        return np.fft.irfft(np.where(keep, spec, 0.0), nfft)[:n]
+    if st.method == "highpass":
+        sos = signal.butter(st.order, st.cutoff, btype="highpass", fs=fs, output="sos")
+        y = x - x.mean()
+        for _ in range(3):
+            y = signal.sosfiltfilt(sos, y)
+        return y
     raise InputError(f"integration method must be 'highpass' or 'fft'; got {st.method!r}.")

@@ -21,7 +21,8 @@ from .parameters import ClampParameters
 from .recordings import STANDARD_GRAVITY, Recording
 from .simulate import simulate
 
-__all__ = ["ImpactTest", "slave_acceleration", "synth_impact", "write_recording"]
+__all__ = ["HandTest", "ImpactTest", "slave_acceleration", "synth_hand", "synth_impact",
+           "write_recording"]
 
 
 def slave_acceleration(params: ClampParameters, r1: NDArray[np.float64],
@@ -155,6 +156,77 @@ def synth_impact(
                         "slave": sensor(acc, accel_sensitivity, free)},
                     {"hammer": "V", "slave": "V"}, "synthetic impact test")
     return ImpactTest(rec, params, accel_sensitivity, hammer_sensitivity, times)
+
+
+@dataclass(frozen=True)
+class HandTest:
+    """A synthetic master/slave recording (accelerometers in V) and the truth behind it."""
+
+    recording: Recording
+    params: ClampParameters
+    sensitivity: float
+    master: NDArray[np.float64]
+    slave: NDArray[np.float64]
+
+
+def synth_hand(
+    params: ClampParameters,
+    *,
+    duration: float = 10.0,
+    fs: float = 10_000.0,
+    amplitude: float = 8e-3,
+    band: tuple[float, float] = (0.8, 3.0),
+    noise: float = 0.01,
+    sensitivity: float = 10e-3 / STANDARD_GRAVITY,
+    seed: int = 0,
+) -> HandTest:
+    """Synthesise the paper's validation test: the master pushed and pulled by hand.
+
+    Parameters
+    ----------
+    params : ClampParameters
+        The clamp (the slave follows by the exact stick-slip model).
+    duration, fs : float
+        Length in s and sample rate in Hz.
+    amplitude : float
+        Peak master displacement in m.
+    band : (float, float)
+        Frequency band of the random push-pull in Hz (a hand makes no DC drift).
+    noise : float
+        Gaussian noise on each accelerometer, fraction of its peak signal.
+    sensitivity : float
+        V per m/s^2 of both accelerometers (default 10 mV/g).
+    seed : int
+        Seed of the motion and the noise.
+
+    Returns
+    -------
+    HandTest
+        Channels ``master`` and ``slave`` in volts, and the true displacements.
+    """
+    from scipy import signal
+
+    from .motions import hand_motion
+
+    mm = hand_motion(1.0, band[1], duration, fs, seed=seed)
+    sos = signal.butter(2, band[0], btype="highpass", fs=fs, output="sos")
+    r1 = signal.sosfiltfilt(sos, mm.r1)
+    fade = np.clip(np.minimum(mm.t - mm.t[0], mm.t[-1] - mm.t) / 0.2, 0.0, 1.0)
+    r1 = r1 * (0.5 - 0.5 * np.cos(math.pi * fade))
+    r1 *= amplitude / float(np.max(np.abs(r1)))
+    v1 = np.gradient(r1, mm.t)  # the motion is smooth at fs: central differences suffice
+    a1 = np.gradient(v1, mm.t)
+    res = simulate(params, mm.t, r1, "coulomb")
+    a2 = slave_acceleration(params, r1, v1, res.r2, res.v2, res.stuck)
+    rng = np.random.default_rng(seed + 1)
+
+    def sensor(a: NDArray[np.float64]) -> NDArray[np.float64]:
+        y = a * sensitivity
+        return y + noise * float(np.max(np.abs(y))) * rng.standard_normal(y.size)
+
+    rec = Recording(mm.t, {"master": sensor(a1), "slave": sensor(a2)},
+                    {"master": "V", "slave": "V"}, "synthetic hand-driven test")
+    return HandTest(rec, params, sensitivity, r1, res.r2)
 
 
 def write_recording(rec: Recording, path: Path) -> None:

@@ -1,0 +1,72 @@
+"""Identification of one hour of two-channel 10 kHz data (36 M samples a channel).
+
+A synthetic TDMS recording of 900 hammer hits (one every 4 s) is written once; a child
+process then reads and identifies it, printing its wall time and peak memory (RSS) beside
+the size of the data, so the figure covers reading and analysis only.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+CHILD = r"""
+import json, resource, sys, time
+from magclamp.identify import identify
+from magclamp.recordings import read_recording
+path, method, nhits = sys.argv[1], sys.argv[2], int(sys.argv[3])
+t0 = time.perf_counter()
+rec = read_recording(path)
+t_read = time.perf_counter() - t0
+if nhits:
+    n = int(nhits * 4.0 * rec.fs)
+    from magclamp.recordings import Recording
+    rec = Recording(rec.t[:n], {k: v[:n] for k, v in rec.channels.items()}, rec.units,
+                    rec.source)
+res = identify(rec, 0.67, hammer="hammer", channel="slave", sensitivity=10e-3 / 9.80665,
+               hammer_sensitivity=0.23e-3, method=method)
+wall = time.perf_counter() - t0
+print(json.dumps({"read": t_read, "wall": wall, "hits": len(res.hits),
+                  "peak_rss": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
+                  "omega_n": res.omega_n, "samples": int(rec.t.size)}))
+"""
+
+
+def run(path: Path, method: str, nhits: int = 0) -> dict:
+    out = subprocess.run([sys.executable, "-c", CHILD, str(path), method, str(nhits)],
+                         capture_output=True, text=True, check=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def main() -> None:
+    from magclamp import ClampParameters
+    from magclamp.synth import synth_impact, write_recording
+
+    p = ClampParameters(mass=0.67, stiffness=14967.0, damping=0.909)
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "hour.tdms"
+        t0 = time.perf_counter()
+        test = synth_impact(p, duration=4.0, hits=900, noise=0.01, seed=1)
+        write_recording(test.recording, path)
+        n = test.recording.t.size
+        data_bytes = 2 * n * 8
+        del test
+        print(f"one hour at 10 kHz: {n} samples a channel, 2 channels, "
+              f"{data_bytes / 2**20:.0f} MiB as float64 (written in "
+              f"{time.perf_counter() - t0:.1f} s)")
+        r = run(path, "nls")
+        print(f"  method nls, all {r['hits']} hits: wall {r['wall']:.1f} s (read {r['read']:.1f} "
+              f"s), peak memory {r['peak_rss'] / 2**20:.0f} MiB = "
+              f"{r['peak_rss'] / data_bytes:.1f}x the data; omega_n {r['omega_n']:.3f} rad/s "
+              f"(true {p.omega_n:.3f})")
+        r = run(path, "auto", nhits=20)
+        print(f"  method auto (friction-aware), first 20 hits: wall {r['wall']:.1f} s, "
+              f"{(r['wall'] - r['read']) / r['hits']:.2f} s a hit after reading")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,266 @@
+"""Validation: the measured slave against each model driven by the measured master.
+
+The paper (Section 4, Figs. 17-18) moves the master by hand with an accelerometer on
+each module, integrates both to displacement, simulates the slave from the measured
+master with Eq. (7), and reports R^2 (0.89 at the 5.04 mm gap, 0.834 at 7.55 mm). Here
+the same is done for every model: ``"none"`` (Eq. 3), ``"equivalent"`` (Eq. 7) and
+``"coulomb"`` (exact stick-slip), scored on displacement and on acceleration (which
+needs no integration), optionally fitting the parameters that explain the recording best.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import optimize, stats
+
+from .errors import InputError
+from .metrics import nrmse, r_squared
+from .parameters import ClampParameters
+from .recordings import Recording, channel_si
+from .signals import Integration, displacement_filter, integrate
+from .simulate import MODELS, SimulationResult, simulate
+from .synth import slave_acceleration
+
+__all__ = ["ModelScore", "ValidationResult", "fit_parameters", "validate"]
+
+#: Integration for hand-driven motion of a few hertz: frequency-domain, cut at 0.2 Hz. The
+#: time-domain high-pass chain lets 1 % noise drift by mm at so low a corner (measured).
+HAND_INTEGRATION = Integration("fft", 0.2)
+FITTABLE = ("stiffness", "damping", "friction")
+
+
+@dataclass(frozen=True)
+class ModelScore:
+    """How well one model's simulated slave matches the measured one.
+
+    ``displacement`` is the simulated slave's acceleration integrated by the same pipeline
+    as the measurement, which is what ``r_squared`` and ``nrmse`` compare.
+    """
+
+    model: str
+    r_squared: float
+    nrmse: float
+    r_squared_acceleration: float
+    simulation: SimulationResult = field(repr=False)
+    acceleration: NDArray[np.float64] = field(repr=False)
+    displacement: NDArray[np.float64] = field(repr=False)
+
+
+@dataclass(frozen=True)
+class FitResult:
+    """Parameters fitted to a recording, with 95 % confidence intervals."""
+
+    params: ClampParameters
+    fitted: dict[str, float]
+    intervals: dict[str, tuple[float, float]]
+    r_squared: float
+
+
+@dataclass(frozen=True)
+class ValidationResult:
+    """Measured slave against every model.
+
+    Attributes
+    ----------
+    t : ndarray
+        Times in s.
+    master, slave : ndarray
+        Measured master and slave displacement (integrated), m.
+    slave_acceleration : ndarray
+        Measured slave acceleration, m/s^2.
+    scores : dict of str to ModelScore
+    params : ClampParameters
+    integration : Integration
+    fit : FitResult or None
+    """
+
+    t: NDArray[np.float64]
+    master: NDArray[np.float64]
+    slave: NDArray[np.float64]
+    slave_acceleration: NDArray[np.float64]
+    scores: dict[str, ModelScore]
+    params: ClampParameters
+    integration: Integration
+    fit: FitResult | None = None
+    source: str = ""
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready dict in SI (``magclamp validate --json``)."""
+        d: dict[str, Any] = {
+            "models": {k: {"r_squared": s.r_squared, "nrmse": s.nrmse,
+                           "r_squared_acceleration": s.r_squared_acceleration}
+                       for k, s in self.scores.items()},
+            "parameters": self.params.as_dict(),
+            "integration": self.integration.as_dict(),
+            "source": self.source,
+        }
+        eq = self.scores.get("equivalent")
+        if eq is not None and eq.simulation.equivalent is not None:
+            lf = eq.simulation.equivalent
+            d.update(equivalent_damping=lf.equivalent_damping,
+                     equivalent_amplitude=lf.master_amplitude,
+                     equivalent_frequency=lf.frequency)
+        co = self.scores.get("coulomb")
+        if co is not None:
+            d.update(stuck_fraction=co.simulation.stick_fraction,
+                     max_lag=co.simulation.max_lag)
+        if self.fit is not None:
+            d["fit"] = {"parameters": self.fit.params.as_dict(), "fitted": self.fit.fitted,
+                        "confidence_intervals": {k: list(v)
+                                                 for k, v in self.fit.intervals.items()},
+                        "r_squared": self.fit.r_squared}
+        return d
+
+
+def _accel(params: ClampParameters, res: SimulationResult, v1: NDArray[np.float64]
+           ) -> NDArray[np.float64]:
+    """The simulated slave's acceleration from its state."""
+    if res.model == "coulomb":
+        return slave_acceleration(params, res.r1, v1, res.r2, res.v2, res.stuck)
+    c = params.damping
+    if res.equivalent is not None:
+        if not res.equivalent.moves:
+            return np.zeros_like(res.t)
+        c += res.equivalent.equivalent_damping or 0.0
+    lin = params.with_(damping=c, friction_force=0.0, static_friction_force=None)
+    return slave_acceleration(lin, res.r1, v1, res.r2, res.v2, np.zeros(res.t.size, bool))
+
+
+def _score(params: ClampParameters, model: str, t: NDArray[np.float64],
+           r1: NDArray[np.float64], v1: NDArray[np.float64], x2: NDArray[np.float64],
+           a2: NDArray[np.float64], integ: Integration, **kw: Any) -> ModelScore:
+    res = simulate(params, t, r1, model, **kw)  # type: ignore[arg-type]
+    acc = _accel(params, res, v1)
+    # the simulated slave gets the high-pass the measured one got by integration: what it
+    # removes (the offset friction leaves when the master stops) is gone from both
+    x_sim = displacement_filter(t, res.r2, integ)
+    return ModelScore(model, r_squared(x2, x_sim), nrmse(x2, x_sim), r_squared(a2, acc), res,
+                      acc, x_sim)
+
+
+def fit_parameters(
+    t: NDArray[np.float64], r1: NDArray[np.float64], v1: NDArray[np.float64],
+    r2: NDArray[np.float64], params: ClampParameters, which: tuple[str, ...] = ("friction",),
+    integration: Integration | None = None,
+) -> FitResult:
+    """Fit stiffness, damping and/or friction of the stick-slip model to a recording.
+
+    Parameters
+    ----------
+    t, r1, v1, r2 : ndarray
+        Times (s), measured master displacement (m) and velocity (m/s), and measured
+        slave displacement (m), as integrated by ``integration``.
+    params : ClampParameters
+        Starting values; the parameters not fitted stay as given (static friction keeps
+        its ratio to the kinetic one).
+    which : tuple of str
+        Any of ``"stiffness"``, ``"damping"``, ``"friction"``.
+    integration : Integration, optional
+        The pipeline the measurement went through; the simulated slave goes through it
+        too before it is compared.
+
+    Returns
+    -------
+    FitResult
+
+    Notes
+    -----
+    Least squares on the slave displacement (simulated, then high-passed as the
+    integration high-passed the measurement) with the exact simulator inside; the
+    intervals come from the Jacobian at the optimum (t quantiles), treating the
+    residuals as independent, which they are not quite (they are smooth), so the
+    intervals are optimistic.
+    """
+    bad = [w for w in which if w not in FITTABLE]
+    if bad or not which:
+        raise InputError(f"--fit takes {', '.join(FITTABLE)}; got {', '.join(which) or 'none'}.")
+    ratio = params.static_friction / params.friction_force if params.friction_force > 0 else 1.0
+    x0 = np.array([{"stiffness": params.stiffness, "damping": max(params.damping, 1e-3),
+                    "friction": max(params.friction_force, 1e-3)}[w] for w in which])
+
+    def make(q: NDArray[np.float64]) -> ClampParameters:
+        ch = {"stiffness": params.stiffness, "damping": params.damping,
+              "friction": params.friction_force}
+        for w, v in zip(which, q, strict=True):
+            ch[w] = max(float(v), 0.0) if w != "stiffness" else max(float(v), 1e-6)
+        return params.with_(stiffness=ch["stiffness"], damping=ch["damping"],
+                            friction_force=ch["friction"],
+                            static_friction_force=ch["friction"] * ratio)
+
+    integ = integration or HAND_INTEGRATION
+
+    def resid(q: NDArray[np.float64]) -> NDArray[np.float64]:
+        return displacement_filter(t, simulate(make(q), t, r1, "coulomb").r2, integ) - r2
+
+    sol = optimize.least_squares(resid, x0, x_scale=np.abs(x0), diff_step=1e-3,
+                                 bounds=(np.zeros_like(x0), np.full_like(x0, np.inf)))
+    p = make(sol.x)
+    dof = max(t.size - x0.size, 1)
+    cov = float(sol.fun @ sol.fun) / dof * np.linalg.pinv(sol.jac.T @ sol.jac)
+    q = float(stats.t.ppf(0.975, dof))
+    iv = {w: (float(v - q * math.sqrt(max(cov[i, i], 0))), float(v + q * math.sqrt(max(cov[i, i], 0))))
+          for i, (w, v) in enumerate(zip(which, sol.x, strict=True))}
+    return FitResult(p, {w: float(v) for w, v in zip(which, sol.x, strict=True)}, iv,
+                     r_squared(r2, r2 + sol.fun))
+
+
+def validate(
+    recording: Recording,
+    params: ClampParameters,
+    *,
+    master: str = "master",
+    slave: str = "slave",
+    sensitivity: float | None = None,
+    integration: Integration | None = None,
+    amplitude: float | None = None,
+    frequency: float | None = None,
+    fit: tuple[str, ...] | None = None,
+) -> ValidationResult:
+    """Compare the measured slave with each model driven by the measured master.
+
+    Parameters
+    ----------
+    recording : Recording
+        Accelerometer channels on master and slave.
+    params : ClampParameters
+    master, slave : str
+        Channel names.
+    sensitivity : float, optional
+        V per m/s^2 of both accelerometers, for channels in volts.
+    integration : Integration, optional
+        How both channels are integrated to displacement (the same pipeline as
+        identification); default frequency-domain integration cut at 0.2 Hz.
+    amplitude, frequency : float, optional
+        Master amplitude (m) and frequency (Hz) for the equivalent damping; default the
+        measured master's dominant component (as the paper did).
+    fit : tuple of str, optional
+        Parameters to fit with the stick-slip model (``"friction"``, ``"stiffness"``,
+        ``"damping"``); the scores are then also given for the fitted parameters.
+
+    Returns
+    -------
+    ValidationResult
+    """
+    integ = integration or HAND_INTEGRATION
+    _, a1 = channel_si(recording, master, "acceleration", sensitivity=sensitivity)
+    _, a2 = channel_si(recording, slave, "acceleration", sensitivity=sensitivity)
+    t = recording.t
+    n0 = max(8, t.size // 100)
+    a1 = a1 - np.mean(a1[:n0])
+    a2 = a2 - np.mean(a2[:n0])
+    _, r1 = integrate(t, a1, integ)
+    _, r2 = integrate(t, a2, integ)
+    v1 = np.gradient(r1, t)  # the velocity of the r1 the models see, not a separate stage
+    kw_eq = {"amplitude": amplitude, "frequency": frequency}
+    scores = {m: _score(params, m, t, r1, v1, r2, a2, integ,
+                        **(kw_eq if m == "equivalent" else {})) for m in MODELS[::-1]}
+    fitted = None
+    if fit:
+        fitted = fit_parameters(t, r1, v1, r2, params, tuple(fit), integ)
+        scores["coulomb-fitted"] = _score(fitted.params, "coulomb", t, r1, v1, r2, a2, integ)
+    return ValidationResult(t, r1, r2, a2, scores, params, integ, fitted, recording.source)
