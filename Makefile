@@ -17,6 +17,10 @@ demo: $(STAMP)
 	$(BIN)/magclamp demo --out magclamp-demo
 
 test: $(STAMP)
+	@# the report test renders in Debian's chromium; install it when missing (root, apt)
+	@command -v chromium >/dev/null 2>&1 || { command -v apt-get >/dev/null 2>&1 && \
+	  (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium) \
+	  >/dev/null 2>&1; } || echo "chromium not installable here: its test will be skipped"
 	$(BIN)/ruff check src tests benchmarks
 	$(BIN)/mypy
 	$(BIN)/python -m pytest src tests

@@ -207,3 +207,22 @@ def test_stiffness_command(capsys):
     code, out, _ = run(["stiffness", "--force", "43.51N", "--displacement", "3mm", "--mass",
                         "0.67kg", "--json"], capsys)
     assert code == 0 and json.loads(out)["stiffness"] == pytest.approx(14503.33, abs=0.01)
+
+
+def test_report_command(tmp_path, capsys):
+    from magclamp.calibration import paper_gap_parameters
+    from magclamp.synth import synth_hand, synth_impact, write_recording
+
+    p = paper_gap_parameters(5.04e-3).params
+    write_recording(synth_hand(p, seed=2, duration=4.0).recording, tmp_path / "hand_5.04mm.csv")
+    write_recording(synth_impact(p.with_(friction_force=0.0)).recording,
+                    tmp_path / "impact_5mm.tdms")
+    (tmp_path / "broken.csv").write_text("time,x\n0,1\n0,2\n")
+    out = tmp_path / "out" / "report.html"
+    assert main(["report", str(tmp_path), "--out", str(out), "--quiet"]) == 0
+    text = out.read_text()
+    assert "impact_5mm.tdms" in text and "hand_5.04mm.csv" in text
+    assert "not strictly increasing" in text  # the broken file is reported, not fatal
+    capsys.readouterr()
+    assert main(["report", str(tmp_path / "nothing"), "--out", str(out)]) == 2
+    assert "no such file or folder" in capsys.readouterr().err

@@ -19,8 +19,10 @@ def test_demo_writes_a_self_contained_report(tmp_path, capsys):
     assert not re.search(r'(src|href)="(https?:)?//', html)
     assert "cannot both describe" in text  # the magnet calibration's statement
     for heading in ("The paper's tables", "Transfer functions", "Stiffness versus gap",
-                    "Steady state", "Virtual experiment", "Errata"):
+                    "Steady state", "Identification from impact-hammer recordings",
+                    "Validation against master/slave recordings", "Errata"):
         assert heading in text
-    assert "VIRTUAL EXPERIMENT" in text
-    assert "Figure 5." in text
-    assert list(out.iterdir()) == [out / "report.html"]
+    assert "VIRTUAL EXPERIMENTS" in text
+    assert "Figure 8." in text
+    assert sorted(p.name for p in out.iterdir()) == ["recordings", "report.html"]
+    assert len(list((out / "recordings").iterdir())) == 7  # 5 impact + 2 hand recordings

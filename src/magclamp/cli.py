@@ -443,9 +443,8 @@ def cmd_validate(a: argparse.Namespace) -> str:
     if a.plot:
         from .report.figures import save_figure, validation_figure
 
-        save_figure(validation_figure(
-            [(s.simulation, f"{k}: R^2 = {s.r_squared:.3f}") for k, s in res.scores.items()],
-            res.slave, "measured slave (integrated)"), Path(a.plot))
+        save_figure(validation_figure(res.figure_series(), res.slave,
+                                      "measured slave (integrated)"), Path(a.plot))
     d = res.as_dict()
     if a.json:
         return json.dumps(d)
@@ -483,6 +482,24 @@ def cmd_synth_hand(a: argparse.Namespace) -> str:
     if a.json:
         return json.dumps(d)
     return f"synthetic hand-driven test (virtual experiment) written to {a.out}"
+
+
+def cmd_report(a: argparse.Namespace) -> str:
+    """Run ``magclamp report``."""
+    from .report.build import build_report
+
+    sens, hsens = _sensitivities(a)
+    gap = parse_quantity(a.gap, "length", "--gap") if a.gap else None
+    paths = [Path(p) for p in a.inputs]
+    for p in paths:
+        if not p.exists():
+            raise InputError(f"{p}: no such file or folder.")
+    path = build_report(paths, Path(a.out), mass=parse_quantity(a.mass, "mass", "--mass"),
+                        sensitivity=sens, hammer_sensitivity=hsens, gap=gap,
+                        quiet=a.quiet or not sys.stderr.isatty())
+    if a.json:
+        return json.dumps({"report": str(path)})
+    return f"report written to {path}"
 
 
 def cmd_demo(a: argparse.Namespace) -> str:
@@ -606,6 +623,16 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--plot", default=None, help="PNG like the paper's Fig. 17")
     _common(s)
     s.set_defaults(func=cmd_validate)
+
+    s = sub.add_parser("report", help="one HTML report from recordings (files or folders)")
+    s.add_argument("inputs", nargs="+", help="recordings or folders of them")
+    s.add_argument("--out", default="report.html", help="the HTML file")
+    s.add_argument("--mass", default="0.67kg", help="slave mass (kg)")
+    s.add_argument("--sensitivity", default="10mV/g", help="accelerometers")
+    s.add_argument("--hammer-sensitivity", default="0.23mV/N", help="hammer")
+    s.add_argument("--gap", default=None, help="gap of recordings whose name gives none")
+    _common(s)
+    s.set_defaults(func=cmd_report)
 
     s = sub.add_parser("demo", help="HTML report of the paper's clamp (virtual experiments)")
     s.add_argument("--out", default="magclamp-demo", help="output folder")

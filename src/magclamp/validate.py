@@ -10,7 +10,6 @@ needs no integration), optionally fitting the parameters that explain the record
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -88,6 +87,13 @@ class ValidationResult:
     integration: Integration
     fit: FitResult | None = None
     source: str = ""
+
+    def figure_series(self) -> list[tuple[SimulationResult, str]]:
+        """Each model's slave as scored (high-passed like the measurement), with a label."""
+        from dataclasses import replace
+
+        return [(replace(s.simulation, r2=s.displacement), f"{k}: R^2 = {s.r_squared:.3f}")
+                for k, s in self.scores.items()]
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready dict in SI (``magclamp validate --json``)."""
@@ -203,8 +209,9 @@ def fit_parameters(
     dof = max(t.size - x0.size, 1)
     cov = float(sol.fun @ sol.fun) / dof * np.linalg.pinv(sol.jac.T @ sol.jac)
     q = float(stats.t.ppf(0.975, dof))
-    iv = {w: (float(v - q * math.sqrt(max(cov[i, i], 0))), float(v + q * math.sqrt(max(cov[i, i], 0))))
-          for i, (w, v) in enumerate(zip(which, sol.x, strict=True))}
+    sd = np.sqrt(np.maximum(np.diag(cov), 0.0))
+    iv = {w: (float(v - q * s), float(v + q * s))
+          for w, v, s in zip(which, sol.x, sd, strict=True)}
     return FitResult(p, {w: float(v) for w, v in zip(which, sol.x, strict=True)}, iv,
                      r_squared(r2, r2 + sol.fun))
 

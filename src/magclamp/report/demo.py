@@ -9,12 +9,13 @@ from pathlib import Path
 import numpy as np
 
 from .. import __version__, paper
-from ..metrics import nrmse, r_squared
+from ..calibration import paper_gap_parameters
 from ..model import linearised_friction
-from ..motions import hand_motion
-from ..simulate import simulate
+from ..parameters import ClampParameters
+from ..recordings import STANDARD_GRAVITY
 from ..steady import regime_map, steady_state
-from . import figures
+from ..synth import synth_hand, synth_impact, write_recording
+from . import figures, sections
 from .html import Report
 
 __all__ = ["build_demo"]
@@ -158,41 +159,25 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
                "contours of the exact amplitude ratio X/Y where the motion has no stops. "
                "Grey: the slave never moves (Y sqrt(K^2 + (C omega)^2) <= F_s).")
 
-    _progress(quiet, "virtual experiment")
-    rep.heading("6. Virtual experiment: hand-driven master (the paper's Fig. 17)")
-    mm_ = hand_motion(8e-3, 2.5, 4.0, 10_000.0, seed=17)
-    ref = simulate(p, mm_.t, mm_.r1, "coulomb")
-    eq = simulate(p, mm_.t, mm_.r1, "equivalent")
-    lin = simulate(p, mm_.t, mm_.r1, "none")
-    res = [(ref, "stick-slip model (exact Coulomb)")]
-    for r, name in ((eq, "Eq. (7), equivalent damping"), (lin, "Eq. (3), no friction")):
-        res.append((r, f"{name}: R^2 = {r_squared(ref.r2, r.r2):.3f}, "
-                       f"NRMSE = {nrmse(ref.r2, r.r2):.3f}"))
-    rep.paragraph("VIRTUAL EXPERIMENT, not a measurement: a smooth random push-pull of the "
-                  "master (8 mm peak, 2.5 Hz bandwidth) drives the exact stick-slip model with "
-                  "the paper's parameters at 5.04 mm; that response stands in for the "
-                  "unpublished measured slave, and the paper's linear models are scored "
-                  "against it.", note=True)
-    ceq = eq.equivalent
-    rep.figure(figures.validation_figure(res, ref.r2, "virtual 'measured' slave (stick-slip)"),
-               "Virtual experiment at the 5.04 mm gap: master displacement (top); the slave "
-               "by each model (bottom), stick intervals shaded. The equivalent damping "
-               f"C_eq = {ceq.equivalent_damping if ceq else 0:.0f} N s/m was taken from the "
-               f"master's dominant component ({ceq.master_amplitude * 1e3 if ceq else 0:.2f} "
-               f"mm at {ceq.frequency if ceq else 0:.2f} Hz).")
-    rep.table("Stick-slip statistics of the virtual experiment.",
-              ["quantity", "value", "unit"],
-              [["max lag |r1 - r2|", ref.max_lag * 1e3, "mm"],
-               ["RMS lag", ref.rms_lag * 1e3, "mm"],
-               ["stick fraction", ref.stick_fraction, "-"],
-               ["stops", ref.events.n_stops, "-"]], left=1)
+    _progress(quiet, "virtual experiments: impact tests and hand-driven tests")
+    recs = out / "recordings"
+    recs.mkdir(exist_ok=True)
+    for row in paper.TABLE1:
+        p_row = ClampParameters(mass=paper.MASS, stiffness=row.stiffness, damping=row.damping)
+        test = synth_impact(p_row, noise=0.01, seed=int(row.gap * 1e4), hits=2)
+        write_recording(test.recording, recs / f"impact_{row.gap * 1e3:g}mm.tdms")
+    for gap in (5.04e-3, 7.55e-3):
+        hand = synth_hand(paper_gap_parameters(gap).params, seed=int(gap * 1e5))
+        write_recording(hand.recording, recs / f"hand_{gap * 1e3:g}mm.csv")
+    inp = sections.classify([recs])
+    sens = 10e-3 / STANDARD_GRAVITY
+    sections.add_identification(rep, inp, mass=paper.MASS, sensitivity=sens,
+                                hammer_sensitivity=0.23e-3, synthetic=True)
+    sections.add_validation(rep, inp, params_for_gap=sections.default_params_for_gap,
+                            sensitivity=sens, synthetic=True)
 
-    rep.heading("7. Errata")
+    rep.heading("Errata")
     rep.table("What the paper gets wrong or leaves implicit.", ["where", "what"],
               [[e["where"], e["what"]] for e in s["errata"]], left=2)
-    rep.heading("8. Not yet in this report")
-    rep.paragraph("Identification from impact-hammer recordings and validation against "
-                  "master/slave recordings are planned; this report shows what the toolkit "
-                  "computes today.")
     _progress(quiet, "writing")
     return rep.write(out / "report.html")

@@ -12,6 +12,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
 from ..calibration import MagnetCalibration
+from ..curves import CurveFit
 from ..errors import MagclampError
 from ..identify import IdentificationResult
 from ..io import write_atomic
@@ -25,6 +26,7 @@ __all__ = [
     "amplitude_figure",
     "bode_figure",
     "decay_figure",
+    "gap_figure",
     "magnets_figure",
     "png_bytes",
     "regime_figure",
@@ -245,6 +247,35 @@ def decay_figure(res: IdentificationResult) -> Figure:
     ax1.set_title(f"omega_n = {e.omega_n:.2f} rad/s, zeta = {e.zeta:.4f}, "
                   f"K = {e.stiffness:.0f} N/m, F_k = {e.friction_force:.3g} N ({e.decay})",
                   fontsize=9)
+    return fig
+
+
+def gap_figure(gaps: np.ndarray, stiffness: np.ndarray, damping: np.ndarray,
+               fit: CurveFit | None = None) -> Figure:
+    """Identified stiffness and damping versus gap beside Table 1 (the paper's Fig. 12)."""
+    from .. import paper
+
+    fig = Figure(figsize=(8, 3.8))
+    ax1, ax2 = fig.subplots(1, 2)
+    ax1.plot(gaps * 1e3, stiffness, "C0o", label="identified")
+    ax1.plot([r.gap * 1e3 for r in paper.TABLE1], [r.stiffness for r in paper.TABLE1], "ks",
+             mfc="none", label="paper, Table 1")
+    if fit is not None:
+        gg = np.linspace(gaps.min(), gaps.max(), 100)
+        y, dy = fit(gg), fit.uncertainty(gg)
+        ax1.plot(gg * 1e3, y, "C0-", lw=1, label="fit A + B exp(-g/L)")
+        ax1.fill_between(gg * 1e3, y - dy, y + dy, color="C0", alpha=0.2, lw=0)
+    ax2.plot(gaps * 1e3, damping, "C3o", label="identified")
+    ax2.plot([r.gap * 1e3 for r in paper.TABLE1], [r.damping for r in paper.TABLE1], "ks",
+             mfc="none", label="paper, Table 1")
+    ax1.set_xlabel("gap (mm)")
+    ax1.set_ylabel("lateral stiffness $K_r$ (N/m)")
+    ax2.set_xlabel("gap (mm)")
+    ax2.set_ylabel("viscous damping $C$ (N s/m)")
+    for ax in (ax1, ax2):
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
     return fig
 
 

@@ -1,0 +1,98 @@
+"""Validation on synthetic hand-driven recordings with Coulomb friction."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from magclamp.calibration import paper_gap_parameters
+from magclamp.cli import main
+from magclamp.errors import InputError
+from magclamp.signals import Integration, displacement_filter, integrate
+from magclamp.synth import synth_hand, write_recording
+from magclamp.validate import validate
+
+
+@pytest.fixture(scope="module", params=[5.04e-3, 7.55e-3], ids=["5.04mm", "7.55mm"])
+def hand(request):
+    p = paper_gap_parameters(request.param).params
+    return p, synth_hand(p, seed=3)
+
+
+def test_stick_slip_model_explains_the_recording(hand):
+    # issue 5: with the true parameters the stick-slip model reaches R^2 >= 0.97 on
+    # displacement; the paper's equivalent model markedly lower (measured on this
+    # recording: 0.9948 vs 0.9473 at 5.04 mm, 0.9961 vs 0.8982 at 7.55 mm)
+    p, test = hand
+    res = validate(test.recording, p, sensitivity=test.sensitivity)
+    co, eq, no = (res.scores[k] for k in ("coulomb", "equivalent", "none"))
+    assert co.r_squared >= 0.97
+    assert eq.r_squared < co.r_squared - 0.04
+    assert no.r_squared < co.r_squared - 0.04
+    assert co.r_squared_acceleration > 0.85 > eq.r_squared_acceleration
+    d = res.as_dict()
+    assert set(d["models"]) == {"none", "equivalent", "coulomb"}
+    for k in ("r_squared", "nrmse", "r_squared_acceleration"):
+        assert k in d["models"]["coulomb"]
+    for k in ("equivalent_damping", "equivalent_amplitude", "equivalent_frequency",
+              "stuck_fraction", "max_lag", "integration"):
+        assert k in d
+    assert 0 < d["stuck_fraction"] < 1
+
+
+def test_fit_recovers_friction_and_stiffness(hand):
+    # started 30 % low; the fit sees the slave only through integration, which biases it a
+    # little: measured within 5 % (friction) and 3 % (stiffness) on these recordings
+    p, test = hand
+    start = p.with_(friction_force=0.7 * p.friction_force, stiffness=0.9 * p.stiffness)
+    res = validate(test.recording, start, sensitivity=test.sensitivity,
+                   fit=("friction", "stiffness"))
+    assert res.fit is not None
+    assert res.fit.fitted["friction"] == pytest.approx(p.friction_force, rel=0.06)
+    assert res.fit.fitted["stiffness"] == pytest.approx(p.stiffness, rel=0.03)
+    assert res.scores["coulomb-fitted"].r_squared > res.scores["coulomb"].r_squared
+
+
+def test_displacement_filter_matches_integration():
+    # what integrate() does to a displacement, applied to it directly (both methods)
+    fs = 10_000.0
+    t = np.arange(50_000) / fs
+    x = 1e-3 * np.sin(2 * np.pi * 1.5 * t) * np.sin(np.pi * t / t[-1]) ** 2
+    a = np.gradient(np.gradient(x, t), t)
+    for st in (Integration("fft", 0.2), Integration("highpass", 0.2, 2)):
+        xi = integrate(t, a, st)[1]
+        xf = displacement_filter(t, x, st)
+        assert np.max(np.abs(xi - xf)) < 2e-3 * np.max(np.abs(x)), st
+
+
+def test_validate_cli(tmp_path, capsys):
+    p = paper_gap_parameters(5.04e-3).params
+    path = tmp_path / "hand.csv"
+    write_recording(synth_hand(p, seed=1, duration=4.0).recording, path)
+    png = tmp_path / "fig17.png"
+    code = main(["validate", str(path), "--sensitivity", "10mV/g", "--gap", "5.04mm",
+                 "--plot", str(png), "--json"])
+    out = capsys.readouterr().out
+    assert code == 0
+    d = json.loads(out)
+    assert d["models"]["coulomb"]["r_squared"] > 0.95
+    assert png.read_bytes()[:4] == b"\x89PNG"
+    params = tmp_path / "id.json"
+    params.write_text(json.dumps({"mass": 0.67, "stiffness": 14966.0, "damping": 0.909,
+                                  "friction_force": 11.3}))
+    assert main(["validate", str(path), "--sensitivity", "10mV/g", "--params", str(params),
+                 "--json"]) == 0
+    capsys.readouterr()
+    assert main(["validate", str(path), "--sensitivity", "10mV/g"]) == 2
+    assert "give the clamp" in capsys.readouterr().err
+    assert main(["validate", str(path), "--sensitivity", "10mV/g", "--gap", "5.04mm",
+                 "--fit", "colour"]) == 2
+    assert "--fit takes" in capsys.readouterr().err
+
+
+def test_fit_rejects_unknown_names(hand):
+    p, test = hand
+    with pytest.raises(InputError, match="--fit takes"):
+        validate(test.recording, p, sensitivity=test.sensitivity, fit=("mass",))
