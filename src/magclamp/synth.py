@@ -135,8 +135,10 @@ def synth_impact(
         if double_hit is not None:
             pulses.append((t0 + double_hit, 0.4 * peak_force))  # a weaker rebound
         for start, amp in pulses:
-            ph = (t - start) / w
-            force += np.where((ph >= 0) & (ph <= 1), amp * np.sin(math.pi * ph), 0.0)
+            lo, hi = np.searchsorted(t, [start, start + w], side="left")
+            hi = min(int(hi) + 1, n)  # only the pulse's own samples
+            ph = (t[lo:hi] - start) / w
+            force[lo:hi] += np.where((ph >= 0) & (ph <= 1), amp * np.sin(math.pi * ph), 0.0)
     zeros = np.zeros(n)
     res = simulate(params, t, zeros, "coulomb", force=force)
     acc = slave_acceleration(params, zeros, zeros, res.r2, res.v2, res.stuck, force)
