@@ -512,6 +512,19 @@ def cmd_demo(a: argparse.Namespace) -> str:
     return f"report written to {path}"
 
 
+def _synth_parser(kinds: Any, name: str, text: str, duration: str) -> argparse.ArgumentParser:
+    k: argparse.ArgumentParser = kinds.add_parser(name, help=text)
+    _params_args(k)
+    k.add_argument("--out", required=True, help="file: .csv, .tdms or .uff")
+    k.add_argument("--duration", default=duration, help="length (s)")
+    k.add_argument("--fs", default="10kHz", help="sample rate (Hz)")
+    k.add_argument("--noise", default="0.01", help="noise, fraction of the peak signal")
+    k.add_argument("--sensitivity", default="10mV/g", help="accelerometer sensitivity")
+    k.add_argument("--seed", default="0", help="noise seed")
+    _common(k)
+    return k
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``magclamp``."""
     from . import __version__
@@ -581,30 +594,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("synth", help="write a synthetic recording (a virtual experiment)")
     kinds = s.add_subparsers(dest="kind", required=True, parser_class=_Parser)
-    k = kinds.add_parser("impact", help="impact-hammer test of a known clamp")
-    _params_args(k)
-    k.add_argument("--out", required=True, help="file: .csv, .tdms or .uff")
-    k.add_argument("--duration", default="4s", help="record length per hit (s)")
-    k.add_argument("--fs", default="10kHz", help="sample rate (Hz)")
+    k = _synth_parser(kinds, "impact", "impact-hammer test of a known clamp", "4s")
     k.add_argument("--peak-force", default="50N", help="hammer pulse peak (N)")
-    k.add_argument("--noise", default="0.01", help="noise, fraction of the peak signal")
     k.add_argument("--hits", default="1", help="number of hits")
     k.add_argument("--double-hit", default=None, help="delay of a rebound hit (s)")
-    k.add_argument("--sensitivity", default="10mV/g", help="accelerometer sensitivity")
     k.add_argument("--hammer-sensitivity", default="0.23mV/N", help="hammer sensitivity")
-    k.add_argument("--seed", default="0", help="noise seed")
-    _common(k)
     k.set_defaults(func=cmd_synth_impact)
-    k = kinds.add_parser("hand", help="master pushed by hand, accelerometers on both modules")
-    _params_args(k)
-    k.add_argument("--out", required=True, help="file: .csv, .tdms or .uff")
-    k.add_argument("--duration", default="10s", help="length (s)")
-    k.add_argument("--fs", default="10kHz", help="sample rate (Hz)")
+    k = _synth_parser(kinds, "hand", "master pushed by hand, accelerometers on both", "10s")
     k.add_argument("--amplitude", default="8mm", help="peak master displacement (m)")
-    k.add_argument("--noise", default="0.01", help="noise, fraction of the peak signal")
-    k.add_argument("--sensitivity", default="10mV/g", help="accelerometer sensitivity")
-    k.add_argument("--seed", default="0", help="seed")
-    _common(k)
     k.set_defaults(func=cmd_synth_hand)
 
     s = sub.add_parser("validate", help="measured slave against every model (Figs. 17-18)")
