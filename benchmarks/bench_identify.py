@@ -36,6 +36,18 @@ print(json.dumps({"read": t_read, "wall": wall, "hits": len(res.hits),
 """
 
 
+WRITER = r"""
+import json, sys
+from pathlib import Path
+from magclamp import ClampParameters
+from magclamp.synth import synth_impact, write_recording
+p = ClampParameters(mass=0.67, stiffness=14967.0, damping=0.909)
+test = synth_impact(p, duration=4.0, hits=900, noise=0.01, seed=1)
+write_recording(test.recording, Path(sys.argv[1]))
+print(json.dumps({"samples": int(test.recording.t.size), "omega_n": p.omega_n}))
+"""
+
+
 def run(path: Path, method: str, nhits: int = 0) -> dict:
     out = subprocess.run([sys.executable, "-c", CHILD, str(path), method, str(nhits)],
                          capture_output=True, text=True, check=True)
@@ -43,18 +55,16 @@ def run(path: Path, method: str, nhits: int = 0) -> dict:
 
 
 def main() -> None:
-    from magclamp import ClampParameters
-    from magclamp.synth import synth_impact, write_recording
-
-    p = ClampParameters(mass=0.67, stiffness=14967.0, damping=0.909)
+    # every step in its own process: a child inherits its parent's peak resident size
+    # at fork, so the parent stays small and the synthesis happens elsewhere
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "hour.tdms"
         t0 = time.perf_counter()
-        test = synth_impact(p, duration=4.0, hits=900, noise=0.01, seed=1)
-        write_recording(test.recording, path)
-        n = test.recording.t.size
+        made = json.loads(subprocess.run([sys.executable, "-c", WRITER, str(path)],
+                                         capture_output=True, text=True,
+                                         check=True).stdout.strip().splitlines()[-1])
+        n = made["samples"]
         data_bytes = 2 * n * 8
-        del test
         print(f"one hour at 10 kHz: {n} samples a channel, 2 channels, "
               f"{data_bytes / 2**20:.0f} MiB as float64 (written in "
               f"{time.perf_counter() - t0:.1f} s)")
@@ -62,7 +72,7 @@ def main() -> None:
         print(f"  method nls, all {r['hits']} hits: wall {r['wall']:.1f} s (read {r['read']:.1f} "
               f"s), peak memory {r['peak_rss'] / 2**20:.0f} MiB = "
               f"{r['peak_rss'] / data_bytes:.1f}x the data; omega_n {r['omega_n']:.3f} rad/s "
-              f"(true {p.omega_n:.3f})")
+              f"(true {made['omega_n']:.3f})")
         r = run(path, "auto", nhits=20)
         print(f"  method auto (friction-aware), first 20 hits: wall {r['wall']:.1f} s, "
               f"{(r['wall'] - r['read']) / r['hits']:.2f} s a hit after reading")

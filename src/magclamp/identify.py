@@ -192,7 +192,7 @@ def identify(
     if hammer is not None:
         _, force = channel_si(rec, hammer, "force", sensitivity=hammer_sensitivity,
                               check_clipping=False)
-        force = remove_baseline(force, max(8, int(pre_trigger * fs)))
+        force -= float(np.mean(force[: max(8, int(pre_trigger * fs))]))  # our copy: in place
         impacts = find_impacts(t, force)
     else:
         a0 = acc - np.median(acc[: max(8, acc.size // 20)])

@@ -83,15 +83,17 @@ class Recording:
 
 
 def _checked(src: str, t: NDArray[np.float64], chans: dict[str, NDArray[np.float64]],
-             units: dict[str, str]) -> Recording:
+             units: dict[str, str], *, generated: bool = False) -> Recording:
     if t.size < 2:
         raise RecordingError(f"{src}: needs at least 2 samples; got {t.size}.")
-    if not np.isfinite(t).all():
-        raise RecordingError(f"{src}: time is not finite at sample "
-                             f"{int(np.flatnonzero(~np.isfinite(t))[0])}.")
-    bad = np.flatnonzero(~(np.diff(t) > 0))
-    if bad.size:
-        raise RecordingError(f"{src}: time not strictly increasing at sample {int(bad[0]) + 1}.")
+    if not generated:  # a time base made from a sample interval is valid by construction
+        if not np.isfinite(t).all():
+            raise RecordingError(f"{src}: time is not finite at sample "
+                                 f"{int(np.flatnonzero(~np.isfinite(t))[0])}.")
+        bad = np.flatnonzero(~(np.diff(t) > 0))
+        if bad.size:
+            raise RecordingError(f"{src}: time not strictly increasing at sample "
+                                 f"{int(bad[0]) + 1}.")
     if not chans:
         raise RecordingError(f"{src}: no channel besides time.")
     for name, x in chans.items():
@@ -180,7 +182,7 @@ def _read_tdms(path: Path, fs: float | None) -> Recording:
     dt = None
     for g in f.groups():
         for c in g.channels():
-            x = np.asarray(c[:], dtype=float)
+            x = np.asarray(c[:], dtype=np.float64)  # no copy when stored as float64
             key = c.name if c.name not in chans else f"{g.name}/{c.name}"
             chans[key] = x
             units[key] = str(c.properties.get("unit_string", "")).strip()
@@ -195,9 +197,10 @@ def _read_tdms(path: Path, fs: float | None) -> Recording:
     if len(n) != 1:
         raise RecordingError(f"{src}: channels have different lengths {sorted(n)} (truncated?).")
     size = n.pop()
+    del f  # the arrays kept are the file's own buffers; nothing else of it is needed
     t = np.arange(size, dtype=np.float64) * dt if dt else _time_base(src, size, fs,
                                                                      "wf_increment")
-    return _checked(src, t, chans, units)
+    return _checked(src, t, chans, units, generated=True)
 
 
 def _read_uff(path: Path, fs: float | None) -> Recording:
