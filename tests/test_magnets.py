@@ -115,6 +115,16 @@ def test_dipole_far_field():
     assert f.lateral_stiffness[0] == pytest.approx(3 * MU0 * m * m / (math.pi * z**5), rel=3e-3)
 
 
+def test_quadrature_is_converged():
+    # four times the panels changes nothing beyond rounding: the grid is not a tolerance
+    lay = MagnetLayout.clamp(D, H, J)
+    g = np.linspace(3e-3, 20e-3, 7)
+    a = magnet_forces(lay, g, 1e-3)
+    b = magnet_forces(lay, g, 1e-3, refine=4.0)
+    np.testing.assert_allclose(b.axial_force, a.axial_force, rtol=1e-12)
+    np.testing.assert_allclose(b.stiffness, a.stiffness, rtol=1e-10, atol=1e-9)
+
+
 def test_polarity_repels():
     a = CylinderMagnet(D, H, J)
     b = CylinderMagnet(D, H, J, polarity=-1)

@@ -124,7 +124,7 @@ def cmd_steady_state(a: argparse.Namespace) -> str:
 
 def _master(a: argparse.Namespace) -> Any:
     from . import motions
-    from .recordings import read_csv_channel
+    from .recordings import read_motion_channel
 
     spec = a.master
     kind, _, rest = spec.partition(":")
@@ -159,7 +159,7 @@ def _master(a: argparse.Namespace) -> Any:
                 f"--master {spec!r}: expected sine:AMP@FREQ, chirp:AMP@F0-F1, ramp:RATE or "
                 "hand:AMP@BANDWIDTH[,SEED]."
             ) from None
-    return read_csv_channel(Path(spec), a.channel, fs=fs)
+    return read_motion_channel(Path(spec), a.channel, fs=fs)
 
 
 def cmd_simulate(a: argparse.Namespace) -> str:
@@ -543,7 +543,7 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("simulate", help="simulate the slave for a master motion")
     _params_args(s)
     s.add_argument("--master", required=True,
-                   help="FILE (CSV), sine:AMP@FREQ, chirp:AMP@F0-F1, ramp:RATE, "
+                   help="FILE (a recording), sine:AMP@FREQ, chirp:AMP@F0-F1, ramp:RATE, "
                         "hand:AMP@BANDWIDTH[,SEED]")
     s.add_argument("--channel", default=None, help="column of the master in FILE")
     s.add_argument("--duration", default=None, help="duration of a generated motion (s)")

@@ -35,7 +35,6 @@ __all__ = [
 ]
 
 MU0 = 4e-7 * math.pi
-_REFINE = 1.0  # panels per shortest oscillation period (16 nodes each)
 
 #: Typical remanence (T) of sintered NdFeB grades, the middle of the usual range.
 GRADES: dict[str, float] = {
@@ -238,7 +237,7 @@ def _j1_over_x(x: np.ndarray) -> np.ndarray:
 
 
 def magnet_forces(layout: MagnetLayout, gaps: ArrayLike,
-                  offset: Sequence[float] | float = 0.0) -> MagnetForces:
+                  offset: Sequence[float] | float = 0.0, *, refine: float = 1.0) -> MagnetForces:
     """Axial and lateral forces and the in-plane stiffness of the slave at each gap.
 
     Parameters
@@ -249,6 +248,9 @@ def magnet_forces(layout: MagnetLayout, gaps: ArrayLike,
         Module-to-module gaps in m, > 0 (the magnet faces are ``gap + recess`` apart).
     offset : float or (float, float)
         In-plane displacement of the slave in m (a float is along x).
+    refine : float
+        Quadrature panels (16 nodes each) per shortest oscillation period; 1 is
+        converged to ~1e-15 (4 changes the results by 2e-15).
 
     Returns
     -------
@@ -294,7 +296,7 @@ def magnet_forces(layout: MagnetLayout, gaps: ArrayLike,
     geo = np.array(list(keys))  # (u, 5): radii, heights, distance
     a, b, h1, h2, su = (geo[:, i] for i in range(5))
     kmax = 40.0 / float(faces.min())
-    width = 2 * math.pi / float(np.max(a + b + su)) / _REFINE
+    width = 2 * math.pi / float(np.max(a + b + su)) / refine
     k, wk = _k_grid(kmax, width)
     ka, kb, ks = k[None, :] * a[:, None], k[None, :] * b[:, None], k[None, :] * su[:, None]
     base = special.j1(ka) * special.j1(kb) * (1 - np.exp(-k * h1[:, None])) \

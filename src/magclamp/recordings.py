@@ -30,7 +30,7 @@ __all__ = [
     "channel_si",
     "parse_sensitivity",
     "read_csv",
-    "read_csv_channel",
+    "read_motion_channel",
     "read_recording",
 ]
 
@@ -393,7 +393,7 @@ def _refuse_clipped(src: str, key: str, x: NDArray[np.float64]) -> None:
                                  f"sample {i}.")
 
 
-def read_csv_channel(path: Path, channel: str | None, *, fs: float | None = None
+def read_motion_channel(path: Path, channel: str | None, *, fs: float | None = None
                      ) -> MasterMotion:
     """Read one channel of a recording as a master motion (displacement in m)."""
     from .motions import MasterMotion
