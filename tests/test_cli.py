@@ -87,6 +87,17 @@ def test_simulate_writes_csv_and_json(tmp_path, capsys):
     assert out_csv.read_text().splitlines()[0] == "time,r1,r2,v2,stuck"
 
 
+def test_simulate_equivalent_with_given_amplitude(capsys):
+    code, out, _ = run(["simulate", *CLAMP, "--master", "sine:2mm@2Hz", "--duration", "1",
+                        "--fs", "1kHz", "--model", "equivalent", "--equivalent-amplitude",
+                        "2mm", "--equivalent-frequency", "2Hz", "--json"], capsys)
+    # Eq. (4) with the textbook amplitude at 2 mm, 2 Hz (test_model: 648.2 N s/m at C = 0)
+    assert code == 0 and json.loads(out)["equivalent_damping"] == pytest.approx(648, rel=0.01)
+    code, _, err = run(["simulate", *CLAMP, "--master", "sine:2mm@2Hz", "--duration", "1",
+                        "--fs", "1kHz", "--equivalent-amplitude", "2mm"], capsys)
+    assert code == 2 and "go with --model equivalent" in err
+
+
 def test_simulate_from_a_csv_master_leaves_it_untouched(tmp_path, capsys):
     t = np.arange(1000) / 1000.0
     src = tmp_path / "master.csv"

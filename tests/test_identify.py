@@ -174,7 +174,7 @@ def test_clipped_and_no_impact(tmp_path):
     noise_only = Recording(t, {"hammer": rng.normal(0, 1e-4, t.size),
                                "slave": rng.normal(0, 1e-4, t.size)},
                            {"hammer": "V", "slave": "V"}, "noise.csv")
-    with pytest.raises(RecordingError, match="no impact found"):
+    with pytest.raises(RecordingError, match=r"noise\.csv: no impact found"):
         identify(noise_only, MASS, hammer="hammer", sensitivity=1e-3, hammer_sensitivity=1e-3)
     dead = Recording(t, {"slave": np.full(t.size, 0.02)}, {"slave": "V"}, "dead.csv")
     with pytest.raises(RecordingError, match="constant"):

@@ -169,7 +169,18 @@ def cmd_simulate(a: argparse.Namespace) -> str:
 
     params = _params(a)
     mm = _master(a)
-    res = simulate(params, mm.t, mm.r1, a.model)
+    eq: dict[str, float] = {}
+    if a.equivalent_amplitude is not None:
+        eq["amplitude"] = parse_quantity(a.equivalent_amplitude, "length",
+                                         "--equivalent-amplitude")
+    if a.equivalent_frequency is not None:
+        eq["frequency"] = parse_quantity(a.equivalent_frequency, "frequency",
+                                         "--equivalent-frequency")
+    if eq and a.model != "equivalent":
+        raise InputError("--equivalent-amplitude/--equivalent-frequency go with "
+                         "--model equivalent.")
+    res = simulate(params, mm.t, mm.r1, a.model, amplitude=eq.get("amplitude"),
+                   frequency=eq.get("frequency"))
     if a.out:
         import io as _io
 
@@ -549,6 +560,10 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--duration", default=None, help="duration of a generated motion (s)")
     s.add_argument("--fs", default=None, help="sample rate (Hz): generator, or FILE without time")
     s.add_argument("--model", default="coulomb", choices=["coulomb", "equivalent", "none"])
+    s.add_argument("--equivalent-amplitude", default=None,
+                   help="master amplitude for C_eq (default: the dominant component's)")
+    s.add_argument("--equivalent-frequency", default=None,
+                   help="master frequency for C_eq (default: the dominant component's)")
     s.add_argument("--out", default=None, help="CSV of time, r1, r2, v2, stuck")
     s.add_argument("--plot", default=None, help="PNG of master, slave and stick intervals")
     _common(s)

@@ -193,7 +193,10 @@ def identify(
         _, force = channel_si(rec, hammer, "force", sensitivity=hammer_sensitivity,
                               check_clipping=False)
         force -= float(np.mean(force[: max(8, int(pre_trigger * fs))]))  # our copy: in place
-        impacts = find_impacts(t, force)
+        try:
+            impacts = find_impacts(t, force)
+        except RecordingError as exc:
+            raise RecordingError(f"{rec.source}: {exc}") from None
     else:
         a0 = acc - np.median(acc[: max(8, acc.size // 20)])
         i = int(np.argmax(np.abs(a0)))
@@ -224,17 +227,20 @@ def identify(
                                  "is too short to analyse.")
         kw: dict[str, Any] = {"start": start, "force": fw, "integration": integ}
         others: dict[str, Estimate | str] = {}
-        if method in ("auto", "all"):
-            df = estimators.decay_fit(tw, aw, m, **kw)
-            chosen = df if df.decay != "viscous" else estimators.nls(tw, aw, m, **kw)
-            if method == "all":
-                for name, fn in estimators.METHODS.items():
-                    try:
-                        others[name] = fn(tw, aw, m, **kw)
-                    except RecordingError as exc:
-                        others[name] = str(exc)
-        else:
-            chosen = estimators.METHODS[method](tw, aw, m, **kw)
+        try:
+            if method in ("auto", "all"):
+                df = estimators.decay_fit(tw, aw, m, **kw)
+                chosen = df if df.decay != "viscous" else estimators.nls(tw, aw, m, **kw)
+            else:
+                chosen = estimators.METHODS[method](tw, aw, m, **kw)
+        except RecordingError as exc:
+            raise RecordingError(f"{rec.source}: hit at {imp.time:.3f} s: {exc}") from None
+        if method == "all":
+            for name, fn in estimators.METHODS.items():
+                try:
+                    others[name] = fn(tw, aw, m, **kw)
+                except RecordingError as exc:
+                    others[name] = str(exc)
         n_cycles = chosen.omega_d / (2 * math.pi) * (tw[-1] - tw[start])
         if n_cycles < 10:
             warnings.append(f"hit at {imp.time:.3f} s: only {n_cycles:.0f} cycles analysed.")
