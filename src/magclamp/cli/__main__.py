@@ -1,0 +1,7 @@
+"""``python -m magclamp.cli``."""
+
+import sys
+
+from . import main
+
+sys.exit(main())
