@@ -12,15 +12,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
-import control
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ._validation import check_scalar
 from .errors import InputError
 from .parameters import ClampParameters
+
+if TYPE_CHECKING:  # python-control takes ~1 s to import: only where a TF is built
+    import control
 
 __all__ = [
     "AmplitudeFormula",
@@ -55,6 +57,8 @@ def transfer_function(params: ClampParameters) -> control.TransferFunction:
     >>> float(abs(transfer_function(p)(0)))
     1.0
     """
+    import control
+
     m, c, k = params.mass, params.damping, params.stiffness
     return control.tf([c, k], [m, c, k])
 
@@ -87,6 +91,8 @@ def equivalent_transfer_function(
     it so that zero friction gives Eq. (3) exactly. At the paper's values ``C`` is
     < 1 % of ``C_eq``.
     """
+    import control
+
     ceq = check_scalar("equivalent_damping", equivalent_damping, "N s/m", ge=0.0)
     m, c, k = params.mass, params.damping, params.stiffness
     if coupling == "paper":

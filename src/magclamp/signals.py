@@ -7,7 +7,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy import optimize, signal
 
 from .errors import InputError, RecordingError
 
@@ -69,6 +68,8 @@ def dominant_component(t: NDArray[np.float64], x: NDArray[np.float64]) -> Domina
     >>> round(c.amplitude, 6), round(c.frequency, 4)
     (0.003, 2.5)
     """
+    from scipy import optimize
+
     n = t.size
     if n < 8:
         raise InputError(f"need at least 8 samples to find a dominant component; got {n}.")
@@ -255,6 +256,8 @@ def integrate(
     high-pass removes them, at the price of everything below the cut-off. Choose the
     cut-off well below the motion of interest (the clamp: ~24 Hz natural frequency).
     """
+    from scipy import signal
+
     st = settings or Integration()
     if st.cutoff <= 0:
         raise InputError(f"integration cut-off must be > 0 Hz; got {st.cutoff!r}.")
@@ -293,6 +296,8 @@ def displacement_filter(
     like with one integrated from acceleration; the offsets that friction leaves when the
     motion stops are removed from both.
     """
+    from scipy import signal
+
     st = settings or Integration()
     fs = (t.size - 1) / (t[-1] - t[0])
     if st.method == "fft":
