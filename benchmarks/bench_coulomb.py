@@ -144,6 +144,10 @@ def part2():
           f"{t_ours / t_lf:5.2f}x (target <= 5x)")
 
 
+def best(fn, repeat=5):
+    return min(timed(fn)[0] for _ in range(repeat))
+
+
 def part3():
     t = np.arange(100_001) / 10_000.0  # 10 s at 10 kHz
     u = master(t)
@@ -151,17 +155,21 @@ def part3():
              for k in np.linspace(3000, 15000, 8) for f in np.linspace(4.0, 12.0, 8)]
     simulate_batch(cases[:2], t, u)
     simulate(cases[0], t, u)
-    t_serial, _ = timed(lambda: [simulate(c, t, u) for c in cases])
-    t_batch, _ = timed(lambda: simulate_batch(cases, t, u))
     cores = numba.get_num_threads()
+    t_serial = best(lambda: [simulate(c, t, u) for c in cases])
+    t_batch = best(lambda: simulate_batch(cases, t, u))
+    numba.set_num_threads(1)
+    t_one = best(lambda: simulate_batch(cases, t, u))
+    numba.set_num_threads(cores)
     n = len(cases)
     print(f"3. batch: {n} parameter sets x 10 s at 10 kHz, {cores} threads "
-          f"({os.cpu_count()} cores)")
-    print(f"   one by one (simulate)   {t_serial:6.3f} s   {n / t_serial:7.1f} cases/s")
-    print(f"   simulate_batch          {t_batch:6.3f} s   {n / t_batch:7.1f} cases/s, "
-          f"{n / t_batch / cores:6.1f} cases/s per core, "
-          f"{n * t.size / t_batch / cores / 1e6:5.1f} M samples/s per core, "
-          f"speed-up {t_serial / t_batch:4.2f}x")
+          f"({os.cpu_count()} cores), best of 5")
+    print(f"   one by one (simulate)     {t_serial:6.3f} s   {n / t_serial:7.1f} cases/s")
+    print(f"   simulate_batch, 1 thread  {t_one:6.3f} s   {n / t_one:7.1f} cases/s")
+    print(f"   simulate_batch, {cores} threads {t_batch:6.3f} s   {n / t_batch:7.1f} cases/s = "
+          f"{n / t_batch / cores:6.1f} cases/s per core "
+          f"({n * t.size / t_batch / cores / 1e6:4.1f} M samples/s per core); "
+          f"{t_one / t_batch:4.2f}x over 1 thread, {t_serial / t_batch:4.2f}x over one by one")
 
 
 if __name__ == "__main__":
