@@ -51,6 +51,21 @@ def test_round_trip_with_coulomb_friction(row):
     assert lo < 0.3 < hi or abs(res.friction_force - 0.3) < 0.01
 
 
+def test_plate_in_place_decay_of_about_one_cycle():
+    # the paper's impact test with the plate (Fig. 14): F_k = 11.3 N stops the slave
+    # within about a cycle, no clean sinusoid, and the log decrement fails; the
+    # friction-aware fit must not (measured: F_k 11.39 N, K within 0.3 %)
+    p = ClampParameters(mass=MASS, stiffness=14966.0, damping=0.909, friction_force=11.3)
+    test = synth_impact(p, noise=0.01, seed=2, peak_force=500.0, full_scale=5.0)
+    res = _identify(test)
+    assert res.decay in ("coulomb", "mixed")
+    assert res.friction_force == pytest.approx(11.3, rel=0.03)
+    assert res.stiffness == pytest.approx(14966.0, rel=0.01)
+    assert any("cycles" in w for w in res.warnings)
+    with pytest.raises(RecordingError, match="too short"):
+        _identify(test, method="paper")
+
+
 def test_pure_coulomb_decay_is_recognised():
     p = ClampParameters(mass=MASS, stiffness=14967.0, damping=0.0, friction_force=0.3)
     res = _identify(synth_impact(p, noise=0.01, seed=2, peak_force=200.0))
