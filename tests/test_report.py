@@ -25,4 +25,6 @@ def test_demo_writes_a_self_contained_report(tmp_path, capsys):
     assert "VIRTUAL EXPERIMENTS" in text
     assert "Figure 8." in text
     assert sorted(p.name for p in out.iterdir()) == ["recordings", "report.html"]
-    assert len(list((out / "recordings").iterdir())) == 7  # 5 impact + 2 hand recordings
+    # 5 string-rig impacts, 1 with the plate in place, 2 hand-driven recordings
+    assert len(list((out / "recordings").iterdir())) == 8
+    assert "impact_plate_5.04mm.tdms" in text

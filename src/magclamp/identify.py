@@ -241,7 +241,7 @@ def identify(
                     others[name] = fn(tw, aw, m, **kw)
                 except RecordingError as exc:
                     others[name] = str(exc)
-        n_cycles = chosen.omega_d / (2 * math.pi) * (tw[-1] - tw[start])
+        n_cycles = float(chosen.omega_d / (2 * math.pi) * (tw[-1] - tw[start]))
         theta = chosen.info.get("theta")
         if chosen.friction_force > 0 and isinstance(theta, list):
             # a frictional decay stops after A0 / (4 F_k / K) cycles

@@ -170,8 +170,11 @@ def cmd_validate(a: argparse.Namespace) -> str:
     params = _validation_params(a)
     sens = None if a.sensitivity is None else parse_sensitivity(a.sensitivity, "acceleration")
     fit = tuple(x.strip() for x in a.fit.split(",")) if a.fit else None
+    from ..signals import Integration
+
+    integ = Integration(a.integration, parse_quantity(a.cutoff, "frequency", "--cutoff"))
     res = validate(read_recording(Path(a.file)), params, master=a.master, slave=a.slave,
-                   sensitivity=sens, fit=fit)
+                   sensitivity=sens, fit=fit, integration=integ)
     if a.plot:
         from ..report.figures import save_figure, validation_figure
 
@@ -304,6 +307,9 @@ def register(sub: Any) -> None:
     s.add_argument("--params", default=None, help="JSON written by magclamp identify")
     s.add_argument("--gap", default=None, help="parameters from the paper's tables at a gap")
     s.add_argument("--fit", default=None, help="fit friction[,stiffness,damping]")
+    s.add_argument("--integration", default="fft", choices=["fft", "highpass"],
+                   help="how acceleration becomes displacement (default fft)")
+    s.add_argument("--cutoff", default="0.2Hz", help="integration high-pass corner (Hz)")
     s.add_argument("--plot", default=None, help="PNG like the paper's Fig. 17")
     common(s)
     s.set_defaults(func=cmd_validate)

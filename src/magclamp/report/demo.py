@@ -166,6 +166,11 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
         p_row = ClampParameters(mass=paper.MASS, stiffness=row.stiffness, damping=row.damping)
         test = synth_impact(p_row, noise=0.01, seed=int(row.gap * 1e4), hits=2)
         write_recording(test.recording, recs / f"impact_{row.gap * 1e3:g}mm.tdms")
+    # with the plate in place (the paper's Fig. 14) friction stops the slave within a cycle:
+    # the log decrement fails there, the friction-aware fit finds F_k
+    plate = synth_impact(paper_gap_parameters(5.04e-3).params, noise=0.01, seed=2,
+                         peak_force=500.0, full_scale=5.0)
+    write_recording(plate.recording, recs / "impact_plate_5.04mm.tdms")
     for gap in (5.04e-3, 7.55e-3):
         hand = synth_hand(paper_gap_parameters(gap).params, seed=int(gap * 1e5))
         write_recording(hand.recording, recs / f"hand_{gap * 1e3:g}mm.csv")

@@ -94,18 +94,19 @@ def add_identification(rep: Report, inp: Inputs, *, mass: float, sensitivity: fl
                            hammer_sensitivity=hammer_sensitivity)
         except MagclampError as exc:
             rows.append([f.name, "-" if gap is None else gap * 1e3, "-", "-", "-", "-", "-",
-                         f"not identified: {exc}"])
+                         "-", f"not identified: {exc}"])
             continue
         first = first or res
-        if gap is not None:
+        if gap is not None and res.decay == "viscous":  # the string rig: Fig. 12's data
             by_gap[gap] = res
         iv = res.intervals.get("stiffness")
         rows.append([f.name, "-" if gap is None else gap * 1e3, res.omega_n, res.zeta,
                      res.stiffness, "-" if iv is None else f"{iv[0]:.0f}-{iv[1]:.0f}",
-                     res.damping, f"{res.decay}, {res.method}, {len(res.hits)} hit(s)"])
+                     res.damping, res.friction_force,
+                     f"{res.decay}, {res.method}, {len(res.hits)} hit(s)"])
     rep.table("Identified parameters per recording (95 % interval of the stiffness).",
               ["file", "gap (mm)", "omega_n (rad/s)", "zeta", "K (N/m)", "K interval (N/m)",
-               "C (N s/m)", "decay, method"], rows, left=1)
+               "C (N s/m)", "F_k (N)", "decay, method"], rows, left=1)
     if first is not None:
         rep.figure(figures.decay_figure(first),
                    f"Decay after the first hit of {Path(first.source).name} (the paper's "
