@@ -245,8 +245,9 @@ def identify(
         theta = chosen.info.get("theta")
         if chosen.friction_force > 0 and isinstance(theta, list):
             # a frictional decay stops after A0 / (4 F_k / K) cycles
-            a0 = math.hypot(theta[3], theta[4] / chosen.omega_n)
-            n_cycles = min(n_cycles, a0 * chosen.stiffness / (4 * chosen.friction_force))
+            amp0 = math.hypot(theta[3], theta[4] / chosen.omega_n)
+            n_cycles = min(n_cycles,
+                           float(amp0 * chosen.stiffness / (4 * chosen.friction_force)))
         if n_cycles < 10:
             warnings.append(f"hit at {imp.time:.3f} s: only {n_cycles:.0f} cycles analysed.")
         if isinstance(others.get("frf"), Estimate):
