@@ -53,7 +53,7 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
     )
 
     _progress(quiet, "parameters and tables")
-    rep.heading("1. The clamp at the 5.04 mm gap")
+    rep.heading("The clamp at the 5.04 mm gap")
     rep.table("Parameters (Eq. 14, Table 1 at 5 mm, Table 2 at 5.04 mm).",
               ["quantity", "value", "unit"],
               [["slave mass m", p.mass, "kg"], ["lateral stiffness K_r", p.stiffness, "N/m"],
@@ -66,7 +66,7 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
                ["breakaway amplitude 4 F_k/(pi K)", p.breakaway_amplitude * 1e3, "mm"]],
               left=1)
 
-    rep.heading("2. The paper's tables, recomputed")
+    rep.heading("The paper's tables, recomputed")
     rep.table("Table 1 of the paper with K = m omega_n^2 (Eq. 12) and C = 2 sqrt(K m) zeta "
               "(Eq. 13) recomputed from the printed omega_n and zeta.",
               ["gap (mm)", "omega_n (rad/s)", "K (N/m)", "zeta", "C (N s/m)",
@@ -85,7 +85,7 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
                 r["breakaway_amplitude"] * 1e3, r["stiffness_source"]] for r in s["table2"]])
 
     _progress(quiet, "transfer functions")
-    rep.heading("3. Transfer functions (Eq. 3 and Eq. 7)")
+    rep.heading("Transfer functions (Eq. 3 and Eq. 7)")
     fr = np.logspace(-1, 2.5, 600)
     cases = [(f"Eq. (3), gap {r.gap * 1e3:g} mm", p.with_(stiffness=r.stiffness,
               damping=r.damping), 0.0) for r in paper.TABLE1]
@@ -99,7 +99,7 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
                "stiffness and damping, and Eq. (7) at 5.04 mm with the equivalent damping of "
                "Eq. (4) for two master amplitudes at 2 Hz.")
 
-    rep.heading("4. Stiffness versus gap (the paper's Fig. 12)")
+    rep.heading("Stiffness versus gap (the paper's Fig. 12)")
     a, length = paper.axial_force_fit()
     gi = np.linspace(4e-3, 15e-3, 100)
     rep.figure(figures.stiffness_gap_figure(
@@ -114,6 +114,7 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
     from ..calibration import calibrate_magnets
     from ..magnets import magnet_forces
 
+    rep.heading("Magnets: attraction and stiffness from geometry")
     cal = calibrate_magnets()
     gm = np.linspace(3e-3, 16e-3, 60)
     rep.figure(figures.magnets_figure(magnet_forces(cal.layout, gm), calibration=cal),
@@ -129,7 +130,7 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
                   cal.stiffness_ratio, strict=True)])
 
     _progress(quiet, "steady state and regime map")
-    rep.heading("5. Steady state under harmonic master motion")
+    rep.heading("Steady state under harmonic master motion")
     rows = []
     for y, f in ((2e-3, 2.0), (2e-3, 20.0), (2e-3, 50.0), (5e-3, 30.0), (5e-3, 3.0),
                  (0.7e-3, 3.0)):
