@@ -86,8 +86,9 @@ def add_identification(rep: Report, inp: Inputs, *, mass: float, sensitivity: fl
                       "(Table 1 parameters, 1 % noise, 16-bit quantisation, sensor outputs in "
                       "volts), not measurements.", note=True)
     rows, by_gap = [], {}
-    first: IdentificationResult | None = None
-    for f, rec, gap in inp.impacts:
+    shown: dict[str, IdentificationResult] = {}  # the first decay of each kind, for figures
+    order = sorted(inp.impacts, key=lambda x: (x[2] is None, x[2] or 0.0, x[0].name))
+    for f, rec, gap in order:
         hammer = "hammer" if "hammer" in rec.channels else None
         try:
             res = identify(rec, mass, hammer=hammer, sensitivity=sensitivity,
@@ -96,7 +97,7 @@ def add_identification(rep: Report, inp: Inputs, *, mass: float, sensitivity: fl
             rows.append([f.name, "-" if gap is None else gap * 1e3, "-", "-", "-", "-", "-",
                          "-", f"not identified: {exc}"])
             continue
-        first = first or res
+        shown.setdefault("viscous" if res.decay == "viscous" else "friction", res)
         if gap is not None and res.decay == "viscous":  # the string rig: Fig. 12's data
             by_gap[gap] = res
         iv = res.intervals.get("stiffness")
@@ -107,12 +108,16 @@ def add_identification(rep: Report, inp: Inputs, *, mass: float, sensitivity: fl
     rep.table("Identified parameters per recording (95 % interval of the stiffness).",
               ["file", "gap (mm)", "omega_n (rad/s)", "zeta", "K (N/m)", "K interval (N/m)",
                "C (N s/m)", "F_k (N)", "decay, method"], rows, left=1)
-    if first is not None:
-        rep.figure(figures.decay_figure(first),
-                   f"Decay after the first hit of {Path(first.source).name} (the paper's "
-                   "Fig. 10): acceleration with the fitted model, and the displacement "
-                   "integrated from it with the fitted envelope and the peaks the paper's "
-                   "method uses.")
+    for kind, res in shown.items():
+        what = ("a viscous decay (the paper's Fig. 10)" if kind == "viscous" else
+                "a decay stopped by friction, where the paper's method fails (its Fig. 14); "
+                "the fit uses the acceleration, since integration cannot keep the offset "
+                "where friction holds the slave")
+        rep.figure(figures.decay_figure(res),
+                   f"Decay after the first hit of {Path(res.source).name}, {what}: "
+                   "acceleration with the fitted model, and the displacement integrated "
+                   "from it with the fitted envelope and, where it applies, the peaks the "
+                   "paper's method uses.")
     if len(by_gap) >= 4:
         g = np.array(sorted(by_gap))
         k = np.array([by_gap[x].stiffness for x in g])
