@@ -112,6 +112,15 @@ def test_several_hits_and_warnings():
     assert any("double hit" in w for w in dbl.warnings)
 
 
+def test_a_hand_driven_recording_is_not_an_impact_test():
+    from magclamp.calibration import paper_gap_parameters
+    from magclamp.synth import synth_hand
+
+    hand = synth_hand(paper_gap_parameters(5.04e-3).params, seed=1, duration=4.0)
+    with pytest.raises(RecordingError, match="is this an impact test"):
+        identify(hand.recording, MASS, channel="slave", sensitivity=hand.sensitivity)
+
+
 def test_identify_without_hammer_channel():
     p = ClampParameters(mass=MASS, stiffness=14967.0, damping=0.909)
     test = synth_impact(p, noise=0.01, seed=1)

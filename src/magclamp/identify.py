@@ -203,6 +203,12 @@ def identify(
         lo = i
         while lo > 0 and abs(a0[lo - 1]) > 0.05 * abs(a0[i]):
             lo -= 1
+        pre = a0[max(0, lo - int(pre_trigger * fs)): lo]
+        quiet = float(np.sqrt(np.mean(pre**2))) / abs(a0[i]) if pre.size else 0.0
+        if quiet > 0.1:
+            raise RecordingError(
+                f"{rec.source}: no impact found: before its largest spike the signal is not "
+                f"quiet ({quiet:.0%} of the peak); is this an impact test? Give --hammer.")
         impacts = [Impact(lo, float(t[lo]), i + 1, float("nan"), float(t[i] - t[lo]))]
     warnings: list[str] = []
     hits: list[HitResult] = []
