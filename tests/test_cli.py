@@ -237,3 +237,17 @@ def test_report_command(tmp_path, capsys):
     capsys.readouterr()
     assert main(["report", str(tmp_path / "nothing"), "--out", str(out)]) == 2
     assert "no such file or folder" in capsys.readouterr().err
+
+
+def test_parameters_command(capsys):
+    code, out, _ = run(["parameters", "--panel", "2.54mm", "--json"], capsys)
+    d = json.loads(out)
+    assert code == 0 and d["gap"] == pytest.approx(5.04e-3)
+    # the Table 1 fit at 5.04 mm (gap_parameters doctest: 14789 N/m) and mu_k F_z
+    assert d["parameters"]["stiffness"] == pytest.approx(14789, abs=1)
+    assert "Table 1 fit" in d["sources"]["stiffness"]
+    code, out, _ = run(["parameters", "--panel", "3mm", "--source", "magnets", "--diameter",
+                        "12.7mm"], capsys)
+    assert code == 0 and "magnet model" in out
+    code, _, err = run(["parameters", "--panel=-1mm"], capsys)
+    assert code == 2 and "`panel_thickness` must be >= 0 m" in err

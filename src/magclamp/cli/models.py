@@ -205,6 +205,34 @@ def cmd_magnets(a: argparse.Namespace) -> str:
     return grid_table(title, head, list(zip(*cols, strict=True)))
 
 
+def cmd_parameters(a: argparse.Namespace) -> str:
+    """Run ``magclamp parameters``."""
+    from ..calibration import gap_parameters
+    from ..magnets import MagnetLayout
+
+    layout = None
+    if a.source == "magnets" and a.diameter is not None:
+        d = parse_quantity(a.diameter, "length", "--diameter")
+        layout = MagnetLayout.clamp(d, d, parse_quantity(a.polarization, "flux_density",
+                                                         "--polarization"),
+                                    recess=parse_quantity(a.recess, "length", "--recess"))
+    gp = gap_parameters(parse_quantity(a.panel, "length", "--panel"),
+                        parse_quantity(a.pad, "length", "--pad"), source=a.source,
+                        mass=parse_quantity(a.mass, "mass", "--mass"),
+                        friction_coefficient=float(a.friction_coefficient), layout=layout)
+    d = {"gap": gp.gap, "axial_force": gp.axial_force, "parameters": gp.params.as_dict(),
+         "sources": gp.sources}
+    if a.json:
+        return json.dumps(d)
+    p = gp.params
+    rows = [("gap (panel + pads)", gp.gap * 1e3, "mm"), ("axial force F_z", gp.axial_force, "N"),
+            ("stiffness", p.stiffness, "N/m"), ("damping", p.damping, "N s/m"),
+            ("friction force", p.friction_force, "N"), ("omega_n", p.omega_n, "rad/s"),
+            ("dead band F_k/K", p.dead_band * 1e3, "mm"),
+            ("breakaway amplitude", p.breakaway_amplitude * 1e3, "mm")]
+    return table(rows) + "\n\n" + "\n".join(f"{k}: {v}" for k, v in gp.sources.items())
+
+
 def register(sub: Any) -> None:
     """Add these commands to the ``magclamp`` subparsers."""
     s = sub.add_parser("steady-state", help="periodic steady state under harmonic master motion")
@@ -231,6 +259,20 @@ def register(sub: Any) -> None:
     s.add_argument("--plot", default=None, help="PNG of master, slave and stick intervals")
     common(s)
     s.set_defaults(func=cmd_simulate)
+
+    s = sub.add_parser("parameters", help="clamp parameters for a panel thickness")
+    s.add_argument("--panel", required=True, help="panel thickness (m), e.g. 3mm")
+    s.add_argument("--pad", default="2.5mm", help="both slide pads together (m)")
+    s.add_argument("--source", default="measured", choices=["measured", "magnets"],
+                   help="the paper's measured tables (fits) or the magnet model")
+    s.add_argument("--mass", default="0.67kg", help="slave mass (kg)")
+    s.add_argument("--friction-coefficient", default="0.17", help="mu_k of pad on panel")
+    s.add_argument("--diameter", default=None,
+                   help="magnets: diameter = height (default: calibrated to Table 2)")
+    s.add_argument("--polarization", default="1.3T", help="magnets: polarisation (T)")
+    s.add_argument("--recess", default="0", help="magnets: extra face distance (m)")
+    common(s)
+    s.set_defaults(func=cmd_parameters)
 
     s = sub.add_parser("paper", help="the paper's tables, recomputed, and its errata")
     common(s)
