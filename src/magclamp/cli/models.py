@@ -212,8 +212,8 @@ def cmd_parameters(a: argparse.Namespace) -> str:
 
     layout = None
     if a.source == "magnets" and a.diameter is not None:
-        d = parse_quantity(a.diameter, "length", "--diameter")
-        layout = MagnetLayout.clamp(d, d, parse_quantity(a.polarization, "flux_density",
+        dia = parse_quantity(a.diameter, "length", "--diameter")
+        layout = MagnetLayout.clamp(dia, dia, parse_quantity(a.polarization, "flux_density",
                                                          "--polarization"),
                                     recess=parse_quantity(a.recess, "length", "--recess"))
     gp = gap_parameters(parse_quantity(a.panel, "length", "--panel"),
