@@ -236,17 +236,23 @@ def identify(
         try:
             if method in ("auto", "all"):
                 df = estimators.decay_fit(tw, aw, m, **kw)
+                others["decay-fit"] = df
                 chosen = df if df.decay != "viscous" else estimators.nls(tw, aw, m, **kw)
+                others[chosen.method] = chosen
             else:
                 chosen = estimators.METHODS[method](tw, aw, m, **kw)
         except RecordingError as exc:
             raise RecordingError(f"{rec.source}: hit at {imp.time:.3f} s: {exc}") from None
-        if method == "all":
+        if method == "all":  # the rest of the estimators, beside the two already run
             for name, fn in estimators.METHODS.items():
+                if name in others:
+                    continue
                 try:
                     others[name] = fn(tw, aw, m, **kw)
                 except RecordingError as exc:
                     others[name] = str(exc)
+        else:
+            others = {}
         n_cycles = float(chosen.omega_d / (2 * math.pi) * (tw[-1] - tw[start]))
         theta = chosen.info.get("theta")
         if chosen.friction_force > 0 and isinstance(theta, list):
