@@ -18,7 +18,7 @@ from scipy import optimize, signal, stats
 
 from .errors import RecordingError
 from .parameters import ClampParameters
-from .signals import Integration, integrate
+from .signals import Integration, integrate, sample_rate
 
 __all__ = ["METHODS", "Estimate"]
 
@@ -73,13 +73,21 @@ def _from_modal(method: str, mass: float, omega_d: float, sigma: float,
                     info=info if isinstance(info, dict) else {}, **extra)  # type: ignore[arg-type]
 
 
+def _damped(wn: float, zeta: float, cov: NDArray[np.float64]
+            ) -> tuple[float, float, NDArray[np.float64]]:
+    """``(omega_d, sigma)`` and their covariance from ``(omega_n, zeta)`` and theirs."""
+    root = math.sqrt(max(1 - zeta * zeta, 1e-300))
+    jac = np.array([[root, -wn * zeta / root], [zeta, wn]])
+    return wn * math.sqrt(max(1 - zeta * zeta, 0.0)), zeta * wn, jac @ cov @ jac.T
+
+
 def _decay_frequency(t: NDArray[np.float64], a: NDArray[np.float64]) -> float:
     """Peak of the rectangular-window spectrum, in Hz, above 0.5 Hz.
 
     A taper (Hann) would weight away a decay that starts at the segment's beginning, as
     every decay after a hit does; a rectangular window keeps it.
     """
-    fs = (t.size - 1) / (t[-1] - t[0])
+    fs = sample_rate(t)
     nfft = 8 * (1 << math.ceil(math.log2(t.size)))
     spec = np.abs(np.fft.rfft(a - a.mean(), nfft))
     freq = np.fft.rfftfreq(nfft, 1 / fs)
@@ -93,7 +101,7 @@ def _decay_frequency(t: NDArray[np.float64], a: NDArray[np.float64]) -> float:
 
 
 def _band(t: NDArray[np.float64], a: NDArray[np.float64], f0: float) -> NDArray[np.float64]:
-    fs = (t.size - 1) / (t[-1] - t[0])
+    fs = sample_rate(t)
     sos = signal.butter(2, [0.6 * f0, min(1.4 * f0, 0.45 * fs)], btype="bandpass", fs=fs,
                         output="sos")
     return signal.sosfiltfilt(sos, a - a.mean())
@@ -101,7 +109,7 @@ def _band(t: NDArray[np.float64], a: NDArray[np.float64], f0: float) -> NDArray[
 
 def _peaks(t: NDArray[np.float64], y: NDArray[np.float64], f0: float
            ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    fs = (t.size - 1) / (t[-1] - t[0])
+    fs = sample_rate(t)
     idx, _ = signal.find_peaks(y, distance=max(1, int(0.7 * fs / f0)))
     # refine each peak with a parabola through its neighbours
     idx = idx[(idx > 0) & (idx < y.size - 1)]
@@ -257,15 +265,14 @@ def frf(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start: i
     tt = t - t[0]
     tau = tt[-1] / math.log(100.0)
     w = np.exp(-tt / tau)
-    fs_ = (t.size - 1) / (t[-1] - t[0])
+    fs = sample_rate(t)
     hot = np.flatnonzero(np.abs(force) > 0.05 * np.max(np.abs(force)))
-    margin = int(1e-3 * fs_) + 1
+    margin = int(1e-3 * fs) + 1
     fwin = np.zeros_like(force)
     lo, hi = max(hot[0] - margin, 0), min(hot[-1] + margin + 1, force.size)
     fwin[lo:hi] = force[lo:hi]
     force = fwin
     nfft = 8 * (1 << math.ceil(math.log2(tt.size)))
-    fs = (t.size - 1) / (t[-1] - t[0])
     fa, ff = np.fft.rfft(a * w, nfft), np.fft.rfft(force * w, nfft)
     freq = np.fft.rfftfreq(nfft, 1 / fs)
     h1 = fa * np.conj(ff) / np.maximum(np.abs(ff) ** 2, 1e-300)
@@ -287,11 +294,7 @@ def frf(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start: i
     dof = 2 * om.size - 3
     s2 = float(sol.fun @ sol.fun) / dof
     cov3 = s2 * np.linalg.pinv(sol.jac.T @ sol.jac)
-    sig_w = z * wn
-    wd = wn * math.sqrt(max(1 - z * z, 0.0))
-    jac = np.array([[math.sqrt(max(1 - z * z, 0.0)), -wn * z / math.sqrt(max(1 - z * z, 1e-300)),
-                     0.0], [z, wn, 0.0]])  # d(omega_d, sigma_w)/d(omega_n, zeta, m)
-    cov = jac @ cov3 @ jac.T
+    wd, sig_w, cov = _damped(wn, z, cov3[:2, :2])
     # frequency points of a zero-padded spectrum are not independent
     cov = cov * 8.0
     return _from_modal("frf", mass, wd, sig_w - 1.0 / tau, cov, max(dof // 8, 1),
@@ -370,11 +373,7 @@ def decay_fit(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, st
         best = "mixed" if fits["mixed"][0] < fits["coulomb"][0] - 10 else "coulomb"
     _, th, cov, dof = fits[best]
     wn, zeta, beta = th[0], th[1], th[2]
-    sigma = zeta * wn
-    wd = wn * math.sqrt(max(1 - zeta * zeta, 0.0))
-    root = math.sqrt(max(1 - zeta**2, 1e-300))
-    j = np.array([[root, -wn * zeta / root], [zeta, wn]])  # d(omega_d, sigma)/d(omega_n, zeta)
-    cov2 = j @ cov[:2, :2] @ j.T
+    wd, sigma, cov2 = _damped(wn, zeta, cov[:2, :2])
     q = float(stats.t.ppf(0.975, max(dof, 1)))
     fk = beta * mass
     sd_fk = math.sqrt(max(cov[2, 2], 0.0)) * mass

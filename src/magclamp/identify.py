@@ -21,7 +21,7 @@ from ._validation import check_scalar
 from .errors import InputError, RecordingError
 from .estimators import Estimate
 from .recordings import Recording, channel_si
-from .signals import Impact, Integration, find_impacts, remove_baseline
+from .signals import Impact, Integration, find_impacts, pulse_extent, remove_baseline
 
 __all__ = ["IdentificationResult", "identify", "static_stiffness"]
 
@@ -200,9 +200,7 @@ def identify(
     else:
         a0 = acc - np.median(acc[: max(8, acc.size // 20)])
         i = int(np.argmax(np.abs(a0)))
-        lo = i
-        while lo > 0 and abs(a0[lo - 1]) > 0.05 * abs(a0[i]):
-            lo -= 1
+        lo, _, _ = pulse_extent(a0, i, i + 1)
         pre = a0[max(0, lo - int(pre_trigger * fs)): lo]
         quiet = float(np.sqrt(np.mean(pre**2))) / abs(a0[i]) if pre.size else 0.0
         if quiet > 0.1:
@@ -236,9 +234,9 @@ def identify(
         try:
             if method in ("auto", "all"):
                 df = estimators.decay_fit(tw, aw, m, **kw)
-                others["decay-fit"] = df
                 chosen = df if df.decay != "viscous" else estimators.nls(tw, aw, m, **kw)
-                others[chosen.method] = chosen
+                if method == "all":  # keep what already ran beside the other estimators
+                    others = {"decay-fit": df, chosen.method: chosen}
             else:
                 chosen = estimators.METHODS[method](tw, aw, m, **kw)
         except RecordingError as exc:
@@ -251,8 +249,6 @@ def identify(
                     others[name] = fn(tw, aw, m, **kw)
                 except RecordingError as exc:
                     others[name] = str(exc)
-        else:
-            others = {}
         n_cycles = float(chosen.omega_d / (2 * math.pi) * (tw[-1] - tw[start]))
         theta = chosen.info.get("theta")
         if chosen.friction_force > 0 and isinstance(theta, list):

@@ -64,7 +64,9 @@ class Recording:
     @property
     def fs(self) -> float:
         """Mean sample rate in Hz."""
-        return (self.t.size - 1) / (self.t[-1] - self.t[0])
+        from .signals import sample_rate
+
+        return sample_rate(self.t)
 
     def channel(self, name: str | None) -> tuple[str, NDArray[np.float64]]:
         """Return ``(name, samples)`` of a channel; ``None`` picks the only channel."""
@@ -83,10 +85,10 @@ class Recording:
 
 
 def _checked(src: str, t: NDArray[np.float64], chans: dict[str, NDArray[np.float64]],
-             units: dict[str, str], *, generated: bool = False) -> Recording:
+             units: dict[str, str], *, time_checked: bool = False) -> Recording:
     if t.size < 2:
         raise RecordingError(f"{src}: needs at least 2 samples; got {t.size}.")
-    if not generated:  # a time base made from a sample interval is valid by construction
+    if not time_checked:  # generated from a sample interval, or checked by the reader
         if not np.isfinite(t).all():
             raise RecordingError(f"{src}: time is not finite at sample "
                                  f"{int(np.flatnonzero(~np.isfinite(t))[0])}.")
@@ -163,7 +165,7 @@ def read_csv(path: Path, *, fs: float | None = None) -> Recording:
     else:
         t = _time_base(src, data.shape[0], fs, "'time' column")
     units.pop("time", None)
-    return _checked(src, t, cols, units)
+    return _checked(src, t, cols, units, time_checked=True)  # rows checked above
 
 
 def _read_tdms(path: Path, fs: float | None) -> Recording:
@@ -200,7 +202,7 @@ def _read_tdms(path: Path, fs: float | None) -> Recording:
     del f  # the arrays kept are the file's own buffers; nothing else of it is needed
     t = np.arange(size, dtype=np.float64) * dt if dt else _time_base(src, size, fs,
                                                                      "wf_increment")
-    return _checked(src, t, chans, units, generated=True)
+    return _checked(src, t, chans, units, time_checked=True)
 
 
 def _read_uff(path: Path, fs: float | None) -> Recording:

@@ -109,6 +109,28 @@ def dominant_component(t: NDArray[np.float64], x: NDArray[np.float64]) -> Domina
     return DominantComponent(float(math.hypot(coef[0], coef[1])), f, float(coef[2]))
 
 
+def sample_rate(t: NDArray[np.float64]) -> float:
+    """Mean sample rate of a time vector, Hz."""
+    return float((t.size - 1) / (t[-1] - t[0]))
+
+
+def pulse_extent(x: NDArray[np.float64], lo: int, hi: int, fraction: float = 0.05
+                 ) -> tuple[int, int, float]:
+    """Widen ``x[lo:hi]`` to where ``|x|`` falls below ``fraction`` of its peak there.
+
+    Returns
+    -------
+    start, end, peak : int, int, float
+        First sample of the pulse, first sample after it, and its peak ``|x|``.
+    """
+    pk = float(np.max(np.abs(x[lo:hi])))
+    while lo > 0 and abs(x[lo - 1]) > fraction * pk:
+        lo -= 1
+    while hi < x.size and abs(x[hi]) > fraction * pk:
+        hi += 1
+    return lo, hi, pk
+
+
 def remove_baseline(x: NDArray[np.float64], n_pre: int) -> NDArray[np.float64]:
     """Subtract the mean of the first ``n_pre`` samples (the pre-trigger) from ``x``."""
     if n_pre < 1:
@@ -192,14 +214,7 @@ def find_impacts(
             hits[-1] = Impact(last.index, last.time, last.end_index, last.peak_force,
                               last.width, True, last.overload)
             continue
-        pulse = np.abs(force[a:b])
-        pk = float(pulse.max())
-        lo = a
-        while lo > 0 and abs(force[lo - 1]) > 0.05 * pk:
-            lo -= 1
-        hi = b
-        while hi < force.size and abs(force[hi]) > 0.05 * pk:
-            hi += 1
+        lo, hi, pk = pulse_extent(force, int(a), int(b))
         flat = int(np.count_nonzero(np.abs(force[lo:hi]) == clip))
         hits.append(Impact(int(lo), float(t[lo]), int(hi), pk, float(t[min(hi, t.size - 1)] -
                            t[lo]), False, flat >= 3))
@@ -261,7 +276,7 @@ def integrate(
     st = settings or Integration()
     if st.cutoff <= 0:
         raise InputError(f"integration cut-off must be > 0 Hz; got {st.cutoff!r}.")
-    fs = (t.size - 1) / (t[-1] - t[0])
+    fs = sample_rate(t)
     if st.cutoff >= fs / 2:
         raise InputError(f"integration cut-off {st.cutoff:g} Hz must be below fs/2.")
     if st.method == "highpass":
@@ -299,7 +314,7 @@ def displacement_filter(
     from scipy import signal
 
     st = settings or Integration()
-    fs = (t.size - 1) / (t[-1] - t[0])
+    fs = sample_rate(t)
     if st.method == "fft":
         n = x.size
         nfft = 1 << math.ceil(math.log2(2 * n))

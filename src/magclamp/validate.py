@@ -150,17 +150,17 @@ def _score(params: ClampParameters, model: str, t: NDArray[np.float64],
 
 
 def fit_parameters(
-    t: NDArray[np.float64], r1: NDArray[np.float64], v1: NDArray[np.float64],
-    r2: NDArray[np.float64], params: ClampParameters, which: tuple[str, ...] = ("friction",),
+    t: NDArray[np.float64], r1: NDArray[np.float64], r2: NDArray[np.float64],
+    params: ClampParameters, which: tuple[str, ...] = ("friction",),
     integration: Integration | None = None,
 ) -> FitResult:
     """Fit stiffness, damping and/or friction of the stick-slip model to a recording.
 
     Parameters
     ----------
-    t, r1, v1, r2 : ndarray
-        Times (s), measured master displacement (m) and velocity (m/s), and measured
-        slave displacement (m), as integrated by ``integration``.
+    t, r1, r2 : ndarray
+        Times (s), measured master and slave displacement (m), as integrated by
+        ``integration``.
     params : ClampParameters
         Starting values; the parameters not fitted stay as given (static friction keeps
         its ratio to the kinetic one).
@@ -268,6 +268,6 @@ def validate(
                         **(kw_eq if m == "equivalent" else {})) for m in MODELS[::-1]}
     fitted = None
     if fit:
-        fitted = fit_parameters(t, r1, v1, r2, params, tuple(fit), integ)
+        fitted = fit_parameters(t, r1, r2, params, tuple(fit), integ)
         scores["coulomb-fitted"] = _score(fitted.params, "coulomb", t, r1, v1, r2, a2, integ)
     return ValidationResult(t, r1, r2, a2, scores, params, integ, fitted, recording.source)
