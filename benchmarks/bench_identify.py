@@ -16,7 +16,7 @@ from pathlib import Path
 
 CHILD = r"""
 import json, resource, sys, time
-from magclamp.identify import identify
+from magclamp.identification import identify
 from magclamp.recordings import read_recording
 path, method, nhits = sys.argv[1], sys.argv[2], int(sys.argv[3])
 t0 = time.perf_counter()
@@ -40,7 +40,8 @@ WRITER = r"""
 import json, sys
 from pathlib import Path
 from magclamp import ClampParameters
-from magclamp.synth import synth_impact, write_recording
+from magclamp.synth import synth_impact
+from magclamp.recordings import write_recording
 p = ClampParameters(mass=0.67, stiffness=14967.0, damping=0.909)
 test = synth_impact(p, duration=4.0, hits=900, noise=0.01, seed=1)
 write_recording(test.recording, Path(sys.argv[1]))

@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import time
 
-from magclamp.calibration import paper_gap_parameters
+from magclamp.magnets import paper_gap_parameters
 from magclamp.synth import synth_hand
-from magclamp.validate import validate
+from magclamp.validation import validate
 
 
 def main() -> None:

@@ -14,8 +14,8 @@ from __future__ import annotations
 import numpy as np
 
 from magclamp import simulate, steady_state
-from magclamp.calibration import gap_parameters
-from magclamp.motions import ramp
+from magclamp.magnets import gap_parameters
+from magclamp.slave.motions import ramp
 
 
 def main() -> list[dict[str, float]]:

@@ -221,8 +221,9 @@ def test_stiffness_command(capsys):
 
 
 def test_report_command(tmp_path, capsys):
-    from magclamp.calibration import paper_gap_parameters
-    from magclamp.synth import synth_hand, synth_impact, write_recording
+    from magclamp.magnets import paper_gap_parameters
+    from magclamp.recordings import write_recording
+    from magclamp.synth import synth_hand, synth_impact
 
     p = paper_gap_parameters(5.04e-3).params
     write_recording(synth_hand(p, seed=2, duration=4.0).recording, tmp_path / "hand_5.04mm.csv")

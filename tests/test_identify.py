@@ -10,10 +10,9 @@ import scipy.io
 
 from magclamp import ClampParameters, paper
 from magclamp.errors import RecordingError
-from magclamp.identify import identify, static_stiffness
-from magclamp.recordings import channel_si, parse_sensitivity, read_recording
-from magclamp.signals import Integration, integrate
-from magclamp.synth import synth_impact, write_recording
+from magclamp.identification import Integration, identify, integrate, static_stiffness
+from magclamp.recordings import channel_si, parse_sensitivity, read_recording, write_recording
+from magclamp.synth import synth_impact
 
 MASS = paper.MASS
 
@@ -113,7 +112,7 @@ def test_several_hits_and_warnings():
 
 
 def test_a_hand_driven_recording_is_not_an_impact_test():
-    from magclamp.calibration import paper_gap_parameters
+    from magclamp.magnets import paper_gap_parameters
     from magclamp.synth import synth_hand
 
     hand = synth_hand(paper_gap_parameters(5.04e-3).params, seed=1, duration=4.0)

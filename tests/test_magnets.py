@@ -8,9 +8,15 @@ import magpylib as magpy
 import numpy as np
 import pytest
 
-from magclamp.calibration import calibrate_magnets, gap_parameters
 from magclamp.errors import InputError
-from magclamp.magnets import MU0, CylinderMagnet, MagnetLayout, magnet_forces
+from magclamp.magnets import (
+    MU0,
+    CylinderMagnet,
+    MagnetLayout,
+    calibrate_magnets,
+    gap_parameters,
+    magnet_forces,
+)
 
 D = H = 12.7e-3
 J = 1.3

@@ -58,7 +58,7 @@ def test_textbook_amplitude_is_inmans_formula_without_viscous_damping():
         b = 4 * 11.3 / (math.pi * 14967.0)
         x = math.sqrt(y * y - b * b) / abs(1 - r * r)
         lf = linearised_friction(p, y, f)
-        assert lf.amplitude == pytest.approx(x, rel=1e-13)
+        assert lf.slave_amplitude == pytest.approx(x, rel=1e-13)
         # Eq. (4)
         assert lf.equivalent_damping == pytest.approx(4 * 11.3 / (math.pi * 2 * math.pi * f * x))
 
@@ -69,7 +69,7 @@ def test_textbook_amplitude_solves_the_quadratic_with_viscous_damping(clamp):
     r = 2 * math.pi * f / clamp.omega_n
     q = 2 * clamp.zeta * r
     b = 4 * clamp.friction_force / (math.pi * clamp.stiffness)
-    x = lf.amplitude
+    x = lf.slave_amplitude
     # X^2 (1-r^2)^2 + (q X + b)^2 = Y^2 (1 + q^2)  (physics notes section 1)
     assert x**2 * (1 - r * r) ** 2 + (q * x + b) ** 2 == pytest.approx(y * y * (1 + q * q),
                                                                        rel=1e-13)
@@ -81,19 +81,19 @@ def test_paper_formula_is_the_printed_misprint():
     r = 2 * math.pi * f / p.omega_n
     b = 4 * 11.3 / (math.pi * 14967.0)
     printed = math.sqrt((y * y - b * b) / abs(1 - r * r))
-    assert linearised_friction(p, y, f, formula="paper").amplitude == pytest.approx(printed)
+    assert linearised_friction(p, y, f, formula="paper").slave_amplitude == pytest.approx(printed)
     # without friction the printed form gives Y/sqrt|1-r^2| instead of Y/|1-r^2|
     p0 = p.with_(friction_force=0.0)
-    assert linearised_friction(p0, y, f, formula="paper").amplitude == pytest.approx(
+    assert linearised_friction(p0, y, f, formula="paper").slave_amplitude == pytest.approx(
         y / math.sqrt(abs(1 - r * r)))
-    assert linearised_friction(p0, y, f).amplitude == pytest.approx(y / abs(1 - r * r))
+    assert linearised_friction(p0, y, f).slave_amplitude == pytest.approx(y / abs(1 - r * r))
 
 
 def test_below_breakaway_is_no_motion_never_nan(clamp):
     for formula in ("textbook", "paper"):
         lf = linearised_friction(clamp, 0.9 * clamp.breakaway_amplitude, 3.0, formula=formula)
         assert lf.moves is False
-        assert lf.amplitude == 0.0
+        assert lf.slave_amplitude == 0.0
         assert lf.equivalent_damping is None
 
 

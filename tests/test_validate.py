@@ -7,12 +7,13 @@ import json
 import numpy as np
 import pytest
 
-from magclamp.calibration import paper_gap_parameters
 from magclamp.cli import main
 from magclamp.errors import InputError
-from magclamp.signals import Integration, displacement_filter, integrate
-from magclamp.synth import synth_hand, write_recording
-from magclamp.validate import validate
+from magclamp.identification import Integration, displacement_filter, integrate
+from magclamp.magnets import paper_gap_parameters
+from magclamp.recordings import write_recording
+from magclamp.synth import synth_hand
+from magclamp.validation import validate
 
 
 @pytest.fixture(scope="module", params=[5.04e-3, 7.55e-3], ids=["5.04mm", "7.55mm"])

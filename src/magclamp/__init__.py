@@ -19,25 +19,28 @@ from .errors import (
     RecordingError,
 )
 from .metrics import nrmse, r_squared
-from .model import (
+from .parameters import ClampParameters
+from .sampling import DominantComponent, dominant_component
+from .slave import (
+    BatchResult,
+    DenHartogSolution,
+    Events,
     LinearisedFriction,
+    PeriodicOrbit,
+    RegimeMap,
+    SimulationResult,
+    SteadyState,
+    den_hartog,
     equivalent_transfer_function,
     frequency_response,
     linearised_friction,
-    transfer_function,
-)
-from .parameters import ClampParameters
-from .periodic import PeriodicOrbit, periodic_orbit
-from .signals import DominantComponent, dominant_component
-from .simulate import BatchResult, Events, SimulationResult, simulate, simulate_batch
-from .steady import (
-    DenHartogSolution,
-    RegimeMap,
-    SteadyState,
-    den_hartog,
     nonstop_boundary,
+    periodic_orbit,
     regime_map,
+    simulate,
+    simulate_batch,
     steady_state,
+    transfer_function,
 )
 
 __all__ = [

@@ -1,4 +1,6 @@
-"""Virtual experiments: realistic recordings of a known clamp, and writers for them.
+"""Virtual experiments: realistic recordings of a known clamp.
+
+Write them with :func:`magclamp.recordings.write_recording`.
 
 The paper's recordings are not public; these stand in for them in the round-trip tests
 and the demo, always labelled as synthetic.
@@ -6,35 +8,19 @@ and the demo, always labelled as synthetic.
 
 from __future__ import annotations
 
-import io as _io
 import math
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ._validation import check_scalar
 from .errors import InputError
-from .io import write_atomic
 from .parameters import ClampParameters
 from .recordings import STANDARD_GRAVITY, Recording
-from .simulate import simulate
+from .slave import simulate
 
-__all__ = ["HandTest", "ImpactTest", "slave_acceleration", "synth_hand", "synth_impact",
-           "write_recording"]
-
-
-def slave_acceleration(params: ClampParameters, r1: NDArray[np.float64],
-                       v1: NDArray[np.float64], x: NDArray[np.float64], v: NDArray[np.float64],
-                       stuck: NDArray[np.bool_], force: NDArray[np.float64] | None = None
-                       ) -> NDArray[np.float64]:
-    """Slave acceleration (m/s^2) from its state: spring, damper, force and friction."""
-    f = params.stiffness * (r1 - x) + params.damping * (v1 - v)
-    if force is not None:
-        f = f + force
-    a = (f - np.sign(v) * params.friction_force) / params.mass
-    return np.where(stuck, 0.0, a)
+__all__ = ["HandTest", "ImpactTest", "synth_hand", "synth_impact"]
 
 
 @dataclass(frozen=True)
@@ -141,7 +127,7 @@ def synth_impact(
             force[lo:hi] += np.where((ph >= 0) & (ph <= 1), amp * np.sin(math.pi * ph), 0.0)
     zeros = np.zeros(n)
     res = simulate(params, t, zeros, "coulomb", force=force)
-    acc = slave_acceleration(params, zeros, zeros, res.r2, res.v2, res.stuck, force)
+    acc = res.acceleration(zeros, force)
     rng = np.random.default_rng(seed)
     lsb = 2.0 * full_scale / 2**bits
 
@@ -208,7 +194,7 @@ def synth_hand(
     """
     from scipy import signal
 
-    from .motions import hand_motion
+    from .slave.motions import hand_motion
 
     mm = hand_motion(1.0, band[1], duration, fs, seed=seed)
     sos = signal.butter(2, band[0], btype="highpass", fs=fs, output="sos")
@@ -219,7 +205,7 @@ def synth_hand(
     v1 = np.gradient(r1, mm.t)  # the motion is smooth at fs: central differences suffice
     a1 = np.gradient(v1, mm.t)
     res = simulate(params, mm.t, r1, "coulomb")
-    a2 = slave_acceleration(params, r1, v1, res.r2, res.v2, res.stuck)
+    a2 = res.acceleration(v1)
     rng = np.random.default_rng(seed + 1)
 
     def sensor(a: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -229,49 +215,3 @@ def synth_hand(
     rec = Recording(mm.t, {"master": sensor(a1), "slave": sensor(a2)},
                     {"master": "V", "slave": "V"}, "synthetic hand-driven test")
     return HandTest(rec, params, sensitivity, r1, res.r2)
-
-
-def write_recording(rec: Recording, path: Path) -> None:
-    """Write a recording as CSV, TDMS or UFF 58 (by the extension), atomically."""
-    ext = path.suffix.lower()
-    dt = float(rec.t[1] - rec.t[0])
-    if ext == ".csv":
-        names = list(rec.channels)
-        head = ",".join(["time"] + [f"{k} [{rec.units[k]}]" if rec.units.get(k) else k
-                                    for k in names])
-        buf = _io.StringIO()
-        np.savetxt(buf, np.column_stack([rec.t] + [rec.channels[k] for k in names]),
-                   delimiter=",", header=head, comments="", fmt="%.9g")
-        write_atomic(path, buf.getvalue().encode())
-    elif ext == ".tdms":
-        from nptdms import ChannelObject, TdmsWriter
-
-        b = _io.BytesIO()
-        with TdmsWriter(b) as wr:
-            wr.write_segment([ChannelObject("recording", k, v, properties={
-                "wf_increment": dt, "wf_start_offset": float(rec.t[0]),
-                "unit_string": rec.units.get(k, "")}) for k, v in rec.channels.items()])
-        write_atomic(path, b.getvalue())
-    elif ext in (".uff", ".unv"):
-        import os
-        import tempfile
-
-        import pyuff
-
-        sets = [pyuff.prepare_58(
-            func_type=1, rsp_node=1, rsp_dir=1, ref_node=1, ref_dir=1, data=v, x=rec.t,
-            abscissa_min=float(rec.t[0]), abscissa_inc=dt, abscissa_spacing=1, ord_data_type=4,
-            id1=k, rsp_ent_name=k, ref_ent_name=k, ordinate_spec_data_type=0,
-            ordinate_axis_units_lab=rec.units.get(k, ""), abscissa_spec_data_type=17,
-            abscissa_axis_units_lab="s", orddenom_spec_data_type=0, z_axis_spec_data_type=0,
-            orddenom_axis_units_lab="", z_axis_axis_units_lab="")
-            for k, v in rec.channels.items()]
-        fd, tmp = tempfile.mkstemp(suffix=ext, dir=path.parent if str(path.parent) else ".")
-        os.close(fd)
-        try:
-            pyuff.UFF(tmp).write_sets(sets, mode="overwrite")
-            write_atomic(path, Path(tmp).read_bytes())
-        finally:
-            Path(tmp).unlink(missing_ok=True)
-    else:
-        raise InputError(f"{path}: write .csv, .tdms or .uff; got {ext!r}.")

@@ -26,8 +26,8 @@ from ._util import (
 
 def cmd_identify(a: argparse.Namespace) -> str:
     """Run ``magclamp identify``."""
-    from ..identify import identify
-    from ..recordings import read_recording
+    from ..identification import identify
+    from ..recordings import SUFFIXES, read_recording
 
     mass = parse_quantity(a.mass, "mass", "--mass")
     sens, hsens = sensitivities(a)
@@ -35,7 +35,7 @@ def cmd_identify(a: argparse.Namespace) -> str:
     path = Path(a.file)
     if path.is_dir():
         files = sorted(p for p in path.iterdir()
-                       if p.suffix.lower() in (".csv", ".tdms", ".uff", ".unv", ".mat"))
+                       if p.suffix.lower() in SUFFIXES)
         if not files:
             raise InputError(f"{path}: no recordings (.csv, .tdms, .uff, .unv, .mat) in folder.")
         rows: list[list[Any]] = []
@@ -61,9 +61,10 @@ def cmd_identify(a: argparse.Namespace) -> str:
     res = identify(read_recording(path, fs=fs), mass, channel=a.channel, hammer=a.hammer,
                    sensitivity=sens, hammer_sensitivity=hsens, method=a.method)
     if a.plot:
+        from ..identification import decay_curves
         from ..report.figures import decay_figure, save_figure
 
-        save_figure(decay_figure(res), Path(a.plot))
+        save_figure(decay_figure(decay_curves(res)), Path(a.plot))
     if a.json:
         return json.dumps(res.as_dict())
     ci = res.intervals
@@ -94,7 +95,7 @@ def cmd_identify(a: argparse.Namespace) -> str:
 
 def cmd_stiffness(a: argparse.Namespace) -> str:
     """Run ``magclamp stiffness``."""
-    from ..identify import static_stiffness
+    from ..identification import static_stiffness
 
     d = static_stiffness(parse_quantity(a.force, "force", "--force"),
                          parse_quantity(a.displacement, "length", "--displacement"),
@@ -108,8 +109,8 @@ def cmd_stiffness(a: argparse.Namespace) -> str:
 
 def cmd_synth_impact(a: argparse.Namespace) -> str:
     """Run ``magclamp synth impact``."""
-    from ..recordings import parse_sensitivity
-    from ..synth import synth_impact, write_recording
+    from ..recordings import parse_sensitivity, write_recording
+    from ..synth import synth_impact
 
     params = params_from(a)
     test = synth_impact(
@@ -154,7 +155,7 @@ def _validation_params(a: argparse.Namespace) -> Any:
             raise InputError(f"{a.params}: not the JSON of magclamp identify (needs mass, "
                              "stiffness, damping).") from None
     if a.gap is not None:
-        from ..calibration import paper_gap_parameters
+        from ..magnets import paper_gap_parameters
 
         return paper_gap_parameters(parse_quantity(a.gap, "length", "--gap")).params
     if a.mass is None or a.damping is None:
@@ -165,12 +166,12 @@ def _validation_params(a: argparse.Namespace) -> Any:
 def cmd_validate(a: argparse.Namespace) -> str:
     """Run ``magclamp validate``."""
     from ..recordings import parse_sensitivity, read_recording
-    from ..validate import validate
+    from ..validation import validate
 
     params = _validation_params(a)
     sens = None if a.sensitivity is None else parse_sensitivity(a.sensitivity, "acceleration")
     fit = tuple(x.strip() for x in a.fit.split(",")) if a.fit else None
-    from ..signals import Integration
+    from ..identification import Integration
 
     integ = Integration(a.integration, parse_quantity(a.cutoff, "frequency", "--cutoff"))
     res = validate(read_recording(Path(a.file)), params, master=a.master, slave=a.slave,
@@ -202,8 +203,8 @@ def cmd_validate(a: argparse.Namespace) -> str:
 
 def cmd_synth_hand(a: argparse.Namespace) -> str:
     """Run ``magclamp synth hand``."""
-    from ..recordings import parse_sensitivity
-    from ..synth import synth_hand, write_recording
+    from ..recordings import parse_sensitivity, write_recording
+    from ..synth import synth_hand
 
     params = params_from(a)
     test = synth_hand(params, duration=parse_quantity(a.duration, "time", "--duration"),

@@ -21,7 +21,7 @@ from ._util import (
 
 def cmd_steady_state(a: argparse.Namespace) -> str:
     """Run ``magclamp steady-state``."""
-    from ..steady import steady_state
+    from ..slave import steady_state
 
     params = params_from(a)
     st = steady_state(params, parse_quantity(a.amplitude, "length", "--amplitude"),
@@ -52,8 +52,8 @@ def cmd_steady_state(a: argparse.Namespace) -> str:
 
 
 def _master(a: argparse.Namespace) -> Any:
-    from .. import motions
-    from ..recordings import read_motion_channel
+    from ..slave import motions
+    from ..slave.motions import read_motion_channel
 
     spec = a.master
     kind, _, rest = spec.partition(":")
@@ -93,8 +93,8 @@ def _master(a: argparse.Namespace) -> Any:
 
 def cmd_simulate(a: argparse.Namespace) -> str:
     """Run ``magclamp simulate``."""
-    from ..io import write_atomic
-    from ..simulate import simulate
+    from ..atomic import write_atomic
+    from ..slave import simulate
 
     params = params_from(a)
     mm = _master(a)
@@ -207,8 +207,7 @@ def cmd_magnets(a: argparse.Namespace) -> str:
 
 def cmd_parameters(a: argparse.Namespace) -> str:
     """Run ``magclamp parameters``."""
-    from ..calibration import gap_parameters
-    from ..magnets import MagnetLayout
+    from ..magnets import MagnetLayout, gap_parameters
 
     layout = None
     if a.source == "magnets" and a.diameter is not None:

@@ -7,10 +7,10 @@ from pathlib import Path
 import numpy as np
 
 from .. import __version__, paper
-from ..calibration import paper_gap_parameters
-from ..identify import IdentificationResult
+from ..identification import IdentificationResult
+from ..magnets import paper_gap_parameters
 from ..parameters import ClampParameters
-from ..steady import regime_map
+from ..slave import regime_map
 from . import figures, sections
 from .html import Report
 

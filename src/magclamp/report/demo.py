@@ -9,12 +9,11 @@ from pathlib import Path
 import numpy as np
 
 from .. import __version__, paper
-from ..calibration import paper_gap_parameters
-from ..model import linearised_friction
+from ..magnets import paper_gap_parameters
 from ..parameters import ClampParameters
-from ..recordings import STANDARD_GRAVITY
-from ..steady import regime_map, steady_state
-from ..synth import synth_hand, synth_impact, write_recording
+from ..recordings import STANDARD_GRAVITY, write_recording
+from ..slave import amplitude_sweep, linearised_friction, regime_map, steady_state
+from ..synth import synth_hand, synth_impact
 from . import figures, sections
 from .html import Report
 
@@ -111,8 +110,7 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
         "disagree by 1.5-3.3x: see the errata.")
 
     _progress(quiet, "magnets")
-    from ..calibration import calibrate_magnets
-    from ..magnets import magnet_forces
+    from ..magnets import calibrate_magnets, magnet_forces
 
     rep.heading("Magnets: attraction and stiffness from geometry")
     cal = calibrate_magnets()
@@ -149,7 +147,7 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
                "equivalent (mm)", "Eq. (6) printed (mm)", "max lag (mm)", "stops/cycle"],
               rows)
     fgrid = np.logspace(np.log10(0.5), np.log10(80.0), 40)
-    rep.figure(figures.amplitude_figure(p, 2e-3, fgrid),
+    rep.figure(figures.amplitude_figure(amplitude_sweep(p, 2e-3, fgrid)),
                "Slave-to-master amplitude ratio at Y = 2 mm. Below ~10 Hz the slave sticks "
                "part of every cycle and the equivalent-damping model overestimates its "
                "amplitude; the paper's printed Eq. (6) is off by about 2x above resonance.")

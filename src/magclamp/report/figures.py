@@ -11,16 +11,12 @@ from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
-from ..calibration import MagnetCalibration
+from ..atomic import write_atomic
 from ..curves import CurveFit
-from ..errors import MagclampError
-from ..identify import IdentificationResult
-from ..io import write_atomic
-from ..magnets import MagnetForces
-from ..model import frequency_response, linearised_friction
+from ..identification import DecayCurves
+from ..magnets import MagnetCalibration, MagnetForces
 from ..parameters import ClampParameters
-from ..simulate import SimulationResult
-from ..steady import RegimeMap, steady_state
+from ..slave import AmplitudeSweep, RegimeMap, SimulationResult, frequency_response
 
 __all__ = [
     "amplitude_figure",
@@ -141,21 +137,15 @@ def regime_figure(rm: RegimeMap) -> Figure:
     return fig
 
 
-def amplitude_figure(p: ClampParameters, y: float, frequency: np.ndarray) -> Figure:
+def amplitude_figure(sweep: AmplitudeSweep) -> Figure:
     """Steady slave amplitude versus frequency: exact, simulated, equivalent, printed Eq. (6)."""
-    ex, sim, eq, pf = [], [], [], []
-    for f in frequency:
-        s = steady_state(p, y, float(f), samples_per_cycle=2000)
-        ex.append(np.nan if s.amplitude_exact is None else s.amplitude_exact)
-        sim.append(np.nan if s.amplitude_simulated is None else s.amplitude_simulated)
-        eq.append(linearised_friction(p, y, float(f)).amplitude)
-        pf.append(linearised_friction(p, y, float(f), formula="paper").amplitude)
+    f, y = sweep.frequency, sweep.master_amplitude
     fig = Figure(figsize=(7.5, 4.5))
     ax = fig.subplots()
-    ax.loglog(frequency, np.array(sim) / y, "k-", lw=2, label="exact stick-slip (shooting)")
-    ax.loglog(frequency, np.array(ex) / y, "C2--", label="Den Hartog / Hundal (no stops)")
-    ax.loglog(frequency, np.array(eq) / y, "C0-.", label="equivalent damping, textbook")
-    ax.loglog(frequency, np.array(pf) / y, "C3:", label="Eq. (6) as printed")
+    ax.loglog(f, sweep.simulated / y, "k-", lw=2, label="exact stick-slip (shooting)")
+    ax.loglog(f, sweep.exact / y, "C2--", label="Den Hartog / Hundal (no stops)")
+    ax.loglog(f, sweep.equivalent / y, "C0-.", label="equivalent damping, textbook")
+    ax.loglog(f, sweep.paper_formula / y, "C3:", label="Eq. (6) as printed")
     ax.set_xlabel("master frequency (Hz)")
     ax.set_ylabel("slave / master amplitude $X/Y$")
     ax.set_title(f"Master amplitude Y = {y * 1e3:g} mm", fontsize=10)
@@ -194,56 +184,26 @@ def magnets_figure(forces: MagnetForces, *, calibration: MagnetCalibration | Non
     return fig
 
 
-def decay_figure(res: IdentificationResult) -> Figure:
+def decay_figure(curves: DecayCurves) -> Figure:
     """The decay after the first hit (the paper's Fig. 10): fit, envelope and peaks."""
-    from ..estimators import _free_decay
-    from ..signals import integrate
-
-    h = res.hits[0]
-    e = h.estimate
-    t, a, st = h.t, h.acceleration, h.start
+    c, e = curves, curves.estimate
+    t, st = c.t, c.start
     fig = Figure(figsize=(8, 5.5))
     ax1, ax2 = fig.subplots(2, 1, sharex=True)
-    ax1.plot(t, a, color="0.5", lw=0.6, label="measured acceleration")
-    sigma = e.zeta * e.omega_n
-    tt = t[st:] - t[st]
-    theta = e.info.get("theta")
-    if isinstance(theta, list):
-        fit = _free_decay(t[st:], np.asarray(theta), res.mass)
-    else:
-        from ..estimators import _sinusoid
-
-        _, r = _sinusoid(tt, a[st:], sigma, e.omega_d)
-        fit = r + a[st:]
-    ax1.plot(t[st:], fit, "C3", lw=0.8, label=f"fit ({e.method}, {e.decay})")
+    ax1.plot(t, c.acceleration, color="0.5", lw=0.6, label="measured acceleration")
+    ax1.plot(t[st:], c.fit, "C3", lw=0.8, label=f"fit ({e.method}, {e.decay})")
     ax1.set_ylabel("acceleration (m/s$^2$)")
     ax1.legend(fontsize=8, loc="upper right")
-    from ..signals import Integration
-
-    _, x = integrate(t, a, res.integration or Integration("highpass", e.omega_d / (10 * np.pi)))
-    ax2.plot(t, x * 1e3, color="k", lw=0.7, label="displacement (integrated)")
-    x0 = float(np.max(np.abs(x[st:st + int(0.2 * (t.size - st))])))
-    if e.decay == "viscous":
-        env = x0 * np.exp(-sigma * tt)
-    else:
-        env = np.maximum(x0 * np.exp(-sigma * tt) - 2 * e.friction_force / e.stiffness
-                         * e.omega_d / np.pi * tt, 0.0)
-    ax2.plot(t[st:], env * 1e3, "C0--", lw=1, label="fitted envelope")
-    ax2.plot(t[st:], -env * 1e3, "C0--", lw=1)
-    try:
-        from ..estimators import paper as paper_method
-
-        pk = paper_method(t, a, res.mass, start=st, integration=res.integration)
-        ax2.plot(np.array(pk.info["peak_times"]), np.array(pk.info["peak_values"]) * 1e3, "C3o",
-                 ms=3, label="peaks (paper's method)")
-    except MagclampError:
-        pass
+    ax2.plot(t, c.displacement * 1e3, color="k", lw=0.7, label="displacement (integrated)")
+    ax2.plot(t[st:], c.envelope * 1e3, "C0--", lw=1, label="fitted envelope")
+    ax2.plot(t[st:], -c.envelope * 1e3, "C0--", lw=1)
+    if c.peak_times is not None and c.peak_values is not None:
+        ax2.plot(c.peak_times, c.peak_values * 1e3, "C3o", ms=3, label="peaks (paper's method)")
     ax2.set_ylabel("displacement (mm)")
     ax2.set_xlabel("time (s)")
     ax2.legend(fontsize=8, loc="upper right")
-    gone = np.flatnonzero(env < 0.02 * x0)
-    if gone.size:  # zoom onto the decay
-        ax2.set_xlim(t[0], min(t[-1], t[st] + 1.3 * tt[gone[0]]))
+    if c.decay_end is not None:  # zoom onto the decay
+        ax2.set_xlim(t[0], c.decay_end)
     ax1.set_title(f"omega_n = {e.omega_n:.2f} rad/s, zeta = {e.zeta:.4f}, "
                   f"K = {e.stiffness:.0f} N/m, F_k = {e.friction_force:.3g} N ({e.decay})",
                   fontsize=9)

@@ -10,7 +10,7 @@ from typing import Any
 
 from matplotlib.figure import Figure
 
-from ..io import write_atomic
+from ..atomic import write_atomic
 from .figures import png_bytes
 
 __all__ = ["Report"]

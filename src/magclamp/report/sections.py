@@ -13,20 +13,19 @@ from pathlib import Path
 
 import numpy as np
 
-from ..calibration import paper_gap_parameters
 from ..curves import fit_offset_exponential
 from ..errors import MagclampError
-from ..identify import IdentificationResult, identify
+from ..identification import IdentificationResult, decay_curves, identify
+from ..magnets import paper_gap_parameters
 from ..parameters import ClampParameters
-from ..recordings import Recording, read_recording
-from ..validate import ValidationResult, validate
+from ..recordings import SUFFIXES, Recording, read_recording
+from ..validation import ValidationResult, validate
 from . import figures
 from .html import Report
 
 __all__ = ["Inputs", "add_identification", "add_validation", "classify", "gap_from_name"]
 
 _GAP = re.compile(r"(\d+(?:[._]\d+)?)\s*mm", re.IGNORECASE)
-SUFFIXES = (".csv", ".tdms", ".uff", ".unv", ".mat")
 
 
 def gap_from_name(name: str) -> float | None:
@@ -113,7 +112,7 @@ def add_identification(rep: Report, inp: Inputs, *, mass: float, sensitivity: fl
                 "a decay stopped by friction, where the paper's method fails (its Fig. 14); "
                 "the fit uses the acceleration, since integration cannot keep the offset "
                 "where friction holds the slave")
-        rep.figure(figures.decay_figure(res),
+        rep.figure(figures.decay_figure(decay_curves(res)),
                    f"Decay after the first hit of {Path(res.source).name}, {what}: "
                    "acceleration with the fitted model, and the displacement integrated "
                    "from it with the fitted envelope and, where it applies, the peaks the "

@@ -14,7 +14,7 @@ from numpy.typing import NDArray
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
-from .parameters import ClampParameters
+from ..parameters import ClampParameters
 
 
 @dataclass(frozen=True)

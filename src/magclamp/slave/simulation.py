@@ -9,12 +9,13 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._validation import check_scalar
+from ..errors import InputError
+from ..parameters import ClampParameters
+from ..sampling import dominant_component
 from . import _kernels
-from ._validation import check_scalar, check_time
-from .errors import InputError
-from .model import AmplitudeFormula, Coupling, LinearisedFriction, linearised_friction
-from .parameters import ClampParameters
-from .signals import dominant_component
+from .grid import check_time
+from .transfer import AmplitudeFormula, Coupling, LinearisedFriction, linearised_friction
 
 __all__ = ["Events", "SimulationResult", "simulate", "simulate_batch"]
 
@@ -140,6 +141,39 @@ class SimulationResult:
         if state:
             stuck_time += self.t[-1] - last
         return float(stuck_time / dur)
+
+    def acceleration(self, master_velocity: ArrayLike | None = None,
+                     force: ArrayLike | None = None) -> NDArray[np.float64]:
+        """Slave acceleration in m/s^2 from the simulated state: spring, damper, friction.
+
+        Parameters
+        ----------
+        master_velocity : array_like, optional
+            Master velocity ``r1'`` in m/s on ``t``; default ``numpy.gradient(r1, t)``.
+        force : array_like, optional
+            External force on the slave in N (the hammer of an impact test), on ``t``.
+
+        Returns
+        -------
+        ndarray
+            ``(K (r1 - r2) + C (r1' - r2') + force - F_k sign(r2')) / m`` where the slave
+            slips and 0 where it is stuck (``"coulomb"``); for ``"equivalent"`` the damping
+            is ``C + C_eq`` and no friction force acts; for ``"none"`` only the linear terms.
+        """
+        p = self.params
+        v1 = (np.gradient(self.r1, self.t) if master_velocity is None
+              else np.asarray(master_velocity, dtype=float))
+        c, fk, stuck = p.damping, p.friction_force, self.stuck
+        if self.model != "coulomb":
+            fk, stuck = 0.0, np.zeros(self.t.size, dtype=bool)
+            if self.equivalent is not None:
+                if not self.equivalent.moves:
+                    return np.zeros_like(self.t)
+                c += self.equivalent.equivalent_damping or 0.0
+        f = p.stiffness * (self.r1 - self.r2) + c * (v1 - self.v2)
+        if force is not None:
+            f = f + np.asarray(force, dtype=float)
+        return np.where(stuck, 0.0, (f - np.sign(self.v2) * fk) / p.mass)
 
     def stops_per_cycle(self, frequency: float) -> float:
         """Mean number of stops per cycle of a master motion at ``frequency`` Hz."""

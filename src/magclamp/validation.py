@@ -18,12 +18,11 @@ from numpy.typing import NDArray
 from scipy import optimize, stats
 
 from .errors import InputError
+from .identification import Integration, displacement_filter, integrate
 from .metrics import nrmse, r_squared
 from .parameters import ClampParameters
 from .recordings import Recording, channel_si
-from .signals import Integration, displacement_filter, integrate
-from .simulate import MODELS, SimulationResult, simulate
-from .synth import slave_acceleration
+from .slave import MODELS, SimulationResult, simulate
 
 __all__ = ["ModelScore", "ValidationResult", "fit_parameters", "validate"]
 
@@ -123,25 +122,11 @@ class ValidationResult:
         return d
 
 
-def _accel(params: ClampParameters, res: SimulationResult, v1: NDArray[np.float64]
-           ) -> NDArray[np.float64]:
-    """The simulated slave's acceleration from its state."""
-    if res.model == "coulomb":
-        return slave_acceleration(params, res.r1, v1, res.r2, res.v2, res.stuck)
-    c = params.damping
-    if res.equivalent is not None:
-        if not res.equivalent.moves:
-            return np.zeros_like(res.t)
-        c += res.equivalent.equivalent_damping or 0.0
-    lin = params.with_(damping=c, friction_force=0.0, static_friction_force=None)
-    return slave_acceleration(lin, res.r1, v1, res.r2, res.v2, np.zeros(res.t.size, bool))
-
-
 def _score(params: ClampParameters, model: str, t: NDArray[np.float64],
            r1: NDArray[np.float64], v1: NDArray[np.float64], x2: NDArray[np.float64],
            a2: NDArray[np.float64], integ: Integration, **kw: Any) -> ModelScore:
     res = simulate(params, t, r1, model, **kw)  # type: ignore[arg-type]
-    acc = _accel(params, res, v1)
+    acc = res.acceleration(v1)
     # the simulated slave gets the high-pass the measured one got by integration: what it
     # removes (the offset friction leaves when the master stops) is gone from both
     x_sim = displacement_filter(t, res.r2, integ)

@@ -13,16 +13,19 @@ from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
+from .._validation import check_scalar
+from ..parameters import ClampParameters
 from ._kernels import _propagator, propagator_array
-from ._validation import check_scalar
-from .model import linearised_friction
-from .parameters import ClampParameters
+from .transfer import linearised_friction
 
 __all__ = [
+    "AmplitudeSweep",
     "DenHartogSolution",
     "RegimeMap",
     "SteadyState",
+    "amplitude_sweep",
     "den_hartog",
     "nonstop_boundary",
     "regime_map",
@@ -335,12 +338,12 @@ def steady_state(
             if regime == "continuous" and exact is not None and t_top is not None:
                 orb = periodic_orbit(params, y, f, samples_per_cycle=samples_per_cycle,
                                      start=(t_top, exact))
-            rest = orb_rest.amplitude
+            rest = orb_rest.slave_amplitude
+            sim = orb.slave_amplitude
             coexist = bool(orb_rest.stops_per_cycle != orb.stops_per_cycle
-                           or abs(orb_rest.amplitude - orb.amplitude) > 1e-6 * orb.amplitude)
-            sim, stops, stick, lag = (orb.amplitude, orb.stops_per_cycle, orb.stick_fraction,
-                                      orb.max_lag)
-    return SteadyState(regime, exact, eq.amplitude, pf.amplitude, sim, y, f, params,
+                           or abs(rest - sim) > 1e-6 * sim)
+            stops, stick, lag = orb.stops_per_cycle, orb.stick_fraction, orb.max_lag
+    return SteadyState(regime, exact, eq.slave_amplitude, pf.slave_amplitude, sim, y, f, params,
                        stops, stick, lag, rest, coexist)
 
 
@@ -400,3 +403,57 @@ def regime_map(
             if rg == "continuous" and x is not None and y > 0:
                 ratio[i, j] = x / y
     return RegimeMap(fr, am, reg.astype(str), ratio, params)
+
+
+@dataclass(frozen=True)
+class AmplitudeSweep:
+    """Steady slave amplitude against frequency by every method, m (NaN where none).
+
+    Attributes
+    ----------
+    frequency : ndarray
+        Master frequencies in Hz.
+    master_amplitude : float
+        Master amplitude ``Y`` in m.
+    exact, simulated, equivalent, paper_formula : ndarray
+        Den Hartog / Hundal (NaN with stops), shooting on the exact simulator, the
+        textbook equivalent-damping amplitude and the paper's printed Eq. (6).
+    """
+
+    frequency: NDArray[np.float64]
+    master_amplitude: float
+    exact: NDArray[np.float64]
+    simulated: NDArray[np.float64]
+    equivalent: NDArray[np.float64]
+    paper_formula: NDArray[np.float64]
+
+
+def amplitude_sweep(params: ClampParameters, amplitude: float, frequency: ArrayLike, *,
+                    samples_per_cycle: int = 2000) -> AmplitudeSweep:
+    """:func:`steady_state` and :func:`linearised_friction` over a frequency grid.
+
+    Parameters
+    ----------
+    params : ClampParameters
+    amplitude : float
+        Master amplitude ``Y`` in m.
+    frequency : array_like
+        Master frequencies in Hz, > 0.
+    samples_per_cycle : int
+        Samples per period for the shooting.
+
+    Returns
+    -------
+    AmplitudeSweep
+    """
+    fr = np.asarray(frequency, dtype=float)
+    rows = []
+    for f in fr:
+        s = steady_state(params, amplitude, float(f), samples_per_cycle=samples_per_cycle)
+        rows.append((np.nan if s.amplitude_exact is None else s.amplitude_exact,
+                     np.nan if s.amplitude_simulated is None else s.amplitude_simulated,
+                     linearised_friction(params, amplitude, float(f)).slave_amplitude,
+                     linearised_friction(params, amplitude, float(f),
+                                         formula="paper").slave_amplitude))
+    cols = np.array(rows, dtype=float).reshape(-1, 4).T
+    return AmplitudeSweep(fr, float(amplitude), *cols)

@@ -17,9 +17,9 @@ from typing import TYPE_CHECKING, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._validation import check_scalar
-from .errors import InputError
-from .parameters import ClampParameters
+from .._validation import check_scalar
+from ..errors import InputError
+from ..parameters import ClampParameters
 
 if TYPE_CHECKING:  # python-control takes ~1 s to import: only where a TF is built
     import control
@@ -147,7 +147,7 @@ class LinearisedFriction:
     ----------
     moves : bool
         False below breakaway, where Eq. (6) has no real solution: "no motion".
-    amplitude : float
+    slave_amplitude : float
         Steady slave amplitude ``X`` in m (0.0 when the slave does not move).
     equivalent_damping : float or None
         ``C_eq = 4 F_k / (pi omega X)`` in N s/m; None when the slave does not move.
@@ -158,11 +158,19 @@ class LinearisedFriction:
     """
 
     moves: bool
-    amplitude: float
+    slave_amplitude: float
     equivalent_damping: float | None
     formula: str
     master_amplitude: float
     frequency: float
+
+    @property
+    def amplitude(self) -> float:
+        """Deprecated alias of :attr:`slave_amplitude`."""
+        import warnings
+
+        warnings.warn("`amplitude` is now `slave_amplitude`", DeprecationWarning, stacklevel=2)
+        return self.slave_amplitude
 
 
 def _amplitude_textbook(params: ClampParameters, y: float, omega: float) -> float | None:
@@ -230,7 +238,7 @@ def linearised_friction(
     --------
     >>> p = ClampParameters(mass=0.67, stiffness=14967.0, damping=0.0, friction_force=11.3)
     >>> lf = linearised_friction(p, 2e-3, 2.0)
-    >>> round(lf.amplitude * 1e3, 4), round(lf.equivalent_damping, 1)
+    >>> round(lf.slave_amplitude * 1e3, 4), round(lf.equivalent_damping, 1)
     (1.7663, 648.2)
     >>> linearised_friction(p, 0.5e-3, 2.0).moves
     False

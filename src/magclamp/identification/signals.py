@@ -1,117 +1,23 @@
-"""Signal tools shared by simulation, identification and validation."""
+"""Signal tools of the measurements: impacts, baselines, drift-free integration."""
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
-from .errors import InputError, RecordingError
+from ..errors import InputError, RecordingError
+from ..sampling import fft_highpass, sample_rate
 
 __all__ = [
-    "DominantComponent",
     "Impact",
     "Integration",
     "displacement_filter",
-    "dominant_component",
     "find_impacts",
     "integrate",
     "remove_baseline",
 ]
-
-
-@dataclass(frozen=True)
-class DominantComponent:
-    """The strongest sinusoid in a signal.
-
-    Attributes
-    ----------
-    amplitude : float
-        Amplitude in the signal's unit (m for a displacement).
-    frequency : float
-        Frequency in Hz.
-    offset : float
-        Mean level removed before the fit.
-    """
-
-    amplitude: float
-    frequency: float
-    offset: float
-
-
-def dominant_component(t: NDArray[np.float64], x: NDArray[np.float64]) -> DominantComponent:
-    """Estimate amplitude and frequency of the dominant sinusoid of ``x(t)``.
-
-    The frequency is first the peak of a Hann-windowed, 8x zero-padded spectrum
-    (parabolic interpolation), then refined within one bin by a least-squares fit of
-    ``a cos + b sin + offset`` over the frequency as well; the amplitude is
-    ``hypot(a, b)``. This is how the equivalent-damping model takes ``Y`` and ``omega``
-    from a general master motion.
-
-    Parameters
-    ----------
-    t : ndarray
-        Sample times in s, strictly increasing (resampled to uniform if needed).
-    x : ndarray
-        Signal samples.
-
-    Returns
-    -------
-    DominantComponent
-
-    Examples
-    --------
-    >>> t = np.arange(4000) / 1000.0
-    >>> c = dominant_component(t, 0.003 * np.sin(2 * np.pi * 2.5 * t) + 0.01)
-    >>> round(c.amplitude, 6), round(c.frequency, 4)
-    (0.003, 2.5)
-    """
-    from scipy import optimize
-
-    n = t.size
-    if n < 8:
-        raise InputError(f"need at least 8 samples to find a dominant component; got {n}.")
-    dt = (t[-1] - t[0]) / (n - 1)
-    tu = t[0] + dt * np.arange(n)
-    xu = x if np.allclose(np.diff(t), dt, rtol=1e-9, atol=0) else np.interp(tu, t, x)
-    xc = xu - xu.mean()
-    if not np.any(xc):
-        return DominantComponent(0.0, 0.0, float(xu.mean()))
-    w = np.hanning(n)
-    nfft = 8 * (1 << max(0, math.ceil(math.log2(n))))
-    spec = np.abs(np.fft.rfft(xc * w, nfft))
-    spec[0] = 0.0
-    i = int(np.argmax(spec))
-    delta = 0.0
-    if 0 < i < spec.size - 1:
-        a, b, c = spec[i - 1], spec[i], spec[i + 1]
-        den = a - 2.0 * b + c
-        delta = 0.5 * (a - c) / den if den != 0.0 else 0.0
-    f_peak = (i + delta) / (nfft * dt)
-    tt = tu - tu[0]
-
-    def fit(f: float) -> tuple[np.ndarray, float]:
-        om = 2.0 * math.pi * f
-        basis = np.column_stack([np.cos(om * tt), np.sin(om * tt), np.ones(n)])
-        coef, res, *_ = np.linalg.lstsq(basis, xu, rcond=None)
-        resid = float(res[0]) if res.size else float(np.sum((basis @ coef - xu) ** 2))
-        return coef, resid
-
-    # refine within one spectral bin: least-squares sine fit over the frequency too
-    df = 1.0 / (n * dt)
-    opt = optimize.minimize_scalar(lambda f: fit(f)[1], bounds=(max(f_peak - df, 0.25 * df),
-                                   f_peak + df), method="bounded",
-                                   options={"xatol": 1e-10 * f_peak})
-    f = float(opt.x)
-    coef, _ = fit(f)
-    return DominantComponent(float(math.hypot(coef[0], coef[1])), f, float(coef[2]))
-
-
-def sample_rate(t: NDArray[np.float64]) -> float:
-    """Mean sample rate of a time vector, Hz."""
-    return float((t.size - 1) / (t[-1] - t[0]))
 
 
 def pulse_extent(x: NDArray[np.float64], lo: int, hi: int, fraction: float = 0.05
@@ -290,14 +196,7 @@ def integrate(
         x = signal.sosfiltfilt(sos, cumulative_trapezoid(v, t, initial=0.0))
         return v, x
     if st.method == "fft":
-        n = a.size
-        nfft = 1 << math.ceil(math.log2(2 * n))
-        spec = np.fft.rfft(a - a.mean(), nfft)
-        w = 2 * math.pi * np.fft.rfftfreq(nfft, 1.0 / fs)
-        keep = w >= 2 * math.pi * st.cutoff
-        iw = np.where(keep, 1j * w, 1.0)
-        v = np.fft.irfft(np.where(keep, spec / iw, 0.0), nfft)[:n]
-        x = np.fft.irfft(np.where(keep, spec / iw**2, 0.0), nfft)[:n]
+        v, x = fft_highpass(a, fs, st.cutoff, integrations=(1, 2))
         return v, x
     raise InputError(f"integration method must be 'highpass' or 'fft'; got {st.method!r}.")
 
@@ -316,11 +215,7 @@ def displacement_filter(
     st = settings or Integration()
     fs = sample_rate(t)
     if st.method == "fft":
-        n = x.size
-        nfft = 1 << math.ceil(math.log2(2 * n))
-        spec = np.fft.rfft(x - x.mean(), nfft)
-        keep = np.fft.rfftfreq(nfft, 1.0 / fs) >= st.cutoff
-        return np.fft.irfft(np.where(keep, spec, 0.0), nfft)[:n]
+        return fft_highpass(x, fs, st.cutoff)[0]
     if st.method == "highpass":
         sos = signal.butter(st.order, st.cutoff, btype="highpass", fs=fs, output="sos")
         y = x - x.mean()

@@ -14,10 +14,11 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from ._validation import check_scalar
-from .errors import InputError
-from .parameters import ClampParameters
-from .simulate import SimulationResult, simulate
+from .._validation import check_scalar
+from ..errors import InputError
+from ..parameters import ClampParameters
+from ..sampling import parabolic_peak
+from .simulation import SimulationResult, simulate
 
 __all__ = ["PeriodicOrbit", "periodic_orbit"]
 
@@ -30,7 +31,7 @@ class PeriodicOrbit:
     ----------
     cycle : SimulationResult
         The slave over one period starting on the orbit (``t`` from 0 to ``1/f``).
-    amplitude : float
+    slave_amplitude : float
         Half the peak-to-peak slave displacement, m.
     converged : bool
         Whether ``|P(z) - z|`` fell below the tolerance.
@@ -41,10 +42,18 @@ class PeriodicOrbit:
     """
 
     cycle: SimulationResult
-    amplitude: float
+    slave_amplitude: float
     converged: bool
     residual: float
     iterations: int
+
+    @property
+    def amplitude(self) -> float:
+        """Deprecated alias of :attr:`slave_amplitude`."""
+        import warnings
+
+        warnings.warn("`amplitude` is now `slave_amplitude`", DeprecationWarning, stacklevel=2)
+        return self.slave_amplitude
 
     @property
     def stops_per_cycle(self) -> float:
@@ -69,11 +78,8 @@ def _peak(y: NDArray[np.float64], sign: float) -> float:
     """
     z = sign * y
     i = int(np.argmax(z))
-    a, b, c = z[i - 1], z[i], z[(i + 1) % z.size]
-    den = a - 2.0 * b + c
-    if den < 0.0:
-        b = b - 0.125 * (a - c) ** 2 / den
-    return float(sign * b)
+    _, top = parabolic_peak(z[i - 1], z[i], z[(i + 1) % z.size])
+    return float(sign * top)
 
 
 def periodic_orbit(
@@ -117,7 +123,7 @@ def periodic_orbit(
     --------
     >>> p = ClampParameters(mass=0.67, stiffness=14967.0, damping=0.9, friction_force=11.3)
     >>> orb = periodic_orbit(p, 2e-3, 20.0)
-    >>> orb.converged, round(orb.amplitude * 1e3, 4)
+    >>> orb.converged, round(orb.slave_amplitude * 1e3, 4)
     (True, 6.077)
     """
     y = check_scalar("amplitude", amplitude, "m", ge=0.0)

@@ -21,135 +21,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy import special
 
-from ._validation import check_scalar
-from .errors import InputError
+from ..errors import InputError
+from ._pair import pair_integrals
+from .layout import MU0, MagnetLayout
 
-__all__ = [
-    "GRADES",
-    "CylinderMagnet",
-    "MagnetForces",
-    "MagnetLayout",
-    "magnet_forces",
-]
-
-MU0 = 4e-7 * math.pi
-
-#: Typical remanence (T) of sintered NdFeB grades, the middle of the usual range.
-GRADES: dict[str, float] = {
-    "N35": 1.19, "N38": 1.24, "N40": 1.27, "N42": 1.30, "N45": 1.35, "N48": 1.40,
-    "N50": 1.43, "N52": 1.46,
-}
-
-
-@dataclass(frozen=True)
-class CylinderMagnet:
-    """An axially magnetised cylinder, its axis normal to the panel. SI units.
-
-    Parameters
-    ----------
-    diameter, height : float
-        Size in m, > 0.
-    polarization : float
-        Magnetic polarisation ``J`` in T (remanence ``B_r``), > 0.
-    position : (float, float)
-        In-plane position of the axis in m, relative to the module's centre.
-    polarity : int
-        +1 or -1: the sign of the magnetisation along the common axis. A master and a
-        slave magnet of equal polarity attract.
-    """
-
-    diameter: float
-    height: float
-    polarization: float
-    position: tuple[float, float] = (0.0, 0.0)
-    polarity: int = 1
-
-    def __post_init__(self) -> None:
-        check_scalar("diameter", self.diameter, "m", gt=0.0)
-        check_scalar("height", self.height, "m", gt=0.0)
-        check_scalar("polarization", self.polarization, "T", gt=0.0)
-        if self.polarity not in (1, -1):
-            raise InputError(f"`polarity` must be +1 or -1; got {self.polarity!r}.")
-
-    @classmethod
-    def from_grade(cls, grade: str, diameter: float, height: float,
-                   position: tuple[float, float] = (0.0, 0.0), polarity: int = 1
-                   ) -> CylinderMagnet:
-        """A magnet of an NdFeB grade (``"N42"`` ...), see :data:`GRADES`."""
-        key = grade.upper()
-        if key not in GRADES:
-            raise InputError(f"unknown grade {grade!r}; known: {', '.join(GRADES)}.")
-        return cls(diameter, height, GRADES[key], position, polarity)
-
-
-@dataclass(frozen=True)
-class MagnetLayout:
-    """The magnets of the master and of the slave, facing each other across the gap.
-
-    Attributes
-    ----------
-    master, slave : tuple of CylinderMagnet
-    recess : float
-        Extra distance in m between magnet faces beyond the module-to-module gap (magnets
-        set back in their housings, both sides together), >= 0.
-    name : str
-    """
-
-    master: tuple[CylinderMagnet, ...]
-    slave: tuple[CylinderMagnet, ...]
-    recess: float = 0.0
-    name: str = "custom"
-
-    def __post_init__(self) -> None:
-        if not self.master or not self.slave:
-            raise InputError("a layout needs at least one master and one slave magnet.")
-        check_scalar("recess", self.recess, "m", ge=0.0)
-
-    @classmethod
-    def pair(cls, diameter: float = 12.7e-3, height: float = 12.7e-3,
-             polarization: float = 1.3, *, recess: float = 0.0) -> MagnetLayout:
-        """One master magnet facing one equal slave magnet."""
-        m = CylinderMagnet(diameter, height, polarization)
-        return cls((m,), (m,), recess, "pair")
-
-    @classmethod
-    def clamp(cls, diameter: float = 12.7e-3, height: float = 12.7e-3,
-              polarization: float = 1.3, *, set_radius: float = 40e-3,
-              spacing: float | None = None, recess: float = 0.0) -> MagnetLayout:
-        """The paper's layout: three sets of three magnets at the corners of a triangle.
-
-        Parameters
-        ----------
-        diameter, height, polarization : float
-            Each magnet's size (m) and polarisation (T).
-        set_radius : float
-            Distance in m from the cutter axis to the centre of each set.
-        spacing : float, optional
-            Centre-to-centre distance in m of the magnets within a set; default
-            ``1.1 * diameter`` (nearly touching).
-        recess : float
-            See :class:`MagnetLayout`.
-
-        Notes
-        -----
-        The paper (Fig. 2) shows the arrangement but publishes no dimensions; these
-        defaults are placeholders to be calibrated (:mod:`magclamp.calibration`).
-        """
-        check_scalar("set_radius", set_radius, "m", gt=0.0)
-        d = 1.1 * diameter if spacing is None else check_scalar("spacing", spacing, "m",
-                                                                ge=diameter)
-        r_in = d / math.sqrt(3.0)
-        mags = []
-        for i in range(3):
-            phi = math.pi / 2 + 2 * math.pi * i / 3
-            cx, cy = set_radius * math.cos(phi), set_radius * math.sin(phi)
-            for j in range(3):
-                psi = phi + 2 * math.pi * j / 3
-                mags.append(CylinderMagnet(diameter, height, polarization,
-                                           (cx + r_in * math.cos(psi), cy + r_in * math.sin(psi))))
-        return cls(tuple(mags), tuple(mags), recess, "clamp")
+__all__ = ["MagnetForces", "magnet_forces"]
 
 
 @dataclass(frozen=True)
@@ -217,25 +94,6 @@ class MagnetForces:
         return d
 
 
-def _k_grid(kmax: float, width: float, nodes: int = 16) -> tuple[np.ndarray, np.ndarray]:
-    """Composite Gauss-Legendre nodes and weights on ``[0, kmax]``, panels ``<= width``."""
-    n_pan = max(4, math.ceil(kmax / width))
-    x, w = np.polynomial.legendre.leggauss(nodes)
-    edges = np.linspace(0.0, kmax, n_pan + 1)
-    half = 0.5 * np.diff(edges)
-    mid = 0.5 * (edges[1:] + edges[:-1])
-    k = (mid[:, None] + half[:, None] * x[None, :]).ravel()
-    wk = (half[:, None] * w[None, :]).ravel()
-    return k, wk
-
-
-def _j1_over_x(x: np.ndarray) -> np.ndarray:
-    out = np.full_like(x, 0.5)
-    nz = x != 0
-    out[nz] = special.j1(x[nz]) / x[nz]
-    return out
-
-
 def magnet_forces(layout: MagnetLayout, gaps: ArrayLike,
                   offset: Sequence[float] | float = 0.0, *, refine: float = 1.0) -> MagnetForces:
     """Axial and lateral forces and the in-plane stiffness of the slave at each gap.
@@ -295,20 +153,7 @@ def magnet_forces(layout: MagnetLayout, gaps: ArrayLike,
             idx[i, j] = keys.setdefault(key, len(keys))
     geo = np.array(list(keys))  # (u, 5): radii, heights, distance
     a, b, h1, h2, su = (geo[:, i] for i in range(5))
-    kmax = 40.0 / float(faces.min())
-    width = 2 * math.pi / float(np.max(a + b + su)) / refine
-    k, wk = _k_grid(kmax, width)
-    ka, kb, ks = k[None, :] * a[:, None], k[None, :] * b[:, None], k[None, :] * su[:, None]
-    base = special.j1(ka) * special.j1(kb) * (1 - np.exp(-k * h1[:, None])) \
-        * (1 - np.exp(-k * h2[:, None]))  # (u, N)
-    j0, j1 = special.j0(ks), special.j1(ks)
-    j1x = _j1_over_x(ks)
-    eg = np.exp(-np.outer(faces, k)) * wk  # (G, N)
-    i_fz = eg @ (base * j0 / k).T  # (G, u)
-    i_f = eg @ (base * j1 / k).T
-    i_fs = eg @ (base * j1x).T  # f/s
-    i_df = eg @ (base * (j0 - j1x)).T  # f'
-    i_dz = -eg @ (base * j0).T  # dF_z/dg
+    i_fz, i_f, i_fs, i_df, i_dz = pair_integrals(a, b, h1, h2, su, faces, refine=refine)
     jj = np.array([[mm.polarization * mm.polarity * ms.polarization * ms.polarity
                     for ms in layout.slave] for mm in layout.master])
     cpair = math.pi * jj * np.array([[mm.diameter * ms.diameter / 4 for ms in layout.slave]

@@ -4,15 +4,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
 from scipy import signal
 
-from ._validation import check_scalar
-from .errors import InputError
+from .._validation import check_scalar
+from ..errors import InputError
 
-__all__ = ["MasterMotion", "chirp", "hand_motion", "ramp", "sine"]
+__all__ = ["MasterMotion", "chirp", "hand_motion", "ramp", "read_motion_channel", "sine"]
 
 
 @dataclass(frozen=True)
@@ -92,3 +93,13 @@ def hand_motion(
     peak = np.max(np.abs(x))
     r1 = y * x / peak if peak > 0 else x
     return MasterMotion(t, r1, f"hand-driven {y:g} m peak, {bw:g} Hz bandwidth, seed {seed}")
+
+
+def read_motion_channel(path: Path | str, channel: str | None, *, fs: float | None = None
+                        ) -> MasterMotion:
+    """Read one channel of a recording as a master motion (displacement in m)."""
+    from ..recordings import channel_si, read_recording
+
+    rec = read_recording(path, fs=fs)
+    name, x = channel_si(rec, channel, "displacement", check_clipping=False)
+    return MasterMotion(rec.t, x, f"{rec.source}, channel {name}")

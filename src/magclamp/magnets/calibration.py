@@ -15,12 +15,13 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import optimize
 
-from . import paper
-from ._validation import check_scalar
-from .curves import fit_exponential, fit_offset_exponential
-from .errors import InputError
-from .magnets import MagnetLayout, magnet_forces
-from .parameters import ClampParameters
+from .. import paper
+from .._validation import check_scalar
+from ..curves import fit_exponential, fit_offset_exponential
+from ..errors import InputError
+from ..parameters import ClampParameters
+from .forces import magnet_forces
+from .layout import MagnetLayout
 
 __all__ = ["GapParameters", "MagnetCalibration", "calibrate_magnets", "gap_parameters",
            "paper_gap_parameters"]

@@ -16,9 +16,10 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import optimize, signal, stats
 
-from .errors import RecordingError
-from .parameters import ClampParameters
-from .signals import Integration, integrate, sample_rate
+from ..errors import RecordingError
+from ..parameters import ClampParameters
+from ..sampling import parabolic_peak, sample_rate
+from .signals import Integration, integrate
 
 __all__ = ["METHODS", "Estimate"]
 
@@ -94,9 +95,8 @@ def _decay_frequency(t: NDArray[np.float64], a: NDArray[np.float64]) -> float:
     spec[freq < 0.5] = 0.0
     i = int(np.argmax(spec))
     if 0 < i < spec.size - 1:
-        p, q, r = spec[i - 1], spec[i], spec[i + 1]
-        den = p - 2 * q + r
-        return float(freq[i] + (0.5 * (p - r) / den if den != 0 else 0.0) * (freq[1] - freq[0]))
+        delta = float(parabolic_peak(spec[i - 1], spec[i], spec[i + 1])[0])
+        return float(freq[i] + delta * (freq[1] - freq[0]))
     return float(freq[i])
 
 
@@ -113,10 +113,8 @@ def _peaks(t: NDArray[np.float64], y: NDArray[np.float64], f0: float
     idx, _ = signal.find_peaks(y, distance=max(1, int(0.7 * fs / f0)))
     # refine each peak with a parabola through its neighbours
     idx = idx[(idx > 0) & (idx < y.size - 1)]
-    a, b, c = y[idx - 1], y[idx], y[idx + 1]
-    den = a - 2 * b + c
-    dl = np.where(den != 0, 0.5 * (a - c) / den, 0.0)
-    return t[idx] + dl / fs, b - 0.25 * (a - c) * dl
+    dl, peak = parabolic_peak(y[idx - 1], y[idx], y[idx + 1])
+    return t[idx] + dl / fs, peak
 
 
 def _usable(tp: NDArray[np.float64], yp: NDArray[np.float64], fraction: float = 0.1,
@@ -178,8 +176,9 @@ def hilbert(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, star
     return _from_modal("hilbert", mass, wd, -slope, cov, int(sel.size / corr) - 2)
 
 
-def _sinusoid(t: NDArray[np.float64], a: NDArray[np.float64], sigma: float, wd: float
-              ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def damped_sinusoid(t: NDArray[np.float64], a: NDArray[np.float64], sigma: float, wd: float
+                    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Least-squares ``e^{-sigma t}(A cos + B sin)(wd t) + c`` to ``a``: coefficients, residual."""
     e = np.exp(-sigma * t)
     basis = np.column_stack([e * np.cos(wd * t), e * np.sin(wd * t), np.ones_like(t)])
     coef, *_ = np.linalg.lstsq(basis, a, rcond=None)
@@ -201,10 +200,10 @@ def nls(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start: i
         x0 = np.array([first.omega_d, first.zeta * first.omega_n])
     except RecordingError:  # too few clean peaks (a short, frictional decay): rough start
         x0 = np.array([2 * math.pi * _decay_frequency(t, a), 1.0])
-    sol = optimize.least_squares(lambda p: _sinusoid(tt, a, p[1], p[0])[1], x0,
+    sol = optimize.least_squares(lambda p: damped_sinusoid(tt, a, p[1], p[0])[1], x0,
                                  x_scale=np.abs(x0) + 1e-3, method="lm")
     wd, sigma = (float(v) for v in sol.x)
-    coef, res = _sinusoid(tt, a, sigma, wd)
+    coef, res = damped_sinusoid(tt, a, sigma, wd)
     e = np.exp(-sigma * tt)
     cw, sw = np.cos(wd * tt), np.sin(wd * tt)
     p, q = coef[0], coef[1]
@@ -301,10 +300,10 @@ def frf(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start: i
                        info={"modal_mass": float(mm), "window_tau": tau})
 
 
-def _free_decay(t: NDArray[np.float64], theta: NDArray[np.float64], mass: float,
-                ) -> NDArray[np.float64]:
-    from .simulate import simulate
-    from .synth import slave_acceleration
+def free_decay(t: NDArray[np.float64], theta: NDArray[np.float64], mass: float,
+               ) -> NDArray[np.float64]:
+    """Exact stick-slip free-decay acceleration for ``theta = (wn, zeta, beta, x0, v0, c)``."""
+    from ..slave import simulate
 
     wn, zeta, beta, x0, v0, c = theta
     k = mass * wn * wn
@@ -312,7 +311,7 @@ def _free_decay(t: NDArray[np.float64], theta: NDArray[np.float64], mass: float,
                         friction_force=max(beta * mass, 0.0))
     zeros = np.zeros_like(t)
     res = simulate(p, t, zeros, "coulomb", initial_position=x0, initial_velocity=v0)
-    return slave_acceleration(p, zeros, zeros, res.r2, res.v2, res.stuck) + c
+    return res.acceleration(zeros) + c
 
 
 def decay_fit(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start: int = 0,
@@ -329,7 +328,7 @@ def decay_fit(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, st
     tt = t - t[0]
     first = nls(t, a, mass)
     wn, sig = first.omega_n, first.zeta * first.omega_n
-    coef, _ = _sinusoid(tt, a, sig, first.omega_d)
+    coef, _ = damped_sinusoid(tt, a, sig, first.omega_d)
     a0 = coef[0]
     da0 = -sig * coef[0] + first.omega_d * coef[1]
     x0 = -a0 / wn**2
@@ -343,7 +342,7 @@ def decay_fit(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, st
         def resid(q: NDArray[np.float64]) -> NDArray[np.float64]:
             th = full.copy()
             th[free] = q
-            return _free_decay(t, th, mass) - a
+            return free_decay(t, th, mass) - a
 
         q0 = full[free]
         floor = np.array([1.0, 1e-4, 1e-4, 1e-4, 1e-3, 1e-3])[free]
@@ -380,7 +379,8 @@ def decay_fit(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, st
     return _from_modal("decay-fit", mass, wd, sigma, cov2, dof, friction_force=fk, decay=best,
                        intervals={"friction_force": (fk - q * sd_fk, fk + q * sd_fk)},
                        info={"aic": {k: v[0] for k, v in fits.items()},
-                             "theta": [float(v) for v in th]})
+                             "theta": [float(v) for v in th],
+                             "initial_amplitude": float(math.hypot(th[3], th[4] / th[0]))})
 
 
 METHODS: dict[str, Callable[..., Estimate]] = {

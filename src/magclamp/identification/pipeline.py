@@ -1,0 +1,402 @@
+"""From impact-hammer recordings to identified mass-spring-damper-friction parameters.
+
+The paper's procedure (Section 3, Eq. 8-13) integrates the slave's acceleration twice and
+applies the logarithmic decrement. Here every hit of a recording is found on the hammer
+channel, each free decay is analysed by the chosen estimators of :mod:`.estimators`,
+and the default fits the acceleration itself (no integration), with confidence
+intervals, after deciding between viscous, Coulomb and mixed decay.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .._validation import check_scalar
+from ..errors import InputError, RecordingError
+from ..recordings import Recording, channel_si
+from . import estimators
+from .estimators import Estimate
+from .signals import Impact, Integration, find_impacts, pulse_extent, remove_baseline
+
+__all__ = [
+    "HitResult",
+    "HitWindow",
+    "IdentificationResult",
+    "analyse_hit",
+    "combine_hits",
+    "hit_windows",
+    "identify",
+    "locate_impacts",
+    "static_stiffness",
+]
+
+QUANTITIES = ("omega_n", "omega_d", "zeta", "stiffness", "damping", "friction_force")
+METHOD_NAMES = ("auto", "all", *estimators.METHODS)
+
+
+@dataclass(frozen=True)
+class HitResult:
+    """The analysis of one hit: its impact, the chosen estimate, and any others."""
+
+    impact: Impact
+    estimate: Estimate
+    others: dict[str, Estimate | str] = field(default_factory=dict)
+    t: NDArray[np.float64] = field(default_factory=lambda: np.empty(0), repr=False)
+    acceleration: NDArray[np.float64] = field(default_factory=lambda: np.empty(0), repr=False)
+    start: int = 0
+
+
+@dataclass(frozen=True)
+class IdentificationResult:
+    """Identified parameters of the slave from one recording.
+
+    Attributes
+    ----------
+    omega_n, omega_d, zeta, stiffness, damping, friction_force : float
+        SI; combined over the hits (inverse-variance weighted where intervals exist).
+    decay : {"viscous", "coulomb", "mixed"}
+    method : str
+        The estimator behind the headline numbers.
+    reason : str
+        Why that estimator.
+    intervals : dict of str to (float, float)
+        95 % confidence intervals.
+    hits : list of HitResult
+    warnings : list of str
+    mass : float
+    integration : Integration
+    source : str
+    """
+
+    omega_n: float
+    omega_d: float
+    zeta: float
+    stiffness: float
+    damping: float
+    friction_force: float
+    decay: str
+    method: str
+    reason: str
+    intervals: dict[str, tuple[float, float]]
+    hits: list[HitResult]
+    warnings: list[str]
+    mass: float
+    integration: Integration | None
+    source: str = ""
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready dict in SI (``magclamp identify --json``)."""
+
+        def est(e: Estimate) -> dict[str, Any]:
+            d: dict[str, Any] = {k: getattr(e, k) for k in QUANTITIES}
+            d.update(method=e.method, decay=e.decay,
+                     confidence_intervals={k: list(v) for k, v in e.intervals.items()})
+            return d
+
+        hits = []
+        for h in self.hits:
+            d = est(h.estimate)
+            d.update(time=h.impact.time, peak_force=h.impact.peak_force,
+                     pulse_width=h.impact.width, double_hit=h.impact.double,
+                     overload=h.impact.overload)
+            if h.others:
+                d["methods"] = {k: (est(v) if isinstance(v, Estimate) else {"error": v})
+                                for k, v in h.others.items()}
+            hits.append(d)
+        out: dict[str, Any] = {k: getattr(self, k) for k in QUANTITIES}
+        out.update(decay=self.decay, method=self.method, reason=self.reason,
+                   confidence_intervals={k: list(v) for k, v in self.intervals.items()},
+                   hits=hits, warnings=list(self.warnings), mass=self.mass,
+                   integration=(self.integration.as_dict() if self.integration else
+                                {"method": "highpass", "cutoff": "decay frequency / 5",
+                                 "order": 2}), source=self.source)
+        return out
+
+
+def _combine(ests: list[Estimate]) -> tuple[dict[str, float], dict[str, tuple[float, float]]]:
+    vals: dict[str, float] = {}
+    ivs: dict[str, tuple[float, float]] = {}
+    for q in QUANTITIES:
+        x = np.array([getattr(e, q) for e in ests])
+        if all(q in e.intervals for e in ests):
+            sd = np.array([(e.intervals[q][1] - e.intervals[q][0]) / (2 * estimators.Z95)
+                           for e in ests])
+            if np.all(sd > 0):
+                w = 1 / sd**2
+                m = float(np.sum(w * x) / np.sum(w))
+                s = float(1 / math.sqrt(np.sum(w)))
+                vals[q] = m
+                ivs[q] = (m - estimators.Z95 * s, m + estimators.Z95 * s)
+                continue
+        vals[q] = float(np.mean(x))
+    return vals, ivs
+
+
+@dataclass(frozen=True)
+class HitWindow:
+    """The samples of one hit: from just before the impact to just before the next one.
+
+    Attributes
+    ----------
+    impact : Impact
+    t, acceleration : ndarray
+        Times (s) and baseline-corrected acceleration (m/s^2).
+    force : ndarray or None
+        Hammer force (N), when recorded.
+    start : int
+        First sample of the free decay (after the pulse and the guard).
+    warnings : list of str
+        What is doubtful about this hit (ringing before it, double hit, overload).
+    """
+
+    impact: Impact
+    t: NDArray[np.float64]
+    acceleration: NDArray[np.float64]
+    force: NDArray[np.float64] | None
+    start: int
+    warnings: list[str]
+
+
+def locate_impacts(recording: Recording, acceleration: NDArray[np.float64],
+                   force: NDArray[np.float64] | None, *, pre_trigger: float = 0.05
+                   ) -> list[Impact]:
+    """The hits of a recording: on the hammer channel, or the one spike of a free decay.
+
+    Raises
+    ------
+    RecordingError
+        No impact on the hammer channel, or (without one) no quiet lead-in before the
+        largest spike: then the recording is not an impact test.
+    """
+    t, fs, src = recording.t, recording.fs, recording.source
+    if force is not None:
+        try:
+            return find_impacts(t, force)
+        except RecordingError as exc:
+            raise RecordingError(f"{src}: {exc}") from None
+    a0 = acceleration - np.median(acceleration[: max(8, acceleration.size // 20)])
+    i = int(np.argmax(np.abs(a0)))
+    lo, _, _ = pulse_extent(a0, i, i + 1)
+    pre = a0[max(0, lo - int(pre_trigger * fs)): lo]
+    quiet = float(np.sqrt(np.mean(pre**2))) / abs(a0[i]) if pre.size else 0.0
+    if quiet > 0.1:
+        raise RecordingError(
+            f"{src}: no impact found: before its largest spike the signal is not "
+            f"quiet ({quiet:.0%} of the peak); is this an impact test? Give --hammer.")
+    return [Impact(lo, float(t[lo]), i + 1, float("nan"), float(t[i] - t[lo]))]
+
+
+def hit_windows(recording: Recording, acceleration: NDArray[np.float64],
+                force: NDArray[np.float64] | None, impacts: list[Impact], *,
+                pre_trigger: float = 0.05, guard: float = 3e-3) -> list[HitWindow]:
+    """Cut the recording into one :class:`HitWindow` per impact, with its warnings."""
+    t, fs = recording.t, recording.fs
+    out = []
+    for n, imp in enumerate(impacts):
+        a_start = max(0, imp.index - int(pre_trigger * fs))
+        a_end = impacts[n + 1].index - int(pre_trigger * fs) if n + 1 < len(impacts) else t.size
+        tw = t[a_start:a_end]
+        aw = remove_baseline(acceleration[a_start:a_end], imp.index - a_start)
+        start = imp.end_index - a_start + int(guard * fs)
+        pre = aw[: imp.index - a_start]
+        ring = float(np.sqrt(np.mean(pre**2))) / max(float(np.max(np.abs(aw))), 1e-300)
+        notes = []
+        if pre.size and ring > 0.02:
+            notes.append(f"hit at {imp.time:.3f} s: the slave was still vibrating before it "
+                         f"({ring:.0%} of the peak); the FRF suffers most.")
+        if imp.double:
+            notes.append(f"hit at {imp.time:.3f} s is a double hit: its decay is disturbed.")
+        if imp.overload:
+            notes.append(f"hit at {imp.time:.3f} s overloaded the hammer channel.")
+        if tw.size - start < 32:
+            raise RecordingError(f"{recording.source}: the record after the hit at "
+                                 f"{imp.time:.3f} s is too short to analyse.")
+        out.append(HitWindow(imp, tw, aw, None if force is None else force[a_start:a_end],
+                             start, notes))
+    return out
+
+
+def analyse_hit(window: HitWindow, mass: float, *, method: str = "auto",
+                integration: Integration | None = None, source: str = ""
+                ) -> tuple[HitResult, list[str]]:
+    """Run the chosen estimator (and, for ``"all"``, every other) on one hit.
+
+    Returns
+    -------
+    hit : HitResult
+    warnings : list of str
+        The window's warnings and those of the analysis (too few cycles, modal mass).
+    """
+    w, imp = window, window.impact
+    tw, aw, start = w.t, w.acceleration, w.start
+    kw: dict[str, Any] = {"start": start, "force": w.force, "integration": integration}
+    others: dict[str, Estimate | str] = {}
+    try:
+        if method in ("auto", "all"):
+            df = estimators.decay_fit(tw, aw, mass, **kw)
+            chosen = df if df.decay != "viscous" else estimators.nls(tw, aw, mass, **kw)
+            if method == "all":  # keep what already ran beside the other estimators
+                others = {"decay-fit": df, chosen.method: chosen}
+        else:
+            chosen = estimators.METHODS[method](tw, aw, mass, **kw)
+    except RecordingError as exc:
+        raise RecordingError(f"{source}: hit at {imp.time:.3f} s: {exc}") from None
+    if method == "all":  # the rest of the estimators, beside the two already run
+        for name, fn in estimators.METHODS.items():
+            if name in others:
+                continue
+            try:
+                others[name] = fn(tw, aw, mass, **kw)
+            except RecordingError as exc:
+                others[name] = str(exc)
+    notes = list(w.warnings)
+    n_cycles = float(chosen.omega_d / (2 * math.pi) * (tw[-1] - tw[start]))
+    amp0 = chosen.info.get("initial_amplitude")
+    if chosen.friction_force > 0 and isinstance(amp0, float):
+        # a frictional decay stops after A0 / (4 F_k / K) cycles
+        n_cycles = min(n_cycles, amp0 * chosen.stiffness / (4 * chosen.friction_force))
+    if n_cycles < 10:
+        notes.append(f"hit at {imp.time:.3f} s: only {n_cycles:.0f} cycles analysed.")
+    frf = others.get("frf")
+    if isinstance(frf, Estimate):
+        mm = frf.info.get("modal_mass")
+        if isinstance(mm, float) and abs(mm / mass - 1) > 0.1:
+            notes.append(f"the FRF's modal mass {mm:.3f} kg differs from the given "
+                         f"mass {mass:g} kg by more than 10 %.")
+    return HitResult(imp, chosen, others, tw, aw, start), notes
+
+
+def combine_hits(hits: list[HitResult], mass: float, *, method: str = "auto",
+                 warnings: list[str] | None = None, integration: Integration | None = None,
+                 source: str = "") -> IdentificationResult:
+    """One result from the hits: inverse-variance weighted means and their intervals."""
+    ests = [h.estimate for h in hits]
+    vals, ivs = _combine(ests)
+    if len(ests) == 1:
+        ivs = dict(ests[0].intervals)
+    decays = {e.decay for e in ests}
+    decay = decays.pop() if len(decays) == 1 else "mixed"
+    name = ests[0].method
+    if method in ("auto", "all"):
+        reason = ("viscous decay (AIC of the viscous, Coulomb and mixed fits): damped-sinusoid "
+                  "least squares on the acceleration, no integration, intervals from the "
+                  "Jacobian" if name == "nls" else
+                  f"{decay} decay (AIC): the exact stick-slip free decay fitted to the "
+                  "acceleration, which estimates the friction force")
+    else:
+        reason = f"requested: {method}"
+    return IdentificationResult(
+        vals["omega_n"], vals["omega_d"], vals["zeta"], vals["stiffness"], vals["damping"],
+        vals["friction_force"], decay, name, reason, ivs, hits, list(warnings or []), mass,
+        integration, source)
+
+
+def identify(
+    recording: Recording,
+    mass: float,
+    *,
+    channel: str | None = None,
+    hammer: str | None = None,
+    sensitivity: float | None = None,
+    hammer_sensitivity: float | None = None,
+    method: str = "auto",
+    integration: Integration | None = None,
+    pre_trigger: float = 0.05,
+    guard: float = 3e-3,
+) -> IdentificationResult:
+    """Identify natural frequency, damping, stiffness and friction from impact tests.
+
+    Parameters
+    ----------
+    recording : Recording
+        Accelerometer channel on the slave and, optionally, the hammer channel.
+    mass : float
+        Slave mass in kg (weighed), > 0.
+    channel : str, optional
+        Accelerometer channel (default: the only channel, or ``"slave"``).
+    hammer : str, optional
+        Hammer force channel; without it hits are found on the acceleration.
+    sensitivity, hammer_sensitivity : float, optional
+        V per m/s^2 and V per N for channels recorded in volts.
+    method : str
+        ``"auto"`` (default), ``"all"``, or one of ``nls``, ``logdec``, ``hilbert``,
+        ``paper``, ``frf``, ``decay-fit``.
+    integration : Integration, optional
+        Integration settings for the methods that need displacement (``paper``);
+        default a zero-phase high-pass at a fifth of the decay frequency.
+    pre_trigger : float
+        Seconds before each hit used for the baseline.
+    guard : float
+        Seconds skipped after the hammer pulse before the free decay.
+
+    Returns
+    -------
+    IdentificationResult
+
+    Notes
+    -----
+    ``"auto"`` runs ``decay-fit`` (viscous, Coulomb and mixed free decays fitted with
+    the exact simulator, chosen by AIC). Where the decay is viscous it reports ``nls``,
+    the damped-sinusoid fit of the acceleration (no integration, intervals from the
+    Jacobian); otherwise ``decay-fit`` itself, which estimates the friction force.
+    """
+    m = check_scalar("mass", mass, "kg", gt=0.0)
+    if method not in METHOD_NAMES:
+        raise InputError(f"`method` must be one of {', '.join(METHOD_NAMES)}; got {method!r}.")
+    rec = recording
+    ch = channel if channel is not None or "slave" not in rec.channels else "slave"
+    if ch is None and hammer is not None:
+        rest = [k for k in rec.channels if k != hammer]
+        ch = rest[0] if len(rest) == 1 else None
+    _, acc = channel_si(rec, ch, "acceleration", sensitivity=sensitivity)
+    force = None
+    if hammer is not None:
+        _, force = channel_si(rec, hammer, "force", sensitivity=hammer_sensitivity,
+                              check_clipping=False)
+        force -= float(np.mean(force[: max(8, int(pre_trigger * rec.fs))]))  # our copy
+    impacts = locate_impacts(rec, acc, force, pre_trigger=pre_trigger)
+    hits, notes = [], []
+    for w in hit_windows(rec, acc, force, impacts, pre_trigger=pre_trigger, guard=guard):
+        hit, hit_notes = analyse_hit(w, m, method=method, integration=integration,
+                                     source=rec.source)
+        hits.append(hit)
+        notes += hit_notes
+    return combine_hits(hits, m, method=method, warnings=notes, integration=integration,
+                        source=rec.source)
+
+
+def static_stiffness(force: float, displacement: float, mass: float) -> dict[str, float]:
+    """Eq. (8): stiffness from a spring-balance reading, and the natural frequency.
+
+    Parameters
+    ----------
+    force : float
+        Lateral force in N, > 0.
+    displacement : float
+        Lateral displacement in m it produced, > 0.
+    mass : float
+        Slave mass in kg, > 0.
+
+    Returns
+    -------
+    dict
+        ``stiffness`` (N/m), ``omega_n`` (rad/s), ``frequency`` (Hz).
+
+    Examples
+    --------
+    >>> d = static_stiffness(43.51, 0.003, 0.67)
+    >>> round(d["stiffness"]), round(d["omega_n"], 2)
+    (14503, 147.13)
+    """
+    f = check_scalar("force", force, "N", gt=0.0)
+    x = check_scalar("displacement", displacement, "m", gt=0.0)
+    mm = check_scalar("mass", mass, "kg", gt=0.0)
+    k = f / x
+    wn = math.sqrt(k / mm)
+    return {"stiffness": k, "omega_n": wn, "frequency": wn / (2 * math.pi), "force": f,
+            "displacement": x, "mass": mm}

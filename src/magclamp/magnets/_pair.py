@@ -1,0 +1,70 @@
+"""Pure kernels of the cylinder-pair integrals: arrays in, arrays out, no classes.
+
+The Bessel integrals of one axially magnetised pair (see :mod:`magclamp.magnets.forces`)
+on one composite Gauss-Legendre grid in ``k``, for many geometries and gaps at once.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy import special
+
+__all__ = ["PAIR_INTEGRALS", "pair_integrals"]
+
+#: Names of the integrals :func:`pair_integrals` returns, in order.
+PAIR_INTEGRALS = ("axial", "lateral", "lateral_over_s", "lateral_slope", "axial_slope")
+
+
+def _k_grid(kmax: float, width: float, nodes: int = 16) -> tuple[np.ndarray, np.ndarray]:
+    """Composite Gauss-Legendre nodes and weights on ``[0, kmax]``, panels ``<= width``."""
+    n_pan = max(4, math.ceil(kmax / width))
+    x, w = np.polynomial.legendre.leggauss(nodes)
+    edges = np.linspace(0.0, kmax, n_pan + 1)
+    half = 0.5 * np.diff(edges)
+    mid = 0.5 * (edges[1:] + edges[:-1])
+    k = (mid[:, None] + half[:, None] * x[None, :]).ravel()
+    wk = (half[:, None] * w[None, :]).ravel()
+    return k, wk
+
+
+def _j1_over_x(x: np.ndarray) -> np.ndarray:
+    out = np.full_like(x, 0.5)
+    nz = x != 0
+    out[nz] = special.j1(x[nz]) / x[nz]
+    return out
+
+
+def pair_integrals(a: np.ndarray, b: np.ndarray, h1: np.ndarray, h2: np.ndarray,
+                   s: np.ndarray, faces: np.ndarray, *, refine: float = 1.0
+                   ) -> tuple[np.ndarray, ...]:
+    """The pair integrals for ``u`` geometries at ``G`` face gaps, each ``(G, u)``.
+
+    Parameters
+    ----------
+    a, b, h1, h2, s : ndarray, shape (u,)
+        Radii and heights of the master and slave magnets, and their axis distance, m.
+    faces : ndarray, shape (G,)
+        Face-to-face distances in m, > 0.
+    refine : float
+        Quadrature panels per shortest oscillation period.
+
+    Returns
+    -------
+    tuple of ndarray
+        Without the factor ``pi J1 J2 a b / mu0``: ``Int J1 J1 J0(ks) E dk/k`` (axial force),
+        ``Int J1 J1 J1(ks) E dk/k`` (lateral force ``f``), ``f/s``, ``f'(s)`` and
+        ``dF_z/dg``, in the order of :data:`PAIR_INTEGRALS`.
+    """
+    kmax = 40.0 / float(faces.min())
+    width = 2 * math.pi / float(np.max(a + b + s)) / refine
+    k, wk = _k_grid(kmax, width)
+    ka, kb, ks = k[None, :] * a[:, None], k[None, :] * b[:, None], k[None, :] * s[:, None]
+    base = special.j1(ka) * special.j1(kb) * (1 - np.exp(-k * h1[:, None])) \
+        * (1 - np.exp(-k * h2[:, None]))  # (u, N)
+    j0, j1 = special.j0(ks), special.j1(ks)
+    j1x = _j1_over_x(ks)
+    eg = np.exp(-np.outer(faces, k)) * wk  # (G, N)
+    return (eg @ (base * j0 / k).T, eg @ (base * j1 / k).T, eg @ (base * j1x).T,
+            eg @ (base * (j0 - j1x)).T, -eg @ (base * j0).T)

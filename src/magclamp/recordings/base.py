@@ -1,0 +1,213 @@
+"""What every format shares: the :class:`Recording`, its checks, units and sensitivities.
+
+Each file format is a module of its own (:mod:`magclamp.recordings.registry` lists
+them); a reader builds its channels and hands them to :func:`checked`.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..errors import InputError, RecordingError
+
+__all__ = [
+    "SI_OF_KIND",
+    "STANDARD_GRAVITY",
+    "Recording",
+    "channel_si",
+    "checked",
+    "parse_sensitivity",
+    "refuse_clipped",
+    "time_base",
+]
+
+SI_OF_KIND = {"acceleration": "m/s^2", "force": "N", "displacement": "m", "velocity": "m/s"}
+STANDARD_GRAVITY = 9.80665
+
+
+@dataclass(frozen=True)
+class Recording:
+    """Channels sampled on one time base.
+
+    Attributes
+    ----------
+    t : ndarray
+        Sample times in s, strictly increasing.
+    channels : dict of str to ndarray
+        Samples of each channel, in the units the file declares.
+    units : dict of str to str
+        Declared unit of each channel ("" where the file declares none: SI assumed).
+    source : str
+        Where it was read from.
+    """
+
+    t: NDArray[np.float64]
+    channels: dict[str, NDArray[np.float64]] = field(default_factory=dict)
+    units: dict[str, str] = field(default_factory=dict)
+    source: str = ""
+
+    @property
+    def fs(self) -> float:
+        """Mean sample rate in Hz."""
+        from ..sampling import sample_rate
+
+        return sample_rate(self.t)
+
+    def channel(self, name: str | None) -> tuple[str, NDArray[np.float64]]:
+        """Return ``(name, samples)`` of a channel; ``None`` picks the only channel."""
+        if name is None:
+            if len(self.channels) != 1:
+                raise RecordingError(
+                    f"{self.source}: choose a channel with --channel; it holds "
+                    f"{', '.join(self.channels) or 'none'}."
+                )
+            name = next(iter(self.channels))
+        if name not in self.channels:
+            raise RecordingError(
+                f"{self.source}: no channel {name!r}; it holds {', '.join(self.channels)}."
+            )
+        return name, self.channels[name]
+
+
+def checked(src: str, t: NDArray[np.float64], chans: dict[str, NDArray[np.float64]],
+             units: dict[str, str], *, time_checked: bool = False) -> Recording:
+    """The checks every reader shares; ``time_checked`` skips the time checks already done.
+
+    Raises
+    ------
+    RecordingError
+        Fewer than 2 samples, time not finite or not increasing, no channel, a channel of
+        the wrong length or with a non-finite sample.
+    """
+    if t.size < 2:
+        raise RecordingError(f"{src}: needs at least 2 samples; got {t.size}.")
+    if not time_checked:  # generated from a sample interval, or checked by the reader
+        if not np.isfinite(t).all():
+            raise RecordingError(f"{src}: time is not finite at sample "
+                                 f"{int(np.flatnonzero(~np.isfinite(t))[0])}.")
+        bad = np.flatnonzero(~(np.diff(t) > 0))
+        if bad.size:
+            raise RecordingError(f"{src}: time not strictly increasing at sample "
+                                 f"{int(bad[0]) + 1}.")
+    if not chans:
+        raise RecordingError(f"{src}: no channel besides time.")
+    for name, x in chans.items():
+        if x.size != t.size:
+            raise RecordingError(f"{src}: channel {name!r} has {x.size} samples, time {t.size} "
+                                 "(truncated?).")
+        nf = np.flatnonzero(~np.isfinite(x))
+        if nf.size:
+            raise RecordingError(f"{src}: channel {name!r}, sample {int(nf[0])}: {x[nf[0]]!r} "
+                                 "is not finite.")
+    return Recording(t, chans, units, src)
+
+
+def time_base(src: str, n: int, fs: float | None, what: str) -> NDArray[np.float64]:
+    """``n`` sample times at ``fs`` Hz, or a refusal naming what the file lacks."""
+    if fs is None:
+        raise RecordingError(f"{src}: no {what}; give the sample rate with --fs.")
+    return np.arange(n) / fs
+
+
+def _pint_unit(text: str) -> str:
+    # "g" on its own is standard gravity in a sensitivity or a unit label, not the gram
+    return re.sub(r"(?<![A-Za-z_])g(?![A-Za-z_0-9])", "g_0", text.replace("^", "**"))
+
+
+def parse_sensitivity(text: str, kind: str, name: str = "--sensitivity") -> float:
+    """Sensitivity such as ``10mV/g`` or ``0.23mV/N`` in V per SI unit of ``kind``.
+
+    Examples
+    --------
+    >>> round(parse_sensitivity("10mV/g", "acceleration"), 8)
+    0.00101972
+    >>> parse_sensitivity("0.23mV/N", "force")
+    0.00023
+    """
+    import pint
+
+    from ..units import _registry
+
+    ureg = _registry()
+    target = f"V/({SI_OF_KIND[kind].replace('^', '**')})"
+    try:
+        q = ureg.Quantity(_pint_unit(text.strip()))
+        v = float(q.to(target).magnitude)
+    except pint.DimensionalityError:
+        raise InputError(f"{name} expects volts per {SI_OF_KIND[kind]}; got {text!r}.") from None
+    except Exception:
+        raise InputError(f"{name}: cannot read {text!r} (e.g. 10mV/g).") from None
+    if not v > 0:
+        raise InputError(f"{name} must be > 0; got {text!r}.")
+    return v
+
+
+def channel_si(rec: Recording, name: str | None, kind: str, *, sensitivity: float | None = None,
+               check_clipping: bool = True) -> tuple[str, NDArray[np.float64]]:
+    """A channel converted to SI (``kind``: acceleration, force, displacement, velocity).
+
+    Parameters
+    ----------
+    rec : Recording
+    name : str or None
+        Channel name (None: the only channel).
+    kind : str
+        Physical quantity the channel measures.
+    sensitivity : float, optional
+        V per SI unit (see :func:`parse_sensitivity`); the channel is then taken in volts.
+    check_clipping : bool
+        Refuse a channel whose extreme value repeats in a flat top (an overloaded sensor).
+
+    Returns
+    -------
+    name, samples : str, ndarray
+    """
+    import pint
+
+    from ..units import _registry
+
+    key, x = rec.channel(name)
+    unit = rec.units.get(key, "")
+    if sensitivity is not None:
+        if unit and unit.lower() not in ("v", "volt", "volts"):
+            raise RecordingError(f"{rec.source}: channel {key!r} is in {unit!r}, not volts; "
+                                 "drop the sensitivity.")
+        out = x / sensitivity
+    elif not unit:
+        out = x.copy()
+    elif unit.lower() in ("v", "volt", "volts"):
+        raise RecordingError(f"{rec.source}: channel {key!r} is in volts; give its sensitivity.")
+    else:
+        try:
+            factor = float(_registry().Quantity(1.0, _pint_unit(unit)).to(
+                SI_OF_KIND[kind].replace("^", "**")).magnitude)
+        except (pint.DimensionalityError, pint.UndefinedUnitError, ValueError):
+            raise RecordingError(f"{rec.source}: channel {key!r} is in {unit!r}, not a unit of "
+                                 f"{kind}.") from None
+        out = x * factor
+    if check_clipping:
+        refuse_clipped(rec.source, key, x)
+    return key, out
+
+
+def refuse_clipped(src: str, key: str, x: NDArray[np.float64]) -> None:
+    """Refuse a dead (constant) or clipped (flat-topped) channel."""
+    if np.ptp(x) == 0:
+        raise RecordingError(f"{src}: channel {key!r} is constant ({x[0]:g}): a dead or "
+                             "unconnected sensor.")
+    for extreme in (x.max(), x.min()):
+        if extreme == 0:
+            continue
+        at = x == extreme
+        runs = np.diff(np.flatnonzero(np.diff(np.r_[False, at, False])))[::2]
+        if runs.size and runs.max() >= 4:
+            i = int(np.flatnonzero(at)[0])
+            raise RecordingError(f"{src}: channel {key!r} is clipped (overloaded): "
+                                 f"{int(runs.max())} samples stuck at {extreme:g} from "
+                                 f"sample {i}.")
+
+

@@ -1,0 +1,51 @@
+"""The time grid of a sampled input: one check, one compiled pass (:func:`scan_grid`)."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..errors import InputError
+from ._kernels import scan_grid
+
+__all__ = ["check_time"]
+
+
+def check_time(
+    t: ArrayLike, r1: ArrayLike
+) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
+    """Check a time vector and a signal sampled on it.
+
+    Returns
+    -------
+    t, r1 : ndarray
+        Float64 copies; ``t`` strictly increasing and as long as ``r1``, both finite.
+    dt : float
+        The step of a uniform grid, or 0.0 when the grid is not uniform. A grid counts
+        as uniform when no step differs from ``(t[-1] - t[0]) / (n - 1)`` by more than
+        the rounding of the times themselves (64 ulp of the largest time), as for
+        ``numpy.arange(n) / fs``.
+    """
+    ta = np.array(t, dtype=np.float64)
+    ra = np.array(r1, dtype=np.float64)
+    for name, a in (("t", ta), ("r1", ra)):
+        if a.ndim != 1:
+            raise InputError(f"`{name}` must be one-dimensional; got shape {a.shape}.")
+        if a.size < 2:
+            raise InputError(f"`{name}` needs at least 2 samples; got {a.size}.")
+    if ta.size != ra.size:
+        raise InputError(f"`t` and `r1` must have the same length; got {ta.size} and {ra.size}.")
+    bad_t, bad_u, bad_inc, dev = scan_grid(ta, ra)
+    if bad_t >= 0:
+        raise InputError(f"`t` must be finite; sample {bad_t} is {ta[bad_t]!r}.")
+    if bad_u >= 0:
+        raise InputError(f"`r1` must be finite; sample {bad_u} is {ra[bad_u]!r}.")
+    if bad_inc >= 0:
+        i = bad_inc
+        raise InputError(
+            f"`t` must be strictly increasing; t[{i}] = {ta[i]!r} s follows "
+            f"t[{i - 1}] = {ta[i - 1]!r} s."
+        )
+    slack = 64.0 * np.spacing(max(abs(ta[0]), abs(ta[-1])))
+    dt = float((ta[-1] - ta[0]) / (ta.size - 1)) if dev <= slack else 0.0
+    return ta, ra, dt
