@@ -24,8 +24,9 @@ from scipy.optimize import brentq
 
 from magclamp import ClampParameters, simulate, simulate_batch
 
-P = ClampParameters(mass=0.67, stiffness=14967.0, damping=0.909, friction_force=11.3,
-                    static_friction_force=13.0)
+P = ClampParameters(
+    mass=0.67, stiffness=14967.0, damping=0.909, friction_force=11.3, static_friction_force=13.0
+)
 Y, F = 3e-3, 3.0  # a hand-like 3 mm, 3 Hz push-pull: stick-slip, several stops per cycle
 
 
@@ -63,16 +64,27 @@ def ivp_smooth(p, t_out, rtol):
         s = float(mode)
 
         def rhs(tt, y, s=s):
-            return [y[1], (k * (Y * np.sin(w * tt) - y[0])
-                           + c * (Y * w * np.cos(w * tt) - y[1]) - s * fk) / m]
+            return [
+                y[1],
+                (k * (Y * np.sin(w * tt) - y[0]) + c * (Y * w * np.cos(w * tt) - y[1]) - s * fk)
+                / m,
+            ]
 
         def stop(tt, y):
             return y[1]
 
         stop.terminal = True
         stop.direction = -s
-        sol = solve_ivp(rhs, (tc, tend), [x, v], method="DOP853", rtol=rtol, atol=rtol * 1e-3,
-                        events=stop, dense_output=True)
+        sol = solve_ivp(
+            rhs,
+            (tc, tend),
+            [x, v],
+            method="DOP853",
+            rtol=rtol,
+            atol=rtol * 1e-3,
+            events=stop,
+            dense_output=True,
+        )
         t_stop = sol.t[-1]
         n = np.searchsorted(t_out, t_stop, side="right")
         out[i:n] = sol.sol(t_out[i:n])[0]
@@ -99,13 +111,16 @@ def part1():
     t_ours, res = timed(lambda: simulate(P, t, master(t)))
     err_ours = np.max(np.abs(res.r2 - truth)) / Y
     print(f"1. solve_ivp with events vs magclamp, {dur:g} s of stick-slip, output at 10 kHz")
-    print(f"   magclamp.simulate(model='coulomb')  {t_ours * 1e3:8.2f} ms   "
-          f"error {err_ours:.1e} Y")
+    print(
+        f"   magclamp.simulate(model='coulomb')  {t_ours * 1e3:8.2f} ms   error {err_ours:.1e} Y"
+    )
     for rtol in (1e-6, 1e-8, 1e-10):
         t_ivp, y_ivp = timed(lambda rtol=rtol: ivp_smooth(P, t, rtol))
         err = np.max(np.abs(y_ivp - truth)) / Y
-        print(f"   solve_ivp DOP853 rtol={rtol:.0e}         {t_ivp * 1e3:8.1f} ms   "
-              f"error {err:.1e} Y   ratio {t_ivp / t_ours:8.0f}x")
+        print(
+            f"   solve_ivp DOP853 rtol={rtol:.0e}         {t_ivp * 1e3:8.1f} ms   "
+            f"error {err:.1e} Y   ratio {t_ivp / t_ours:8.0f}x"
+        )
 
 
 def part1b():
@@ -118,14 +133,19 @@ def part1b():
     t_ours, res = timed(lambda: simulate(P, t, u))
     truth = simulate_reference(P, t, u, rtol=1e-13, atol=1e-16).r2
     print(f"1b. the same on a sampled master (a recording, linear between samples), {dur:g} s")
-    print(f"   magclamp.simulate(model='coulomb')  {t_ours * 1e3:8.2f} ms   error "
-          f"{np.max(np.abs(res.r2 - truth)) / Y:.1e} Y")
+    print(
+        f"   magclamp.simulate(model='coulomb')  {t_ours * 1e3:8.2f} ms   error "
+        f"{np.max(np.abs(res.r2 - truth)) / Y:.1e} Y"
+    )
     for rtol in (1e-6, 1e-9):
-        t_ivp, ref = timed(lambda rtol=rtol: simulate_reference(P, t, u, rtol=rtol,
-                                                                 atol=rtol * 1e-3))
+        t_ivp, ref = timed(
+            lambda rtol=rtol: simulate_reference(P, t, u, rtol=rtol, atol=rtol * 1e-3)
+        )
         err = np.max(np.abs(ref.r2 - truth)) / Y
-        print(f"   solve_ivp per sample rtol={rtol:.0e}      {t_ivp * 1e3:8.1f} ms   error "
-              f"{err:.1e} Y   ratio {t_ivp / t_ours:8.0f}x")
+        print(
+            f"   solve_ivp per sample rtol={rtol:.0e}      {t_ivp * 1e3:8.1f} ms   error "
+            f"{err:.1e} Y   ratio {t_ivp / t_ours:8.0f}x"
+        )
 
 
 def part2():
@@ -137,11 +157,15 @@ def part2():
     b, a = scipy.signal.butter(2, 0.01)
     scipy.signal.lfilter(b, a, u)
     t_lf = min(timed(lambda: scipy.signal.lfilter(b, a, u))[0] for _ in range(5))
-    print(f"2. 60 s at 10 kHz ({t.size} samples), {res.events.n_stops} stops, "
-          f"stick fraction {res.stick_fraction:.2f}")
+    print(
+        f"2. 60 s at 10 kHz ({t.size} samples), {res.events.n_stops} stops, "
+        f"stick fraction {res.stick_fraction:.2f}"
+    )
     print(f"   magclamp.simulate(model='coulomb')  {t_ours * 1e3:8.2f} ms")
-    print(f"   scipy.signal.lfilter (2nd order)    {t_lf * 1e3:8.2f} ms   magclamp / lfilter "
-          f"{t_ours / t_lf:5.2f}x (target <= 5x)")
+    print(
+        f"   scipy.signal.lfilter (2nd order)    {t_lf * 1e3:8.2f} ms   magclamp / lfilter "
+        f"{t_ours / t_lf:5.2f}x (target <= 5x)"
+    )
 
 
 def best(fn, repeat=5):
@@ -151,8 +175,11 @@ def best(fn, repeat=5):
 def part3():
     t = np.arange(100_001) / 10_000.0  # 10 s at 10 kHz
     u = master(t)
-    cases = [P.with_(stiffness=k, friction_force=f, static_friction_force=f * 1.15)
-             for k in np.linspace(3000, 15000, 8) for f in np.linspace(4.0, 12.0, 8)]
+    cases = [
+        P.with_(stiffness=k, friction_force=f, static_friction_force=f * 1.15)
+        for k in np.linspace(3000, 15000, 8)
+        for f in np.linspace(4.0, 12.0, 8)
+    ]
     simulate_batch(cases[:2], t, u)
     simulate(cases[0], t, u)
     cores = numba.get_num_threads()
@@ -162,14 +189,18 @@ def part3():
     t_one = best(lambda: simulate_batch(cases, t, u))
     numba.set_num_threads(cores)
     n = len(cases)
-    print(f"3. batch: {n} parameter sets x 10 s at 10 kHz, {cores} threads "
-          f"({os.cpu_count()} cores), best of 5")
+    print(
+        f"3. batch: {n} parameter sets x 10 s at 10 kHz, {cores} threads "
+        f"({os.cpu_count()} cores), best of 5"
+    )
     print(f"   one by one (simulate)     {t_serial:6.3f} s   {n / t_serial:7.1f} cases/s")
     print(f"   simulate_batch, 1 thread  {t_one:6.3f} s   {n / t_one:7.1f} cases/s")
-    print(f"   simulate_batch, {cores} threads {t_batch:6.3f} s   {n / t_batch:7.1f} cases/s = "
-          f"{n / t_batch / cores:6.1f} cases/s per core "
-          f"({n * t.size / t_batch / cores / 1e6:4.1f} M samples/s per core); "
-          f"{t_one / t_batch:4.2f}x over 1 thread, {t_serial / t_batch:4.2f}x over one by one")
+    print(
+        f"   simulate_batch, {cores} threads {t_batch:6.3f} s   {n / t_batch:7.1f} cases/s = "
+        f"{n / t_batch / cores:6.1f} cases/s per core "
+        f"({n * t.size / t_batch / cores / 1e6:4.1f} M samples/s per core); "
+        f"{t_one / t_batch:4.2f}x over 1 thread, {t_serial / t_batch:4.2f}x over one by one"
+    )
 
 
 if __name__ == "__main__":

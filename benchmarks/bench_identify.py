@@ -50,8 +50,12 @@ print(json.dumps({"samples": int(test.recording.t.size), "omega_n": p.omega_n}))
 
 
 def run(path: Path, method: str, nhits: int = 0) -> dict:
-    out = subprocess.run([sys.executable, "-c", CHILD, str(path), method, str(nhits)],
-                         capture_output=True, text=True, check=True)
+    out = subprocess.run(
+        [sys.executable, "-c", CHILD, str(path), method, str(nhits)],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
@@ -61,22 +65,35 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "hour.tdms"
         t0 = time.perf_counter()
-        made = json.loads(subprocess.run([sys.executable, "-c", WRITER, str(path)],
-                                         capture_output=True, text=True,
-                                         check=True).stdout.strip().splitlines()[-1])
+        made = json.loads(
+            subprocess.run(
+                [sys.executable, "-c", WRITER, str(path)],
+                capture_output=True,
+                text=True,
+                check=True,
+            )
+            .stdout.strip()
+            .splitlines()[-1]
+        )
         n = made["samples"]
         data_bytes = 2 * n * 8
-        print(f"one hour at 10 kHz: {n} samples a channel, 2 channels, "
-              f"{data_bytes / 2**20:.0f} MiB as float64 (written in "
-              f"{time.perf_counter() - t0:.1f} s)")
+        print(
+            f"one hour at 10 kHz: {n} samples a channel, 2 channels, "
+            f"{data_bytes / 2**20:.0f} MiB as float64 (written in "
+            f"{time.perf_counter() - t0:.1f} s)"
+        )
         r = run(path, "nls")
-        print(f"  method nls, all {r['hits']} hits: wall {r['wall']:.1f} s (read {r['read']:.1f} "
-              f"s), peak memory {r['peak_rss'] / 2**20:.0f} MiB = "
-              f"{r['peak_rss'] / data_bytes:.1f}x the data; omega_n {r['omega_n']:.3f} rad/s "
-              f"(true {made['omega_n']:.3f})")
+        print(
+            f"  method nls, all {r['hits']} hits: wall {r['wall']:.1f} s (read {r['read']:.1f} "
+            f"s), peak memory {r['peak_rss'] / 2**20:.0f} MiB = "
+            f"{r['peak_rss'] / data_bytes:.1f}x the data; omega_n {r['omega_n']:.3f} rad/s "
+            f"(true {made['omega_n']:.3f})"
+        )
         r = run(path, "auto", nhits=20)
-        print(f"  method auto (friction-aware), first 20 hits: wall {r['wall']:.1f} s, "
-              f"{(r['wall'] - r['read']) / r['hits']:.2f} s a hit after reading")
+        print(
+            f"  method auto (friction-aware), first 20 hits: wall {r['wall']:.1f} s, "
+            f"{(r['wall'] - r['read']) / r['hits']:.2f} s a hit after reading"
+        )
 
 
 if __name__ == "__main__":

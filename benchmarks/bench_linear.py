@@ -40,10 +40,13 @@ def main() -> None:
     assert err_lsim < 1e-9 and err_ctrl < 1e-9, (err_lsim, err_ctrl)
     print(f"linear model, {t.size} samples (60 s at 10 kHz)")
     print(f"  magclamp.simulate(model='none')   {t_ours * 1e3:9.2f} ms")
-    for name, tt, err in (("scipy.signal.lsim", t_lsim, err_lsim),
-                          ("control.forced_response", t_ctrl, err_ctrl)):
-        print(f"  {name:<33} {tt * 1e3:9.2f} ms   ratio {tt / t_ours:7.1f}x"
-              f"   max rel diff {err:.1e}")
+    for name, tt, err in (
+        ("scipy.signal.lsim", t_lsim, err_lsim),
+        ("control.forced_response", t_ctrl, err_ctrl),
+    ):
+        print(
+            f"  {name:<33} {tt * 1e3:9.2f} ms   ratio {tt / t_ours:7.1f}x   max rel diff {err:.1e}"
+        )
 
 
 if __name__ == "__main__":

@@ -21,13 +21,20 @@ GAPS = np.linspace(4e-3, 20e-3, 50)
 
 
 def magpylib_clamp(lay, meshing, ds=2e-5):
-    src = [magpy.magnet.Cylinder(dimension=(D, H), polarization=(0, 0, J),
-                                 position=(*m.position, 0)) for m in lay.master]
+    src = [
+        magpy.magnet.Cylinder(dimension=(D, H), polarization=(0, 0, J), position=(*m.position, 0))
+        for m in lay.master
+    ]
 
     def force(dx):
-        tgt = [magpy.magnet.Cylinder(dimension=(D, H), polarization=(0, 0, J),
-                                     position=[(m.position[0] + dx, m.position[1], -(H + g))
-                                               for g in GAPS]) for m in lay.slave]
+        tgt = [
+            magpy.magnet.Cylinder(
+                dimension=(D, H),
+                polarization=(0, 0, J),
+                position=[(m.position[0] + dx, m.position[1], -(H + g)) for g in GAPS],
+            )
+            for m in lay.slave
+        ]
         f, _ = magpy.getFT(src, tgt, meshing=meshing)
         return np.asarray(f).sum(axis=(0, 2))  # (sources, path, targets, 3) -> (gaps, 3)
 
@@ -51,10 +58,14 @@ def main() -> None:
         t0 = time.perf_counter()
         fz, k = magpylib_clamp(lay, meshing)
         t_mp = time.perf_counter() - t0
-        err = max(np.max(np.abs(fz / ours.axial_force - 1)),
-                  np.max(np.abs(k / ours.lateral_stiffness - 1)))
-        print(f"  magpylib.getFT meshing={meshing:<5}  {t_mp * 1e3:9.1f} ms   max rel diff "
-              f"{err:.1e}   ratio {t_mp / t_ours:7.0f}x")
+        err = max(
+            np.max(np.abs(fz / ours.axial_force - 1)),
+            np.max(np.abs(k / ours.lateral_stiffness - 1)),
+        )
+        print(
+            f"  magpylib.getFT meshing={meshing:<5}  {t_mp * 1e3:9.1f} ms   max rel diff "
+            f"{err:.1e}   ratio {t_mp / t_ours:7.0f}x"
+        )
         if quoted is None and err <= 1e-3:
             quoted = (meshing, t_mp / t_ours)
     if quoted:

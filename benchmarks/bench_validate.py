@@ -23,14 +23,22 @@ def main() -> None:
         res = validate(test.recording, p, sensitivity=test.sensitivity)
         times.append(time.perf_counter() - t0)
     scores = ", ".join(f"{k} R^2 {s.r_squared:.3f}" for k, s in res.scores.items())
-    print(f"validation of 10 s at 10 kHz ({res.t.size} samples a channel), models none, "
-          f"equivalent, coulomb: {min(times) * 1e3:.0f} ms (best of 5; {scores})")
+    print(
+        f"validation of 10 s at 10 kHz ({res.t.size} samples a channel), models none, "
+        f"equivalent, coulomb: {min(times) * 1e3:.0f} ms (best of 5; {scores})"
+    )
     t0 = time.perf_counter()
-    fitted = validate(test.recording, p.with_(friction_force=8.0), sensitivity=test.sensitivity,
-                      fit=("friction",))
+    fitted = validate(
+        test.recording,
+        p.with_(friction_force=8.0),
+        sensitivity=test.sensitivity,
+        fit=("friction",),
+    )
     assert fitted.fit is not None
-    print(f"  with --fit friction: {time.perf_counter() - t0:.2f} s, friction "
-          f"{fitted.fit.fitted['friction']:.2f} N (true {p.friction_force} N)")
+    print(
+        f"  with --fit friction: {time.perf_counter() - t0:.2f} s, friction "
+        f"{fitted.fit.fitted['friction']:.2f} N (true {p.friction_force} N)"
+    )
 
 
 if __name__ == "__main__":

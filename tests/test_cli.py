@@ -11,8 +11,16 @@ import pytest
 
 from magclamp.cli import main
 
-CLAMP = ["--mass", "0.67kg", "--stiffness", "14.967kN/m", "--damping", "0.9",
-         "--friction", "11.3N"]
+CLAMP = [
+    "--mass",
+    "0.67kg",
+    "--stiffness",
+    "14.967kN/m",
+    "--damping",
+    "0.9",
+    "--friction",
+    "11.3N",
+]
 
 
 def run(args, capsys):
@@ -22,28 +30,40 @@ def run(args, capsys):
 
 
 def test_steady_state_json_keys_and_reference_value(capsys):
-    code, out, err = run(["steady-state", *CLAMP, "--amplitude", "2mm", "--frequency", "20Hz",
-                          "--json"], capsys)
+    code, out, err = run(
+        ["steady-state", *CLAMP, "--amplitude", "2mm", "--frequency", "20Hz", "--json"], capsys
+    )
     assert code == 0 and err == ""
     d = json.loads(out)
-    for key in ("regime", "amplitude_exact", "amplitude_equivalent", "amplitude_paper_formula",
-                "amplitude_simulated", "omega_n", "zeta", "breakaway_amplitude", "dead_band"):
+    for key in (
+        "regime",
+        "amplitude_exact",
+        "amplitude_equivalent",
+        "amplitude_paper_formula",
+        "amplitude_simulated",
+        "omega_n",
+        "zeta",
+        "breakaway_amplitude",
+        "dead_band",
+    ):
         assert key in d
     assert d["regime"] == "continuous"
     assert d["amplitude_exact"] == pytest.approx(6.0770e-3, abs=5e-8)  # physics notes
 
 
 def test_steady_state_stick_slip_has_null_exact(capsys):
-    code, out, _ = run(["steady-state", *CLAMP, "--amplitude", "0.002", "--frequency", "2",
-                        "--json"], capsys)
+    code, out, _ = run(
+        ["steady-state", *CLAMP, "--amplitude", "0.002", "--frequency", "2", "--json"], capsys
+    )
     d = json.loads(out)
     assert code == 0 and d["regime"] == "stick-slip" and d["amplitude_exact"] is None
     assert d["amplitude_simulated"] > 0
 
 
 def test_steady_state_table(capsys):
-    code, out, _ = run(["steady-state", *CLAMP, "--amplitude", "2mm", "--frequency", "2Hz"],
-                       capsys)
+    code, out, _ = run(
+        ["steady-state", *CLAMP, "--amplitude", "2mm", "--frequency", "2Hz"], capsys
+    )
     assert code == 0 and "regime" in out and "stick-slip" in out and "mm" in out
 
 
@@ -52,15 +72,42 @@ def test_steady_state_table(capsys):
     [
         (["steady-state", *CLAMP, "--amplitude", "2kg", "--frequency", "2"], "--amplitude"),
         (["steady-state", *CLAMP, "--amplitude", "2mm", "--frequency", "-2"], "`frequency`"),
-        (["steady-state", "--mass", "-1", "--stiffness", "1", "--damping", "0",
-          "--amplitude", "1", "--frequency", "1"], "`mass` must be > 0 kg; got -1.0."),
-        (["steady-state", *CLAMP, "--static-friction", "1N", "--amplitude", "1mm",
-          "--frequency", "1"], "`static_friction_force` must be >="),
+        (
+            [
+                "steady-state",
+                "--mass",
+                "-1",
+                "--stiffness",
+                "1",
+                "--damping",
+                "0",
+                "--amplitude",
+                "1",
+                "--frequency",
+                "1",
+            ],
+            "`mass` must be > 0 kg; got -1.0.",
+        ),
+        (
+            [
+                "steady-state",
+                *CLAMP,
+                "--static-friction",
+                "1N",
+                "--amplitude",
+                "1mm",
+                "--frequency",
+                "1",
+            ],
+            "`static_friction_force` must be >=",
+        ),
         (["steady-state", *CLAMP], "required"),
         (["nonsense"], "invalid choice"),
         (["simulate", *CLAMP, "--master", "sine:2mm@2Hz"], "--duration and --fs"),
-        (["simulate", *CLAMP, "--master", "sine:2mm", "--duration", "1", "--fs", "1kHz"],
-         "expected sine:AMP@FREQ"),
+        (
+            ["simulate", *CLAMP, "--master", "sine:2mm", "--duration", "1", "--fs", "1kHz"],
+            "expected sine:AMP@FREQ",
+        ),
         (["simulate", *CLAMP, "--master", "/no/such.csv"], "no such file"),
     ],
 )
@@ -75,9 +122,24 @@ def test_bad_input_exits_2_with_one_line(capsys, args, message):
 def test_simulate_writes_csv_and_json(tmp_path, capsys):
     out_csv = tmp_path / "slave.csv"
     png = tmp_path / "slave.png"
-    code, out, _ = run(["simulate", *CLAMP, "--master", "sine:3mm@2Hz", "--duration", "1s",
-                        "--fs", "2kHz", "--out", str(out_csv), "--plot", str(png), "--json"],
-                       capsys)
+    code, out, _ = run(
+        [
+            "simulate",
+            *CLAMP,
+            "--master",
+            "sine:3mm@2Hz",
+            "--duration",
+            "1s",
+            "--fs",
+            "2kHz",
+            "--out",
+            str(out_csv),
+            "--plot",
+            str(png),
+            "--json",
+        ],
+        capsys,
+    )
     assert code == 0
     d = json.loads(out)
     assert d["n_stops"] > 0 and d["stops_per_cycle"] > 0 and d["model"] == "coulomb"
@@ -88,24 +150,60 @@ def test_simulate_writes_csv_and_json(tmp_path, capsys):
 
 
 def test_simulate_equivalent_with_given_amplitude(capsys):
-    code, out, _ = run(["simulate", *CLAMP, "--master", "sine:2mm@2Hz", "--duration", "1",
-                        "--fs", "1kHz", "--model", "equivalent", "--equivalent-amplitude",
-                        "2mm", "--equivalent-frequency", "2Hz", "--json"], capsys)
+    code, out, _ = run(
+        [
+            "simulate",
+            *CLAMP,
+            "--master",
+            "sine:2mm@2Hz",
+            "--duration",
+            "1",
+            "--fs",
+            "1kHz",
+            "--model",
+            "equivalent",
+            "--equivalent-amplitude",
+            "2mm",
+            "--equivalent-frequency",
+            "2Hz",
+            "--json",
+        ],
+        capsys,
+    )
     # Eq. (4) with the textbook amplitude at 2 mm, 2 Hz (test_model: 648.2 N s/m at C = 0)
     assert code == 0 and json.loads(out)["equivalent_damping"] == pytest.approx(648, rel=0.01)
-    code, _, err = run(["simulate", *CLAMP, "--master", "sine:2mm@2Hz", "--duration", "1",
-                        "--fs", "1kHz", "--equivalent-amplitude", "2mm"], capsys)
+    code, _, err = run(
+        [
+            "simulate",
+            *CLAMP,
+            "--master",
+            "sine:2mm@2Hz",
+            "--duration",
+            "1",
+            "--fs",
+            "1kHz",
+            "--equivalent-amplitude",
+            "2mm",
+        ],
+        capsys,
+    )
     assert code == 2 and "go with --model equivalent" in err
 
 
 def test_simulate_from_a_csv_master_leaves_it_untouched(tmp_path, capsys):
     t = np.arange(1000) / 1000.0
     src = tmp_path / "master.csv"
-    np.savetxt(src, np.column_stack([t, 2e-3 * np.sin(2 * np.pi * 3 * t)]), delimiter=",",
-               header="time,master", comments="")
+    np.savetxt(
+        src,
+        np.column_stack([t, 2e-3 * np.sin(2 * np.pi * 3 * t)]),
+        delimiter=",",
+        header="time,master",
+        comments="",
+    )
     before = src.read_bytes()
-    code, out, _ = run(["simulate", *CLAMP, "--master", str(src), "--model", "equivalent",
-                        "--json"], capsys)
+    code, out, _ = run(
+        ["simulate", *CLAMP, "--master", str(src), "--model", "equivalent", "--json"], capsys
+    )
     assert code == 0 and json.loads(out)["equivalent_damping"] > 0
     assert src.read_bytes() == before
 
@@ -125,8 +223,7 @@ def test_bad_csv_files(tmp_path, capsys, content, message):
     src = tmp_path / "m.csv"
     src.write_text(content)
     out_csv = tmp_path / "out.csv"
-    code, out, err = run(["simulate", *CLAMP, "--master", str(src), "--out", str(out_csv)],
-                         capsys)
+    code, out, err = run(["simulate", *CLAMP, "--master", str(src), "--out", str(out_csv)], capsys)
     assert code == 2 and out == "" and message in err
     assert not out_csv.exists()
     assert list(tmp_path.iterdir()) == [src]  # no temporary left behind
@@ -144,13 +241,44 @@ def test_console_script_and_debug():
     exe = [sys.executable, "-m", "magclamp.cli"]
     ok = subprocess.run([*exe, "--version"], capture_output=True, text=True)
     assert ok.returncode == 0 and "magclamp" in ok.stdout
-    bad = subprocess.run([*exe, "steady-state", "--mass", "0", "--stiffness", "1",
-                          "--damping", "0", "--amplitude", "1", "--frequency", "1"],
-                         capture_output=True, text=True)
+    bad = subprocess.run(
+        [
+            *exe,
+            "steady-state",
+            "--mass",
+            "0",
+            "--stiffness",
+            "1",
+            "--damping",
+            "0",
+            "--amplitude",
+            "1",
+            "--frequency",
+            "1",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert bad.returncode == 2 and "Traceback" not in bad.stderr
-    dbg = subprocess.run([*exe, "steady-state", "--mass", "0", "--stiffness", "1",
-                          "--damping", "0", "--amplitude", "1", "--frequency", "1", "--debug"],
-                         capture_output=True, text=True)
+    dbg = subprocess.run(
+        [
+            *exe,
+            "steady-state",
+            "--mass",
+            "0",
+            "--stiffness",
+            "1",
+            "--damping",
+            "0",
+            "--amplitude",
+            "1",
+            "--frequency",
+            "1",
+            "--debug",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert dbg.returncode != 0 and "Traceback" in dbg.stderr
 
 
@@ -160,18 +288,34 @@ def test_magnets_json_keys_and_reference(capsys):
     assert code == 0 and {"gaps", "axial_force", "lateral_stiffness"} <= set(d)
     assert d["gaps"] == [0.005, 0.007]
     assert d["axial_force"][0] == pytest.approx(17.58, abs=0.005)  # physics notes section 4
-    code, out, _ = run(["magnets", "--layout", "clamp", "--grade", "N42", "--gaps", "5mm",
-                        "--offset", "1mm", "--json"], capsys)
+    code, out, _ = run(
+        [
+            "magnets",
+            "--layout",
+            "clamp",
+            "--grade",
+            "N42",
+            "--gaps",
+            "5mm",
+            "--offset",
+            "1mm",
+            "--json",
+        ],
+        capsys,
+    )
     d = json.loads(out)
     assert {"lateral_force", "rotational_stiffness"} <= set(d) and d["lateral_force"][0] > 0
 
 
-@pytest.mark.parametrize(("args", "message"), [
-    (["magnets", "--gaps", "5kg"], "--gaps expects a length"),
-    (["magnets", "--gaps", "5mm", "--grade", "N42", "--polarization", "1.2T"], "not both"),
-    (["magnets", "--gaps", "5mm", "--grade", "N99"], "unknown grade"),
-    (["magnets", "--gaps", "0"], "`gaps` must be"),
-])
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["magnets", "--gaps", "5kg"], "--gaps expects a length"),
+        (["magnets", "--gaps", "5mm", "--grade", "N42", "--polarization", "1.2T"], "not both"),
+        (["magnets", "--gaps", "5mm", "--grade", "N99"], "unknown grade"),
+        (["magnets", "--gaps", "0"], "`gaps` must be"),
+    ],
+)
 def test_magnets_bad_input(capsys, args, message):
     code, out, err = run(args, capsys)
     assert code == 2 and out == "" and message in err
@@ -179,25 +323,80 @@ def test_magnets_bad_input(capsys, args, message):
 
 def test_synth_then_identify(tmp_path, capsys):
     path = tmp_path / "hit.tdms"
-    code, out, _ = run(["synth", "impact", "--mass", "0.67", "--stiffness", "14967",
-                        "--damping", "0.909", "--out", str(path), "--json"], capsys)
+    code, out, _ = run(
+        [
+            "synth",
+            "impact",
+            "--mass",
+            "0.67",
+            "--stiffness",
+            "14967",
+            "--damping",
+            "0.909",
+            "--out",
+            str(path),
+            "--json",
+        ],
+        capsys,
+    )
     assert code == 0 and json.loads(out)["synthetic"] is True
     png = tmp_path / "decay.png"
-    code, out, err = run(["identify", str(path), "--mass", "0.67kg", "--channel", "slave",
-                          "--hammer", "hammer", "--sensitivity", "10mV/g",
-                          "--hammer-sensitivity", "0.23mV/N", "--plot", str(png), "--json"],
-                         capsys)
+    code, out, err = run(
+        [
+            "identify",
+            str(path),
+            "--mass",
+            "0.67kg",
+            "--channel",
+            "slave",
+            "--hammer",
+            "hammer",
+            "--sensitivity",
+            "10mV/g",
+            "--hammer-sensitivity",
+            "0.23mV/N",
+            "--plot",
+            str(png),
+            "--json",
+        ],
+        capsys,
+    )
     assert code == 0, err
     d = json.loads(out)
-    for key in ("omega_n", "omega_d", "zeta", "stiffness", "damping", "friction_force",
-                "decay", "method", "hits", "confidence_intervals", "warnings"):
+    for key in (
+        "omega_n",
+        "omega_d",
+        "zeta",
+        "stiffness",
+        "damping",
+        "friction_force",
+        "decay",
+        "method",
+        "hits",
+        "confidence_intervals",
+        "warnings",
+    ):
         assert key in d
     assert d["stiffness"] == pytest.approx(14967.0, rel=3e-3)  # the synthesised clamp
     assert png.read_bytes()[:4] == b"\x89PNG"
     # a folder: one row per file
-    code, out, _ = run(["identify", str(tmp_path), "--mass", "0.67", "--hammer", "hammer",
-                        "--channel", "slave", "--sensitivity", "10mV/g",
-                        "--hammer-sensitivity", "0.23mV/N"], capsys)
+    code, out, _ = run(
+        [
+            "identify",
+            str(tmp_path),
+            "--mass",
+            "0.67",
+            "--hammer",
+            "hammer",
+            "--channel",
+            "slave",
+            "--sensitivity",
+            "10mV/g",
+            "--hammer-sensitivity",
+            "0.23mV/N",
+        ],
+        capsys,
+    )
     assert code == 0 and "hit.tdms" in out
 
 
@@ -206,17 +405,20 @@ def test_identify_bad_input(tmp_path, capsys):
     path.write_text("time,slave [V]\n0,1\n0.1,2\n0.2,3\n")
     code, out, err = run(["identify", str(path), "--mass", "0.67"], capsys)
     assert code == 2 and out == "" and "give its sensitivity" in err
-    code, _, err = run(["identify", str(path), "--mass", "0.67", "--sensitivity", "10mV"],
-                       capsys)
+    code, _, err = run(["identify", str(path), "--mass", "0.67", "--sensitivity", "10mV"], capsys)
     assert code == 2 and "--sensitivity expects volts per" in err
-    code, _, err = run(["identify", str(path), "--mass", "0.67", "--hammer", "nope",
-                        "--sensitivity", "10mV/g"], capsys)
+    code, _, err = run(
+        ["identify", str(path), "--mass", "0.67", "--hammer", "nope", "--sensitivity", "10mV/g"],
+        capsys,
+    )
     assert code == 2 and "no channel 'nope'" in err
 
 
 def test_stiffness_command(capsys):
-    code, out, _ = run(["stiffness", "--force", "43.51N", "--displacement", "3mm", "--mass",
-                        "0.67kg", "--json"], capsys)
+    code, out, _ = run(
+        ["stiffness", "--force", "43.51N", "--displacement", "3mm", "--mass", "0.67kg", "--json"],
+        capsys,
+    )
     assert code == 0 and json.loads(out)["stiffness"] == pytest.approx(14503.33, abs=0.01)
 
 
@@ -227,8 +429,9 @@ def test_report_command(tmp_path, capsys):
 
     p = paper_gap_parameters(5.04e-3).params
     write_recording(synth_hand(p, seed=2, duration=4.0).recording, tmp_path / "hand_5.04mm.csv")
-    write_recording(synth_impact(p.with_(friction_force=0.0)).recording,
-                    tmp_path / "impact_5mm.tdms")
+    write_recording(
+        synth_impact(p.with_(friction_force=0.0)).recording, tmp_path / "impact_5mm.tdms"
+    )
     (tmp_path / "broken.csv").write_text("time,x\n0,1\n0,2\n")
     out = tmp_path / "out" / "report.html"
     assert main(["report", str(tmp_path), "--out", str(out), "--quiet"]) == 0
@@ -247,8 +450,9 @@ def test_parameters_command(capsys):
     # the Table 1 fit at 5.04 mm (gap_parameters doctest: 14789 N/m) and mu_k F_z
     assert d["parameters"]["stiffness"] == pytest.approx(14789, abs=1)
     assert "Table 1 fit" in d["sources"]["stiffness"]
-    code, out, _ = run(["parameters", "--panel", "3mm", "--source", "magnets", "--diameter",
-                        "12.7mm"], capsys)
+    code, out, _ = run(
+        ["parameters", "--panel", "3mm", "--source", "magnets", "--diameter", "12.7mm"], capsys
+    )
     assert code == 0 and "magnet model" in out
     code, _, err = run(["parameters", "--panel=-1mm"], capsys)
     assert code == 2 and "`panel_thickness` must be >= 0 m" in err

@@ -40,15 +40,38 @@ def test_matches_event_driven_solve_ivp(clamp, f_static):
     ("params", "fs", "duration", "drive"),
     [
         # very soft spring: omega_n = 1.2 rad/s, master far above resonance
-        (ClampParameters(mass=0.67, stiffness=1.0, damping=0.05, friction_force=1e-4,
-                         static_friction_force=2e-4), 500.0, 2.0, _drive),
+        (
+            ClampParameters(
+                mass=0.67,
+                stiffness=1.0,
+                damping=0.05,
+                friction_force=1e-4,
+                static_friction_force=2e-4,
+            ),
+            500.0,
+            2.0,
+            _drive,
+        ),
         # very stiff spring: omega_n h ~ 1.9 rad per sample, sub-stepping inside intervals
-        (ClampParameters(mass=0.67, stiffness=1e9, damping=0.0, friction_force=11.3,
-                         static_friction_force=12.0), 20_000.0, 0.02,
-         lambda t: 1e-6 * np.sin(2 * np.pi * 200.0 * t)),
+        (
+            ClampParameters(
+                mass=0.67,
+                stiffness=1e9,
+                damping=0.0,
+                friction_force=11.3,
+                static_friction_force=12.0,
+            ),
+            20_000.0,
+            0.02,
+            lambda t: 1e-6 * np.sin(2 * np.pi * 200.0 * t),
+        ),
         # overdamped
-        (ClampParameters(mass=0.67, stiffness=14967.0, damping=500.0, friction_force=5.0),
-         1000.0, 1.0, _drive),
+        (
+            ClampParameters(mass=0.67, stiffness=14967.0, damping=500.0, friction_force=5.0),
+            1000.0,
+            1.0,
+            _drive,
+        ),
     ],
     ids=["soft", "stiff", "overdamped"],
 )
@@ -67,7 +90,7 @@ def test_long_harmonic_run_reaches_den_hartog(clamp, y, f):
     n = 400
     t = np.arange(2500 * n + 1) / (n * f)
     res = simulate(clamp, t, y * np.sin(2 * np.pi * f * t))
-    last = res.r2[-n - 1:]
+    last = res.r2[-n - 1 :]
     from magclamp import steady_state
 
     exact = steady_state(clamp, y, f, simulate=False).amplitude_exact
@@ -140,8 +163,8 @@ def test_long_run_has_no_drift(clamp):
     u = 3e-3 * np.sin(2 * np.pi * f * t)
     res = simulate(clamp, t, u)
     per = 500  # samples per cycle
-    early = res.r2[100 * per: 101 * per]
-    late = res.r2[-per - 1: -1]
+    early = res.r2[100 * per : 101 * per]
+    late = res.r2[-per - 1 : -1]
     np.testing.assert_allclose(late, early, rtol=0, atol=1e-12)
 
 

@@ -18,8 +18,14 @@ MASS = paper.MASS
 
 
 def _identify(test, **kw):
-    return identify(test.recording, MASS, hammer="hammer", sensitivity=test.accel_sensitivity,
-                    hammer_sensitivity=test.hammer_sensitivity, **kw)
+    return identify(
+        test.recording,
+        MASS,
+        hammer="hammer",
+        sensitivity=test.accel_sensitivity,
+        hammer_sensitivity=test.hammer_sensitivity,
+        **kw,
+    )
 
 
 @pytest.mark.parametrize("row", paper.TABLE1, ids=lambda r: f"{r.gap * 1e3:g}mm")
@@ -40,8 +46,9 @@ def test_round_trip_table1_rows_at_1_percent_noise(row):
 @pytest.mark.parametrize("row", paper.TABLE1[:4], ids=lambda r: f"{r.gap * 1e3:g}mm")
 def test_round_trip_with_coulomb_friction(row):
     # issue 4: friction_force within 10 %; a 200 N hit gives >= 10 cycles before the stop
-    p = ClampParameters(mass=MASS, stiffness=row.stiffness, damping=row.damping,
-                        friction_force=0.3)
+    p = ClampParameters(
+        mass=MASS, stiffness=row.stiffness, damping=row.damping, friction_force=0.3
+    )
     res = _identify(synth_impact(p, noise=0.01, seed=5, peak_force=200.0))
     assert res.decay in ("mixed", "coulomb")
     assert res.friction_force == pytest.approx(0.3, rel=0.10)
@@ -88,8 +95,11 @@ def test_paper_method_is_applied_as_printed():
     # Eq. (11) gives sqrt(4 pi^2 + delta^2) / T, which is omega_n, and Eq. (12) divides it by
     # sqrt(1 - zeta^2) once more: the printed procedure overestimates omega_n by that factor
     p = ClampParameters(mass=MASS, stiffness=14967.0, damping=0.909)
-    est = _identify(synth_impact(p, noise=0.0, seed=0, peak_force=200.0),
-                    method="paper").hits[0].estimate
+    est = (
+        _identify(synth_impact(p, noise=0.0, seed=0, peak_force=200.0), method="paper")
+        .hits[0]
+        .estimate
+    )
     d, period = est.info["delta"], est.info["period"]
     assert est.zeta == pytest.approx(d / math.sqrt(4 * math.pi**2 + d**2), rel=1e-12)
     assert est.omega_d == pytest.approx(math.sqrt(4 * math.pi**2 + d**2) / period, rel=1e-12)
@@ -104,8 +114,19 @@ def test_several_hits_and_warnings():
     assert res.omega_n == pytest.approx(p.omega_n, rel=1e-3)
     d = res.as_dict()
     assert len(d["hits"]) == 3
-    for key in ("omega_n", "omega_d", "zeta", "stiffness", "damping", "friction_force",
-                "decay", "method", "hits", "confidence_intervals", "warnings"):
+    for key in (
+        "omega_n",
+        "omega_d",
+        "zeta",
+        "stiffness",
+        "damping",
+        "friction_force",
+        "decay",
+        "method",
+        "hits",
+        "confidence_intervals",
+        "warnings",
+    ):
         assert key in d
     dbl = _identify(synth_impact(p, noise=0.01, seed=9, double_hit=0.05))
     assert any("double hit" in w for w in dbl.warnings)
@@ -142,8 +163,13 @@ def test_formats_round_trip(tmp_path, ext):
         np.testing.assert_allclose(rec.channels[k], v, rtol=0, atol=1e-8)
     if ext != "mat":
         assert rec.units["slave"] == "V"
-    res = identify(rec, MASS, hammer="hammer", sensitivity=test.accel_sensitivity,
-                   hammer_sensitivity=test.hammer_sensitivity)
+    res = identify(
+        rec,
+        MASS,
+        hammer="hammer",
+        sensitivity=test.accel_sensitivity,
+        hammer_sensitivity=test.hammer_sensitivity,
+    )
     assert res.omega_n == pytest.approx(p.omega_n, rel=1e-3)
 
 
@@ -162,10 +188,13 @@ def test_sensitivities_and_units():
         channel_si(Recording(rec.t, rec.channels, {"a": "N"}, "x"), "a", "acceleration")
 
 
-@pytest.mark.parametrize(("content", "message"), [
-    (b"", "empty file"),
-    (b"\x00\x01garbage", "not a readable"),
-])
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [
+        (b"", "empty file"),
+        (b"\x00\x01garbage", "not a readable"),
+    ],
+)
 @pytest.mark.parametrize("ext", ["tdms", "mat"])
 def test_bad_binary_files(tmp_path, content, message, ext):
     path = tmp_path / f"bad.{ext}"
@@ -194,9 +223,12 @@ def test_clipped_and_no_impact(tmp_path):
 
     rng = np.random.default_rng(0)
     t = np.arange(10_000) / 10_000.0
-    noise_only = Recording(t, {"hammer": rng.normal(0, 1e-4, t.size),
-                               "slave": rng.normal(0, 1e-4, t.size)},
-                           {"hammer": "V", "slave": "V"}, "noise.csv")
+    noise_only = Recording(
+        t,
+        {"hammer": rng.normal(0, 1e-4, t.size), "slave": rng.normal(0, 1e-4, t.size)},
+        {"hammer": "V", "slave": "V"},
+        "noise.csv",
+    )
     with pytest.raises(RecordingError, match=r"noise\.csv: no impact found"):
         identify(noise_only, MASS, hammer="hammer", sensitivity=1e-3, hammer_sensitivity=1e-3)
     dead = Recording(t, {"slave": np.full(t.size, 0.02)}, {"slave": "V"}, "dead.csv")

@@ -32,14 +32,16 @@ def test_reference_values_of_the_notes():
 
 def _magpy_pair(offset, gap, meshing=4000):
     src = magpy.magnet.Cylinder(dimension=(D, H), polarization=(0, 0, J))
-    tgt = magpy.magnet.Cylinder(dimension=(D, H), polarization=(0, 0, J),
-                                position=(offset, 0, -(H + gap)))
+    tgt = magpy.magnet.Cylinder(
+        dimension=(D, H), polarization=(0, 0, J), position=(offset, 0, -(H + gap))
+    )
     f, _ = magpy.getFT(src, tgt, meshing=meshing)
     return np.asarray(f)
 
 
-@pytest.mark.parametrize(("offset", "gap"), [(0.0, 5e-3), (1e-3, 5e-3), (3e-3, 9e-3),
-                                             (14e-3, 5e-3)])
+@pytest.mark.parametrize(
+    ("offset", "gap"), [(0.0, 5e-3), (1e-3, 5e-3), (3e-3, 9e-3), (14e-3, 5e-3)]
+)
 def test_pair_agrees_with_magpylib(offset, gap):
     # magpylib getFT at fine meshing (4000 cells) is the field's independent reference
     ours = magnet_forces(MagnetLayout.pair(D, H, J), [gap], offset)
@@ -59,12 +61,24 @@ def test_clamp_agrees_with_magpylib_including_rotation():
 
     def magpy_clamp(theta):
         c, s = math.cos(theta), math.sin(theta)
-        src = [magpy.magnet.Cylinder(dimension=(D, H), polarization=(0, 0, J),
-                                     position=(*m.position, 0)) for m in lay.master]
-        tgt = [magpy.magnet.Cylinder(
-            dimension=(D, H), polarization=(0, 0, J),
-            position=(c * m.position[0] - s * m.position[1],
-                      s * m.position[0] + c * m.position[1], -(H + gap))) for m in lay.slave]
+        src = [
+            magpy.magnet.Cylinder(
+                dimension=(D, H), polarization=(0, 0, J), position=(*m.position, 0)
+            )
+            for m in lay.master
+        ]
+        tgt = [
+            magpy.magnet.Cylinder(
+                dimension=(D, H),
+                polarization=(0, 0, J),
+                position=(
+                    c * m.position[0] - s * m.position[1],
+                    s * m.position[0] + c * m.position[1],
+                    -(H + gap),
+                ),
+            )
+            for m in lay.slave
+        ]
         f, t = magpy.getFT(src, tgt, pivot=(0, 0, -(H / 2 + gap)), meshing=2000)
         return np.asarray(f).reshape(-1, 3).sum(axis=0), np.asarray(t).reshape(-1, 3).sum(0)
 
@@ -93,7 +107,8 @@ def test_clamp_lateral_stiffness_is_minus_half_dfz_dg():
     g = np.array([5e-3, 8e-3, 11e-3])
     dg = 1e-6
     dfz = (magnet_forces(lay, g + dg).axial_force - magnet_forces(lay, g - dg).axial_force) / (
-        2 * dg)
+        2 * dg
+    )
     f = magnet_forces(lay, g)
     np.testing.assert_allclose(f.lateral_stiffness, -0.5 * dfz, rtol=1e-6)
     np.testing.assert_allclose(f.stiffness[:, 0, 0], f.stiffness[:, 1, 1], rtol=1e-12)

@@ -71,8 +71,9 @@ def test_textbook_amplitude_solves_the_quadratic_with_viscous_damping(clamp):
     b = 4 * clamp.friction_force / (math.pi * clamp.stiffness)
     x = lf.slave_amplitude
     # X^2 (1-r^2)^2 + (q X + b)^2 = Y^2 (1 + q^2)  (physics notes section 1)
-    assert x**2 * (1 - r * r) ** 2 + (q * x + b) ** 2 == pytest.approx(y * y * (1 + q * q),
-                                                                       rel=1e-13)
+    assert x**2 * (1 - r * r) ** 2 + (q * x + b) ** 2 == pytest.approx(
+        y * y * (1 + q * q), rel=1e-13
+    )
 
 
 def test_paper_formula_is_the_printed_misprint():
@@ -85,7 +86,8 @@ def test_paper_formula_is_the_printed_misprint():
     # without friction the printed form gives Y/sqrt|1-r^2| instead of Y/|1-r^2|
     p0 = p.with_(friction_force=0.0)
     assert linearised_friction(p0, y, f, formula="paper").slave_amplitude == pytest.approx(
-        y / math.sqrt(abs(1 - r * r)))
+        y / math.sqrt(abs(1 - r * r))
+    )
     assert linearised_friction(p0, y, f).slave_amplitude == pytest.approx(y / abs(1 - r * r))
 
 

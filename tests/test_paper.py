@@ -20,8 +20,9 @@ def test_table1_damping_follows_from_unrounded_zeta():
     r = paper.TABLE1[0]
     assert 2 * paper.MASS * r.omega_n * r.zeta == pytest.approx(0.9012, abs=5e-5)
     assert r.damping_recomputed == pytest.approx(0.9012, abs=2e-4)
-    assert r.damping / (2 * math.sqrt(r.stiffness * paper.MASS)) == pytest.approx(0.00454,
-                                                                                abs=5e-6)
+    assert r.damping / (2 * math.sqrt(r.stiffness * paper.MASS)) == pytest.approx(
+        0.00454, abs=5e-6
+    )
 
 
 def test_eq8_and_table2():
@@ -49,9 +50,21 @@ def test_axial_force_fit_and_the_disagreement():
 def test_summary_keys():
     s = paper.summary()
     assert set(s) >= {"table1", "eq8", "table2", "eq14", "errata"}
-    assert set(s["table1"][0]) >= {"gap", "omega_n", "stiffness", "zeta", "damping",
-                                   "stiffness_recomputed", "damping_recomputed"}
-    assert set(s["table2"][0]) >= {"gap", "axial_force", "friction_force", "stiffness",
-                                   "breakaway_amplitude"}
+    assert set(s["table1"][0]) >= {
+        "gap",
+        "omega_n",
+        "stiffness",
+        "zeta",
+        "damping",
+        "stiffness_recomputed",
+        "damping_recomputed",
+    }
+    assert set(s["table2"][0]) >= {
+        "gap",
+        "axial_force",
+        "friction_force",
+        "stiffness",
+        "breakaway_amplitude",
+    }
     assert s["table1"][0]["gap"] == 5e-3  # SI
     assert len(s["errata"]) >= 8

@@ -65,8 +65,16 @@ def test_frozen_and_with_revalidates():
 
 
 def test_as_dict_is_si_and_complete():
-    d = ClampParameters(mass=0.67, stiffness=14967.0, damping=0.9, friction_force=11.3,
-                        static_friction_force=12.0).as_dict()
+    d = ClampParameters(
+        mass=0.67, stiffness=14967.0, damping=0.9, friction_force=11.3, static_friction_force=12.0
+    ).as_dict()
     assert d["static_friction_force"] == 12.0
-    assert set(d) >= {"mass", "stiffness", "damping", "omega_n", "zeta", "dead_band",
-                      "breakaway_amplitude"}
+    assert set(d) >= {
+        "mass",
+        "stiffness",
+        "damping",
+        "omega_n",
+        "zeta",
+        "dead_band",
+        "breakaway_amplitude",
+    }

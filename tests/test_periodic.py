@@ -8,8 +8,10 @@ import pytest
 from magclamp import InputError, periodic_orbit, simulate
 
 
-@pytest.mark.parametrize(("y", "f", "f_static"), [(2e-3, 2.0, 11.3), (5e-3, 5.0, 11.3),
-                                                  (3e-3, 8.0, 16.0), (1e-3, 1.0, 11.3)])
+@pytest.mark.parametrize(
+    ("y", "f", "f_static"),
+    [(2e-3, 2.0, 11.3), (5e-3, 5.0, 11.3), (3e-3, 8.0, 16.0), (1e-3, 1.0, 11.3)],
+)
 def test_shooting_matches_waiting_out_the_transient(clamp, y, f, f_static):
     # independent: simulate 300 cycles from rest at the same sampling and take the last one
     p = clamp.with_(static_friction_force=f_static)
@@ -18,10 +20,11 @@ def test_shooting_matches_waiting_out_the_transient(clamp, y, f, f_static):
     assert orb.converged
     t = np.arange(300 * n + 1) / (n * f)
     res = simulate(p, t, y * np.sin(2 * np.pi * f * t))
-    last = res.r2[-n - 1:]
+    last = res.r2[-n - 1 :]
     np.testing.assert_allclose(orb.cycle.r2, last, rtol=0, atol=1e-9 * y)
     assert orb.stops_per_cycle == np.count_nonzero(
-        (res.events.kind == 0) & (res.events.time >= t[-n - 1]))
+        (res.events.kind == 0) & (res.events.time >= t[-n - 1])
+    )
 
 
 def test_orbit_is_periodic(clamp):

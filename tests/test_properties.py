@@ -16,8 +16,9 @@ zetas = st.floats(0.0, 2.0)
 
 
 def _params(m, k, z, fk=0.0):
-    return ClampParameters(mass=m, stiffness=k, damping=2 * z * math.sqrt(k * m),
-                           friction_force=fk)
+    return ClampParameters(
+        mass=m, stiffness=k, damping=2 * z * math.sqrt(k * m), friction_force=fk
+    )
 
 
 @given(masses, stiffnesses, zetas)
@@ -38,8 +39,11 @@ def test_transmissibility_is_one_at_sqrt2_and_below_one_beyond(m, k, z):
     assert h[1] < 1.0
 
 
-@given(st.floats(0.2, 5.0).filter(lambda r: abs(r - 1) > 0.02), st.floats(0.0, 0.3),
-       st.floats(0.0, 0.5))
+@given(
+    st.floats(0.2, 5.0).filter(lambda r: abs(r - 1) > 0.02),
+    st.floats(0.0, 0.3),
+    st.floats(0.0, 0.5),
+)
 def test_friction_never_increases_the_continuous_amplitude(r, zeta, beta):
     # passivity: dry friction only dissipates, so X(beta) <= X(0) wherever both exist
     with_f = den_hartog(r, zeta, beta)
@@ -49,8 +53,7 @@ def test_friction_never_increases_the_continuous_amplitude(r, zeta, beta):
 
 
 @settings(max_examples=30, deadline=None)
-@given(st.floats(100.0, 1e5), st.floats(0.0, 0.2), st.floats(0.1, 30.0),
-       st.integers(0, 2**32 - 1))
+@given(st.floats(100.0, 1e5), st.floats(0.0, 0.2), st.floats(0.1, 30.0), st.integers(0, 2**32 - 1))
 def test_refining_the_grid_on_the_same_master_changes_nothing(k, z, fk, seed):
     # exact for master motion linear between samples: inserting midpoints is a no-op
     rng = np.random.default_rng(seed)

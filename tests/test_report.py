@@ -18,9 +18,15 @@ def test_demo_writes_a_self_contained_report(tmp_path, capsys):
     # nothing is fetched from anywhere: no external URLs in src/href attributes
     assert not re.search(r'(src|href)="(https?:)?//', html)
     assert "cannot both describe" in text  # the magnet calibration's statement
-    for heading in ("The paper's tables", "Transfer functions", "Stiffness versus gap",
-                    "Steady state", "Identification from impact-hammer recordings",
-                    "Validation against master/slave recordings", "Errata"):
+    for heading in (
+        "The paper's tables",
+        "Transfer functions",
+        "Stiffness versus gap",
+        "Steady state",
+        "Identification from impact-hammer recordings",
+        "Validation against master/slave recordings",
+        "Errata",
+    ):
         assert heading in text
     assert "VIRTUAL EXPERIMENTS" in text
     assert "Figure 8." in text

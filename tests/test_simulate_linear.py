@@ -66,8 +66,7 @@ def test_nonuniform_grid_matches_matrix_exponential_reference(clamp):
 def test_grounded_equivalent_matches_reference(clamp):
     t = np.arange(3000) / 2000.0
     u = _master(t)
-    res = simulate(clamp, t, u, "equivalent", amplitude=2e-3, frequency=3.0,
-                   coupling="grounded")
+    res = simulate(clamp, t, u, "equivalent", amplitude=2e-3, frequency=3.0, coupling="grounded")
     ceq = res.equivalent.equivalent_damping
     ref = _augmented_expm_reference(clamp, t, u, clamp.damping, ceq, u[0], 0.0)
     assert np.max(np.abs(res.r2 - ref)) <= 1e-10 * np.max(np.abs(ref))

@@ -47,8 +47,9 @@ def test_zero_damping_matches_den_hartogs_closed_form(r, beta):
     sol = den_hartog(r, 0.0, beta)
     if beta < nonstop_boundary(r) * 0.999:
         assert sol.exists
-        assert sol.amplitude_ratio == pytest.approx(math.sqrt(v * v - beta * beta * u * u),
-                                                    rel=1e-11)
+        assert sol.amplitude_ratio == pytest.approx(
+            math.sqrt(v * v - beta * beta * u * u), rel=1e-11
+        )
     elif beta > nonstop_boundary(r) * 1.001:
         assert not sol.exists
 
@@ -64,8 +65,7 @@ def test_velocity_sign_check_switches_at_the_published_boundary(r):
 def test_boundary_limits():
     # notes section 2: beta_b -> pi/4 at r = 1 and -> 1/sqrt(1 + pi^2/4) as r -> inf
     assert nonstop_boundary(1.0 + 1e-6) == pytest.approx(math.pi / 4, rel=1e-4)
-    assert nonstop_boundary(1000.0) == pytest.approx(1 / math.sqrt(1 + math.pi**2 / 4),
-                                                     rel=1e-4)
+    assert nonstop_boundary(1000.0) == pytest.approx(1 / math.sqrt(1 + math.pi**2 / 4), rel=1e-4)
 
 
 def test_no_friction_gives_the_linear_transmissibility(clamp):
@@ -101,8 +101,17 @@ def test_quasi_static_limit(clamp):
 
 def test_as_dict_has_the_cli_keys(clamp):
     d = steady_state(clamp, 2e-3, 2.0).as_dict()
-    for key in ("regime", "amplitude_exact", "amplitude_equivalent", "amplitude_paper_formula",
-                "amplitude_simulated", "omega_n", "zeta", "breakaway_amplitude", "dead_band"):
+    for key in (
+        "regime",
+        "amplitude_exact",
+        "amplitude_equivalent",
+        "amplitude_paper_formula",
+        "amplitude_simulated",
+        "omega_n",
+        "zeta",
+        "breakaway_amplitude",
+        "dead_band",
+    ):
         assert key in d
     assert d["amplitude_exact"] is None
 

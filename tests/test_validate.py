@@ -37,8 +37,14 @@ def test_stick_slip_model_explains_the_recording(hand):
     assert set(d["models"]) == {"none", "equivalent", "coulomb"}
     for k in ("r_squared", "nrmse", "r_squared_acceleration"):
         assert k in d["models"]["coulomb"]
-    for k in ("equivalent_damping", "equivalent_amplitude", "equivalent_frequency",
-              "stuck_fraction", "max_lag", "integration"):
+    for k in (
+        "equivalent_damping",
+        "equivalent_amplitude",
+        "equivalent_frequency",
+        "stuck_fraction",
+        "max_lag",
+        "integration",
+    ):
         assert k in d
     assert 0 < d["stuck_fraction"] < 1
 
@@ -48,8 +54,9 @@ def test_fit_recovers_friction_and_stiffness(hand):
     # little: measured within 5 % (friction) and 3 % (stiffness) on these recordings
     p, test = hand
     start = p.with_(friction_force=0.7 * p.friction_force, stiffness=0.9 * p.stiffness)
-    res = validate(test.recording, start, sensitivity=test.sensitivity,
-                   fit=("friction", "stiffness"))
+    res = validate(
+        test.recording, start, sensitivity=test.sensitivity, fit=("friction", "stiffness")
+    )
     assert res.fit is not None
     assert res.fit.fitted["friction"] == pytest.approx(p.friction_force, rel=0.06)
     assert res.fit.fitted["stiffness"] == pytest.approx(p.stiffness, rel=0.03)
@@ -73,23 +80,50 @@ def test_validate_cli(tmp_path, capsys):
     path = tmp_path / "hand.csv"
     write_recording(synth_hand(p, seed=1, duration=4.0).recording, path)
     png = tmp_path / "fig17.png"
-    code = main(["validate", str(path), "--sensitivity", "10mV/g", "--gap", "5.04mm",
-                 "--plot", str(png), "--json"])
+    code = main(
+        [
+            "validate",
+            str(path),
+            "--sensitivity",
+            "10mV/g",
+            "--gap",
+            "5.04mm",
+            "--plot",
+            str(png),
+            "--json",
+        ]
+    )
     out = capsys.readouterr().out
     assert code == 0
     d = json.loads(out)
     assert d["models"]["coulomb"]["r_squared"] > 0.95
     assert png.read_bytes()[:4] == b"\x89PNG"
     params = tmp_path / "id.json"
-    params.write_text(json.dumps({"mass": 0.67, "stiffness": 14966.0, "damping": 0.909,
-                                  "friction_force": 11.3}))
-    assert main(["validate", str(path), "--sensitivity", "10mV/g", "--params", str(params),
-                 "--json"]) == 0
+    params.write_text(
+        json.dumps({"mass": 0.67, "stiffness": 14966.0, "damping": 0.909, "friction_force": 11.3})
+    )
+    assert (
+        main(["validate", str(path), "--sensitivity", "10mV/g", "--params", str(params), "--json"])
+        == 0
+    )
     capsys.readouterr()
     assert main(["validate", str(path), "--sensitivity", "10mV/g"]) == 2
     assert "give the clamp" in capsys.readouterr().err
-    assert main(["validate", str(path), "--sensitivity", "10mV/g", "--gap", "5.04mm",
-                 "--fit", "colour"]) == 2
+    assert (
+        main(
+            [
+                "validate",
+                str(path),
+                "--sensitivity",
+                "10mV/g",
+                "--gap",
+                "5.04mm",
+                "--fit",
+                "colour",
+            ]
+        )
+        == 2
+    )
     assert "--fit takes" in capsys.readouterr().err
 
 

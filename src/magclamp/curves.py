@@ -56,7 +56,8 @@ class CurveFit:
             dp = np.zeros_like(self.params)
             dp[i] = 1e-7 * max(abs(self.params[i]), 1e-12)
             jac[..., i] = (self._f(g, self.params + dp) - self._f(g, self.params - dp)) / (
-                2 * dp[i])
+                2 * dp[i]
+            )
         return np.sqrt(np.einsum("...i,ij,...j->...", jac, self.covariance, jac))
 
 
@@ -64,8 +65,10 @@ def _samples(g: ArrayLike, y: ArrayLike, n: int, model: str) -> tuple[np.ndarray
     ga = np.asarray(g, dtype=float)
     ya = np.asarray(y, dtype=float)
     if ga.ndim != 1 or ga.shape != ya.shape or ga.size < n + 1:
-        raise InputError(f"fitting {model} needs at least {n + 1} equally long gap and "
-                         f"value samples; got {ga.size} and {ya.size}.")
+        raise InputError(
+            f"fitting {model} needs at least {n + 1} equally long gap and "
+            f"value samples; got {ga.size} and {ya.size}."
+        )
     if not (np.isfinite(ga).all() and np.isfinite(ya).all()):
         raise InputError(f"fitting {model}: gaps and values must be finite.")
     return ga, ya
@@ -126,7 +129,11 @@ def fit_offset_exponential(gaps: ArrayLike, values: ArrayLike) -> CurveFit:
         Parameters ``A``, ``B`` (unit of the values) and ``L`` (m).
     """
     g, y = _samples(gaps, values, 3, "A + B exp(-g/L)")
-    popt, pcov = optimize.curve_fit(lambda g, a, b, ln: a + b * np.exp(-g / ln), g, y,
-                                    p0=[float(y.min()) * 0.8, float(y.max()) * 10,
-                                        float(np.ptp(g)) / 3], maxfev=20000)
+    popt, pcov = optimize.curve_fit(
+        lambda g, a, b, ln: a + b * np.exp(-g / ln),
+        g,
+        y,
+        p0=[float(y.min()) * 0.8, float(y.max()) * 10, float(np.ptp(g)) / 3],
+        maxfev=20000,
+    )
     return CurveFit("A + B exp(-g/L)", np.asarray(popt), np.asarray(pcov), ("A", "B", "L"))

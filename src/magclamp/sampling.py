@@ -28,8 +28,9 @@ def sample_rate(t: NDArray[np.float64]) -> float:
     return float((t.size - 1) / (t[-1] - t[0]))
 
 
-def parabolic_peak(a: ArrayLike, b: ArrayLike, c: ArrayLike
-                   ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def parabolic_peak(
+    a: ArrayLike, b: ArrayLike, c: ArrayLike
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Vertex of the parabola through three equally spaced samples around a maximum.
 
     Parameters
@@ -56,8 +57,9 @@ def parabolic_peak(a: ArrayLike, b: ArrayLike, c: ArrayLike
     return delta, b - 0.25 * (a - c) * delta
 
 
-def fft_highpass(x: NDArray[np.float64], fs: float, cutoff: float, *,
-                 integrations: tuple[int, ...] = (0,)) -> tuple[NDArray[np.float64], ...]:
+def fft_highpass(
+    x: NDArray[np.float64], fs: float, cutoff: float, *, integrations: tuple[int, ...] = (0,)
+) -> tuple[NDArray[np.float64], ...]:
     """Ideal (brick-wall) high-pass of ``x`` by FFT, optionally integrated in frequency.
 
     Parameters
@@ -85,8 +87,7 @@ def fft_highpass(x: NDArray[np.float64], fs: float, cutoff: float, *,
     freq = np.fft.rfftfreq(nfft, 1.0 / fs)
     keep = freq >= cutoff
     iw = np.where(keep, 2j * math.pi * freq, 1.0)
-    return tuple(np.fft.irfft(np.where(keep, spec / iw**p, 0.0), nfft)[:n]
-                 for p in integrations)
+    return tuple(np.fft.irfft(np.where(keep, spec / iw**p, 0.0), nfft)[:n] for p in integrations)
 
 
 @dataclass(frozen=True)
@@ -151,8 +152,11 @@ def dominant_component(t: NDArray[np.float64], x: NDArray[np.float64]) -> Domina
     spec = np.abs(np.fft.rfft(xc * w, nfft))
     spec[0] = 0.0
     i = int(np.argmax(spec))
-    delta = float(parabolic_peak(spec[i - 1], spec[i], spec[i + 1])[0]) \
-        if 0 < i < spec.size - 1 else 0.0
+    delta = (
+        float(parabolic_peak(spec[i - 1], spec[i], spec[i + 1])[0])
+        if 0 < i < spec.size - 1
+        else 0.0
+    )
     f_peak = (i + delta) / (nfft * dt)
     tt = tu - tu[0]
 
@@ -165,9 +169,12 @@ def dominant_component(t: NDArray[np.float64], x: NDArray[np.float64]) -> Domina
 
     # refine within one spectral bin: least-squares sine fit over the frequency too
     df = 1.0 / (n * dt)
-    opt = optimize.minimize_scalar(lambda f: fit(f)[1], bounds=(max(f_peak - df, 0.25 * df),
-                                   f_peak + df), method="bounded",
-                                   options={"xatol": 1e-10 * f_peak})
+    opt = optimize.minimize_scalar(
+        lambda f: fit(f)[1],
+        bounds=(max(f_peak - df, 0.25 * df), f_peak + df),
+        method="bounded",
+        options={"xatol": 1e-10 * f_peak},
+    )
     f = float(opt.x)
     coef, _ = fit(f)
     return DominantComponent(float(math.hypot(coef[0], coef[1])), f, float(coef[2]))

@@ -133,16 +133,23 @@ def synth_impact(
 
     free = force == 0.0  # outside the pulses: the free vibration the tests analyse
 
-    def sensor(x: NDArray[np.float64], sens: float, where: NDArray[np.bool_]
-               ) -> NDArray[np.float64]:
+    def sensor(
+        x: NDArray[np.float64], sens: float, where: NDArray[np.bool_]
+    ) -> NDArray[np.float64]:
         y = x * sens
         ref = np.abs(y[where])
         y = y + noise * (float(ref.max()) if ref.size else 0.0) * rng.standard_normal(n) + offset
         return np.clip(np.round(y / lsb) * lsb, -full_scale, full_scale - lsb)
 
-    rec = Recording(t, {"hammer": sensor(force, hammer_sensitivity, ~free),
-                        "slave": sensor(acc, accel_sensitivity, free)},
-                    {"hammer": "V", "slave": "V"}, "synthetic impact test")
+    rec = Recording(
+        t,
+        {
+            "hammer": sensor(force, hammer_sensitivity, ~free),
+            "slave": sensor(acc, accel_sensitivity, free),
+        },
+        {"hammer": "V", "slave": "V"},
+        "synthetic impact test",
+    )
     return ImpactTest(rec, params, accel_sensitivity, hammer_sensitivity, times)
 
 
@@ -212,6 +219,10 @@ def synth_hand(
         y = a * sensitivity
         return y + noise * float(np.max(np.abs(y))) * rng.standard_normal(y.size)
 
-    rec = Recording(mm.t, {"master": sensor(a1), "slave": sensor(a2)},
-                    {"master": "V", "slave": "V"}, "synthetic hand-driven test")
+    rec = Recording(
+        mm.t,
+        {"master": sensor(a1), "slave": sensor(a2)},
+        {"master": "V", "slave": "V"},
+        "synthetic hand-driven test",
+    )
     return HandTest(rec, params, sensitivity, r1, res.r2)

@@ -79,8 +79,9 @@ def parse_quantity(text: str, kind: str, name: str) -> float:
                 f"({q.dimensionality})."
             ) from None
         except Exception:
-            raise InputError(f"{name}: cannot read {s!r} as a {kind.replace('_', ' ')} "
-                             f"(e.g. 1.5 or 1.5{unit}).") from None
+            raise InputError(
+                f"{name}: cannot read {s!r} as a {kind.replace('_', ' ')} (e.g. 1.5 or 1.5{unit})."
+            ) from None
     if not math.isfinite(value):
         raise InputError(f"{name} must be finite; got {s!r}.")
     return value

@@ -91,15 +91,22 @@ class ValidationResult:
         """Each model's slave as scored (high-passed like the measurement), with a label."""
         from dataclasses import replace
 
-        return [(replace(s.simulation, r2=s.displacement), f"{k}: R^2 = {s.r_squared:.3f}")
-                for k, s in self.scores.items()]
+        return [
+            (replace(s.simulation, r2=s.displacement), f"{k}: R^2 = {s.r_squared:.3f}")
+            for k, s in self.scores.items()
+        ]
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready dict in SI (``magclamp validate --json``)."""
         d: dict[str, Any] = {
-            "models": {k: {"r_squared": s.r_squared, "nrmse": s.nrmse,
-                           "r_squared_acceleration": s.r_squared_acceleration}
-                       for k, s in self.scores.items()},
+            "models": {
+                k: {
+                    "r_squared": s.r_squared,
+                    "nrmse": s.nrmse,
+                    "r_squared_acceleration": s.r_squared_acceleration,
+                }
+                for k, s in self.scores.items()
+            },
             "parameters": self.params.as_dict(),
             "integration": self.integration.as_dict(),
             "source": self.source,
@@ -107,36 +114,51 @@ class ValidationResult:
         eq = self.scores.get("equivalent")
         if eq is not None and eq.simulation.equivalent is not None:
             lf = eq.simulation.equivalent
-            d.update(equivalent_damping=lf.equivalent_damping,
-                     equivalent_amplitude=lf.master_amplitude,
-                     equivalent_frequency=lf.frequency)
+            d.update(
+                equivalent_damping=lf.equivalent_damping,
+                equivalent_amplitude=lf.master_amplitude,
+                equivalent_frequency=lf.frequency,
+            )
         co = self.scores.get("coulomb")
         if co is not None:
-            d.update(stuck_fraction=co.simulation.stick_fraction,
-                     max_lag=co.simulation.max_lag)
+            d.update(stuck_fraction=co.simulation.stick_fraction, max_lag=co.simulation.max_lag)
         if self.fit is not None:
-            d["fit"] = {"parameters": self.fit.params.as_dict(), "fitted": self.fit.fitted,
-                        "confidence_intervals": {k: list(v)
-                                                 for k, v in self.fit.intervals.items()},
-                        "r_squared": self.fit.r_squared}
+            d["fit"] = {
+                "parameters": self.fit.params.as_dict(),
+                "fitted": self.fit.fitted,
+                "confidence_intervals": {k: list(v) for k, v in self.fit.intervals.items()},
+                "r_squared": self.fit.r_squared,
+            }
         return d
 
 
-def _score(params: ClampParameters, model: str, t: NDArray[np.float64],
-           r1: NDArray[np.float64], v1: NDArray[np.float64], x2: NDArray[np.float64],
-           a2: NDArray[np.float64], integ: Integration, **kw: Any) -> ModelScore:
+def _score(
+    params: ClampParameters,
+    model: str,
+    t: NDArray[np.float64],
+    r1: NDArray[np.float64],
+    v1: NDArray[np.float64],
+    x2: NDArray[np.float64],
+    a2: NDArray[np.float64],
+    integ: Integration,
+    **kw: Any,
+) -> ModelScore:
     res = simulate(params, t, r1, model, **kw)  # type: ignore[arg-type]
     acc = res.acceleration(v1)
     # the simulated slave gets the high-pass the measured one got by integration: what it
     # removes (the offset friction leaves when the master stops) is gone from both
     x_sim = displacement_filter(t, res.r2, integ)
-    return ModelScore(model, r_squared(x2, x_sim), nrmse(x2, x_sim), r_squared(a2, acc), res,
-                      acc, x_sim)
+    return ModelScore(
+        model, r_squared(x2, x_sim), nrmse(x2, x_sim), r_squared(a2, acc), res, acc, x_sim
+    )
 
 
 def fit_parameters(
-    t: NDArray[np.float64], r1: NDArray[np.float64], r2: NDArray[np.float64],
-    params: ClampParameters, which: tuple[str, ...] = ("friction",),
+    t: NDArray[np.float64],
+    r1: NDArray[np.float64],
+    r2: NDArray[np.float64],
+    params: ClampParameters,
+    which: tuple[str, ...] = ("friction",),
     integration: Integration | None = None,
 ) -> FitResult:
     """Fit stiffness, damping and/or friction of the stick-slip model to a recording.
@@ -171,34 +193,58 @@ def fit_parameters(
     if bad or not which:
         raise InputError(f"--fit takes {', '.join(FITTABLE)}; got {', '.join(which) or 'none'}.")
     ratio = params.static_friction / params.friction_force if params.friction_force > 0 else 1.0
-    x0 = np.array([{"stiffness": params.stiffness, "damping": max(params.damping, 1e-3),
-                    "friction": max(params.friction_force, 1e-3)}[w] for w in which])
+    x0 = np.array(
+        [
+            {
+                "stiffness": params.stiffness,
+                "damping": max(params.damping, 1e-3),
+                "friction": max(params.friction_force, 1e-3),
+            }[w]
+            for w in which
+        ]
+    )
 
     def make(q: NDArray[np.float64]) -> ClampParameters:
-        ch = {"stiffness": params.stiffness, "damping": params.damping,
-              "friction": params.friction_force}
+        ch = {
+            "stiffness": params.stiffness,
+            "damping": params.damping,
+            "friction": params.friction_force,
+        }
         for w, v in zip(which, q, strict=True):
             ch[w] = max(float(v), 0.0) if w != "stiffness" else max(float(v), 1e-6)
-        return params.with_(stiffness=ch["stiffness"], damping=ch["damping"],
-                            friction_force=ch["friction"],
-                            static_friction_force=ch["friction"] * ratio)
+        return params.with_(
+            stiffness=ch["stiffness"],
+            damping=ch["damping"],
+            friction_force=ch["friction"],
+            static_friction_force=ch["friction"] * ratio,
+        )
 
     integ = integration or HAND_INTEGRATION
 
     def resid(q: NDArray[np.float64]) -> NDArray[np.float64]:
         return displacement_filter(t, simulate(make(q), t, r1, "coulomb").r2, integ) - r2
 
-    sol = optimize.least_squares(resid, x0, x_scale=np.abs(x0), diff_step=1e-3,
-                                 bounds=(np.zeros_like(x0), np.full_like(x0, np.inf)))
+    sol = optimize.least_squares(
+        resid,
+        x0,
+        x_scale=np.abs(x0),
+        diff_step=1e-3,
+        bounds=(np.zeros_like(x0), np.full_like(x0, np.inf)),
+    )
     p = make(sol.x)
     dof = max(t.size - x0.size, 1)
     cov = float(sol.fun @ sol.fun) / dof * np.linalg.pinv(sol.jac.T @ sol.jac)
     q = float(stats.t.ppf(0.975, dof))
     sd = np.sqrt(np.maximum(np.diag(cov), 0.0))
-    iv = {w: (float(v - q * s), float(v + q * s))
-          for w, v, s in zip(which, sol.x, sd, strict=True)}
-    return FitResult(p, {w: float(v) for w, v in zip(which, sol.x, strict=True)}, iv,
-                     r_squared(r2, r2 + sol.fun))
+    iv = {
+        w: (float(v - q * s), float(v + q * s)) for w, v, s in zip(which, sol.x, sd, strict=True)
+    }
+    return FitResult(
+        p,
+        {w: float(v) for w, v in zip(which, sol.x, strict=True)},
+        iv,
+        r_squared(r2, r2 + sol.fun),
+    )
 
 
 def validate(
@@ -249,8 +295,10 @@ def validate(
     _, r2 = integrate(t, a2, integ)
     v1 = np.gradient(r1, t)  # the velocity of the r1 the models see, not a separate stage
     kw_eq = {"amplitude": amplitude, "frequency": frequency}
-    scores = {m: _score(params, m, t, r1, v1, r2, a2, integ,
-                        **(kw_eq if m == "equivalent" else {})) for m in MODELS[::-1]}
+    scores = {
+        m: _score(params, m, t, r1, v1, r2, a2, integ, **(kw_eq if m == "equivalent" else {}))
+        for m in MODELS[::-1]
+    }
     fitted = None
     if fit:
         fitted = fit_parameters(t, r1, r2, params, tuple(fit), integ)

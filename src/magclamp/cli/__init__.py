@@ -50,8 +50,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except Exception as exc:
         if debug:
             raise
-        print(f"error: internal error ({type(exc).__name__}: {exc}); rerun with --debug",
-              file=sys.stderr)
+        print(
+            f"error: internal error ({type(exc).__name__}: {exc}); rerun with --debug",
+            file=sys.stderr,
+        )
         return EXIT_INTERNAL
     print(out)
     return EXIT_OK

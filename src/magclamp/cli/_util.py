@@ -37,8 +37,11 @@ def params_args(p: argparse.ArgumentParser) -> None:
 def params_from(a: argparse.Namespace) -> Any:
     from ..parameters import ClampParameters
 
-    fs = None if a.static_friction is None else parse_quantity(
-        a.static_friction, "force", "--static-friction")
+    fs = (
+        None
+        if a.static_friction is None
+        else parse_quantity(a.static_friction, "force", "--static-friction")
+    )
     return ClampParameters(
         mass=parse_quantity(a.mass, "mass", "--mass"),
         stiffness=parse_quantity(a.stiffness, "stiffness", "--stiffness"),
@@ -70,8 +73,9 @@ def table(rows: Sequence[tuple[str, Any, str]]) -> str:
 def grid_table(title: str, head: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
     cells = [list(head)] + [[fmt(c) for c in r] for r in rows]
     widths = [max(len(r[i]) for r in cells) for i in range(len(head))]
-    lines = [title] + ["  ".join(c.rjust(w) for c, w in zip(r, widths, strict=True))
-                       for r in cells]
+    lines = [title] + [
+        "  ".join(c.rjust(w) for c, w in zip(r, widths, strict=True)) for r in cells
+    ]
     return "\n".join(lines)
 
 
@@ -86,8 +90,11 @@ def sensitivities(a: argparse.Namespace) -> tuple[float | None, float | None]:
     from ..recordings import parse_sensitivity
 
     s = None if a.sensitivity is None else parse_sensitivity(a.sensitivity, "acceleration")
-    h = None if a.hammer_sensitivity is None else parse_sensitivity(
-        a.hammer_sensitivity, "force", "--hammer-sensitivity")
+    h = (
+        None
+        if a.hammer_sensitivity is None
+        else parse_sensitivity(a.hammer_sensitivity, "force", "--hammer-sensitivity")
+    )
     return s, h
 
 
@@ -96,8 +103,12 @@ def progress(items: list[Path], quiet: bool) -> Iterator[Path]:
     for i, item in enumerate(items, 1):
         if show:
             bar = "#" * (30 * i // len(items))
-            print(f"\r[{bar:<30}] {i}/{len(items)} {item.name[:30]:<30}", end="",
-                  file=sys.stderr, flush=True)
+            print(
+                f"\r[{bar:<30}] {i}/{len(items)} {item.name[:30]:<30}",
+                end="",
+                file=sys.stderr,
+                flush=True,
+            )
         yield item
     if show:
         print(file=sys.stderr)

@@ -34,16 +34,22 @@ def cmd_identify(a: argparse.Namespace) -> str:
     fs = parse_quantity(a.fs, "frequency", "--fs") if a.fs else None
     path = Path(a.file)
     if path.is_dir():
-        files = sorted(p for p in path.iterdir()
-                       if p.suffix.lower() in SUFFIXES)
+        files = sorted(p for p in path.iterdir() if p.suffix.lower() in SUFFIXES)
         if not files:
             raise InputError(f"{path}: no recordings (.csv, .tdms, .uff, .unv, .mat) in folder.")
         rows: list[list[Any]] = []
         out: list[dict[str, Any]] = []
         for f in progress(files, a.quiet):
             try:
-                r = identify(read_recording(f, fs=fs), mass, channel=a.channel, hammer=a.hammer,
-                             sensitivity=sens, hammer_sensitivity=hsens, method=a.method)
+                r = identify(
+                    read_recording(f, fs=fs),
+                    mass,
+                    channel=a.channel,
+                    hammer=a.hammer,
+                    sensitivity=sens,
+                    hammer_sensitivity=hsens,
+                    method=a.method,
+                )
             except MagclampError as exc:
                 out.append({"file": str(f), "error": str(exc)})
                 rows.append([f.name, "-", "-", "-", "-", "-", str(exc)[:40]])
@@ -51,15 +57,25 @@ def cmd_identify(a: argparse.Namespace) -> str:
             d = r.as_dict()
             d["file"] = str(f)
             out.append(d)
-            rows.append([f.name, r.omega_n, r.zeta, r.stiffness, r.damping, r.friction_force,
-                         r.decay])
+            rows.append(
+                [f.name, r.omega_n, r.zeta, r.stiffness, r.damping, r.friction_force, r.decay]
+            )
         if a.json:
             return json.dumps({"files": out})
-        return grid_table(f"{path}: one row per recording",
-                           ["file", "omega_n rad/s", "zeta", "K N/m", "C N s/m", "F_k N",
-                            "decay"], rows)
-    res = identify(read_recording(path, fs=fs), mass, channel=a.channel, hammer=a.hammer,
-                   sensitivity=sens, hammer_sensitivity=hsens, method=a.method)
+        return grid_table(
+            f"{path}: one row per recording",
+            ["file", "omega_n rad/s", "zeta", "K N/m", "C N s/m", "F_k N", "decay"],
+            rows,
+        )
+    res = identify(
+        read_recording(path, fs=fs),
+        mass,
+        channel=a.channel,
+        hammer=a.hammer,
+        sensitivity=sens,
+        hammer_sensitivity=hsens,
+        method=a.method,
+    )
     if a.plot:
         from ..identification import decay_curves
         from ..report.figures import decay_figure, save_figure
@@ -75,19 +91,35 @@ def cmd_identify(a: argparse.Namespace) -> str:
         txt = f"{v:.6g}" + (f"  [{iv[0]:.6g}, {iv[1]:.6g}]" if iv else "")
         return (name, txt, unit)
 
-    lines = [row("omega_n", "omega_n", "rad/s"), row("omega_d", "omega_d", "rad/s"),
-             row("zeta", "zeta", ""), row("stiffness", "stiffness", "N/m"),
-             row("damping", "damping", "N s/m"), row("friction force", "friction_force", "N"),
-             ("decay", res.decay, ""), ("method", res.method, ""), ("reason", res.reason, ""),
-             ("hits", str(len(res.hits)), "")]
+    lines = [
+        row("omega_n", "omega_n", "rad/s"),
+        row("omega_d", "omega_d", "rad/s"),
+        row("zeta", "zeta", ""),
+        row("stiffness", "stiffness", "N/m"),
+        row("damping", "damping", "N s/m"),
+        row("friction force", "friction_force", "N"),
+        ("decay", res.decay, ""),
+        ("method", res.method, ""),
+        ("reason", res.reason, ""),
+        ("hits", str(len(res.hits)), ""),
+    ]
     text = table(lines) + "\n(95 % confidence intervals in brackets)"
     if len(res.hits) > 1:
-        text += "\n\n" + grid_table("per hit", ["time s", "peak force N", "omega_n rad/s",
-                                                  "zeta", "K N/m", "F_k N"],
-                                       [[h.impact.time, h.impact.peak_force,
-                                         h.estimate.omega_n, h.estimate.zeta,
-                                         h.estimate.stiffness, h.estimate.friction_force]
-                                        for h in res.hits])
+        text += "\n\n" + grid_table(
+            "per hit",
+            ["time s", "peak force N", "omega_n rad/s", "zeta", "K N/m", "F_k N"],
+            [
+                [
+                    h.impact.time,
+                    h.impact.peak_force,
+                    h.estimate.omega_n,
+                    h.estimate.zeta,
+                    h.estimate.stiffness,
+                    h.estimate.friction_force,
+                ]
+                for h in res.hits
+            ],
+        )
     if res.warnings:
         text += "\n\nwarnings:\n" + "\n".join(f"- {w}" for w in res.warnings)
     return text
@@ -97,14 +129,20 @@ def cmd_stiffness(a: argparse.Namespace) -> str:
     """Run ``magclamp stiffness``."""
     from ..identification import static_stiffness
 
-    d = static_stiffness(parse_quantity(a.force, "force", "--force"),
-                         parse_quantity(a.displacement, "length", "--displacement"),
-                         parse_quantity(a.mass, "mass", "--mass"))
+    d = static_stiffness(
+        parse_quantity(a.force, "force", "--force"),
+        parse_quantity(a.displacement, "length", "--displacement"),
+        parse_quantity(a.mass, "mass", "--mass"),
+    )
     if a.json:
         return json.dumps(d)
-    return table([("stiffness K = F/delta (Eq. 8)", d["stiffness"], "N/m"),
-                   ("omega_n = sqrt(K/m)", d["omega_n"], "rad/s"),
-                   ("natural frequency", d["frequency"], "Hz")])
+    return table(
+        [
+            ("stiffness K = F/delta (Eq. 8)", d["stiffness"], "N/m"),
+            ("omega_n = sqrt(K/m)", d["omega_n"], "rad/s"),
+            ("natural frequency", d["frequency"], "Hz"),
+        ]
+    )
 
 
 def cmd_synth_impact(a: argparse.Namespace) -> str:
@@ -114,30 +152,43 @@ def cmd_synth_impact(a: argparse.Namespace) -> str:
 
     params = params_from(a)
     test = synth_impact(
-        params, duration=parse_quantity(a.duration, "time", "--duration"),
+        params,
+        duration=parse_quantity(a.duration, "time", "--duration"),
         fs=parse_quantity(a.fs, "frequency", "--fs"),
         peak_force=parse_quantity(a.peak_force, "force", "--peak-force"),
-        noise=float(a.noise), hits=int(a.hits), seed=int(a.seed),
-        double_hit=parse_quantity(a.double_hit, "time", "--double-hit") if a.double_hit
-        else None,
+        noise=float(a.noise),
+        hits=int(a.hits),
+        seed=int(a.seed),
+        double_hit=parse_quantity(a.double_hit, "time", "--double-hit") if a.double_hit else None,
         accel_sensitivity=parse_sensitivity(a.sensitivity, "acceleration"),
-        hammer_sensitivity=parse_sensitivity(a.hammer_sensitivity, "force",
-                                             "--hammer-sensitivity"))
+        hammer_sensitivity=parse_sensitivity(
+            a.hammer_sensitivity, "force", "--hammer-sensitivity"
+        ),
+    )
     write_recording(test.recording, Path(a.out))
-    d = {"out": a.out, "samples": int(test.recording.t.size), "hits": test.hit_times,
-         "channels": test.recording.units, "parameters": params.as_dict(),
-         "synthetic": True}
+    d = {
+        "out": a.out,
+        "samples": int(test.recording.t.size),
+        "hits": test.hit_times,
+        "channels": test.recording.units,
+        "parameters": params.as_dict(),
+        "synthetic": True,
+    }
     if a.json:
         return json.dumps(d)
-    return (f"synthetic impact test (virtual experiment) written to {a.out}: "
-            f"{len(test.hit_times)} hit(s), channels hammer and slave in V")
+    return (
+        f"synthetic impact test (virtual experiment) written to {a.out}: "
+        f"{len(test.hit_times)} hit(s), channels hammer and slave in V"
+    )
 
 
 def _validation_params(a: argparse.Namespace) -> Any:
     given = [x for x in (a.params, a.gap, a.stiffness) if x is not None]
     if len(given) != 1:
-        raise InputError("give the clamp as --params FILE, --gap G, or --mass --stiffness "
-                         "--damping --friction (one of them).")
+        raise InputError(
+            "give the clamp as --params FILE, --gap G, or --mass --stiffness "
+            "--damping --friction (one of them)."
+        )
     if a.params is not None:
         from ..parameters import ClampParameters
 
@@ -147,13 +198,21 @@ def _validation_params(a: argparse.Namespace) -> Any:
             raise InputError(f"{a.params}: cannot read identification JSON ({exc}).") from None
         try:
             mass = parse_quantity(a.mass, "mass", "--mass") if a.mass else float(d["mass"])
-            fk = parse_quantity(a.friction, "force", "--friction") if a.friction != "0" \
+            fk = (
+                parse_quantity(a.friction, "force", "--friction")
+                if a.friction != "0"
                 else float(d.get("friction_force", 0.0))
-            return ClampParameters(mass=mass, stiffness=float(d["stiffness"]),
-                                   damping=float(d["damping"]), friction_force=fk)
+            )
+            return ClampParameters(
+                mass=mass,
+                stiffness=float(d["stiffness"]),
+                damping=float(d["damping"]),
+                friction_force=fk,
+            )
         except (KeyError, TypeError):
-            raise InputError(f"{a.params}: not the JSON of magclamp identify (needs mass, "
-                             "stiffness, damping).") from None
+            raise InputError(
+                f"{a.params}: not the JSON of magclamp identify (needs mass, stiffness, damping)."
+            ) from None
     if a.gap is not None:
         from ..magnets import paper_gap_parameters
 
@@ -174,30 +233,49 @@ def cmd_validate(a: argparse.Namespace) -> str:
     from ..identification import Integration
 
     integ = Integration(a.integration, parse_quantity(a.cutoff, "frequency", "--cutoff"))
-    res = validate(read_recording(Path(a.file)), params, master=a.master, slave=a.slave,
-                   sensitivity=sens, fit=fit, integration=integ)
+    res = validate(
+        read_recording(Path(a.file)),
+        params,
+        master=a.master,
+        slave=a.slave,
+        sensitivity=sens,
+        fit=fit,
+        integration=integ,
+    )
     if a.plot:
         from ..report.figures import save_figure, validation_figure
 
-        save_figure(validation_figure(res.figure_series(), res.slave,
-                                      "measured slave (integrated)"), Path(a.plot))
+        save_figure(
+            validation_figure(res.figure_series(), res.slave, "measured slave (integrated)"),
+            Path(a.plot),
+        )
     d = res.as_dict()
     if a.json:
         return json.dumps(d)
-    rows = [[k, v["r_squared"], v["nrmse"], v["r_squared_acceleration"]]
-            for k, v in d["models"].items()]
-    text = grid_table(f"{a.file}: measured slave against each model",
-                       ["model", "R^2 (displacement)", "NRMSE", "R^2 (acceleration)"], rows)
+    rows = [
+        [k, v["r_squared"], v["nrmse"], v["r_squared_acceleration"]]
+        for k, v in d["models"].items()
+    ]
+    text = grid_table(
+        f"{a.file}: measured slave against each model",
+        ["model", "R^2 (displacement)", "NRMSE", "R^2 (acceleration)"],
+        rows,
+    )
     if "equivalent_damping" in d:
-        text += (f"\n\nequivalent damping {fmt(d['equivalent_damping'])} N s/m from the "
-                 f"master's {d['equivalent_amplitude'] * 1e3:.3g} mm at "
-                 f"{d['equivalent_frequency']:.3g} Hz")
-    text += (f"\nstick-slip model: stuck {d['stuck_fraction']:.0%} of the time, max lag "
-             f"{d['max_lag'] * 1e3:.3g} mm")
+        text += (
+            f"\n\nequivalent damping {fmt(d['equivalent_damping'])} N s/m from the "
+            f"master's {d['equivalent_amplitude'] * 1e3:.3g} mm at "
+            f"{d['equivalent_frequency']:.3g} Hz"
+        )
+    text += (
+        f"\nstick-slip model: stuck {d['stuck_fraction']:.0%} of the time, max lag "
+        f"{d['max_lag'] * 1e3:.3g} mm"
+    )
     if res.fit is not None:
         text += "\nfitted: " + ", ".join(
             f"{k} = {v:.4g} [{res.fit.intervals[k][0]:.4g}, {res.fit.intervals[k][1]:.4g}]"
-            for k, v in res.fit.fitted.items())
+            for k, v in res.fit.fitted.items()
+        )
     return text
 
 
@@ -207,14 +285,22 @@ def cmd_synth_hand(a: argparse.Namespace) -> str:
     from ..synth import synth_hand
 
     params = params_from(a)
-    test = synth_hand(params, duration=parse_quantity(a.duration, "time", "--duration"),
-                      fs=parse_quantity(a.fs, "frequency", "--fs"),
-                      amplitude=parse_quantity(a.amplitude, "length", "--amplitude"),
-                      noise=float(a.noise), seed=int(a.seed),
-                      sensitivity=parse_sensitivity(a.sensitivity, "acceleration"))
+    test = synth_hand(
+        params,
+        duration=parse_quantity(a.duration, "time", "--duration"),
+        fs=parse_quantity(a.fs, "frequency", "--fs"),
+        amplitude=parse_quantity(a.amplitude, "length", "--amplitude"),
+        noise=float(a.noise),
+        seed=int(a.seed),
+        sensitivity=parse_sensitivity(a.sensitivity, "acceleration"),
+    )
     write_recording(test.recording, Path(a.out))
-    d = {"out": a.out, "samples": int(test.recording.t.size), "parameters": params.as_dict(),
-         "synthetic": True}
+    d = {
+        "out": a.out,
+        "samples": int(test.recording.t.size),
+        "parameters": params.as_dict(),
+        "synthetic": True,
+    }
     if a.json:
         return json.dumps(d)
     return f"synthetic hand-driven test (virtual experiment) written to {a.out}"
@@ -230,9 +316,15 @@ def cmd_report(a: argparse.Namespace) -> str:
     for p in paths:
         if not p.exists():
             raise InputError(f"{p}: no such file or folder.")
-    path = build_report(paths, Path(a.out), mass=parse_quantity(a.mass, "mass", "--mass"),
-                        sensitivity=sens, hammer_sensitivity=hsens, gap=gap,
-                        quiet=a.quiet or not sys.stderr.isatty())
+    path = build_report(
+        paths,
+        Path(a.out),
+        mass=parse_quantity(a.mass, "mass", "--mass"),
+        sensitivity=sens,
+        hammer_sensitivity=hsens,
+        gap=gap,
+        quiet=a.quiet or not sys.stderr.isatty(),
+    )
     if a.json:
         return json.dumps({"report": str(path)})
     return f"report written to {path}"
@@ -308,8 +400,12 @@ def register(sub: Any) -> None:
     s.add_argument("--params", default=None, help="JSON written by magclamp identify")
     s.add_argument("--gap", default=None, help="parameters from the paper's tables at a gap")
     s.add_argument("--fit", default=None, help="fit friction[,stiffness,damping]")
-    s.add_argument("--integration", default="fft", choices=["fft", "highpass"],
-                   help="how acceleration becomes displacement (default fft)")
+    s.add_argument(
+        "--integration",
+        default="fft",
+        choices=["fft", "highpass"],
+        help="how acceleration becomes displacement (default fft)",
+    )
     s.add_argument("--cutoff", default="0.2Hz", help="integration high-pass corner (Hz)")
     s.add_argument("--plot", default=None, help="PNG like the paper's Fig. 17")
     common(s)

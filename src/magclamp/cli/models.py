@@ -24,31 +24,38 @@ def cmd_steady_state(a: argparse.Namespace) -> str:
     from ..slave import steady_state
 
     params = params_from(a)
-    st = steady_state(params, parse_quantity(a.amplitude, "length", "--amplitude"),
-                      parse_quantity(a.frequency, "frequency", "--frequency"))
+    st = steady_state(
+        params,
+        parse_quantity(a.amplitude, "length", "--amplitude"),
+        parse_quantity(a.frequency, "frequency", "--frequency"),
+    )
     d = st.as_dict()
     if a.json:
         return json.dumps(d)
     mm = 1e3
+
     def amp(v: float | None) -> float | None:
         return None if v is None else v * mm
-    return table([
-        ("regime", d["regime"], ""),
-        ("master amplitude", d["master_amplitude"] * mm, "mm"),
-        ("frequency", d["frequency"], "Hz"),
-        ("frequency ratio r", d["frequency_ratio"], ""),
-        ("slave amplitude, exact (no stops)", amp(d["amplitude_exact"]), "mm"),
-        ("slave amplitude, simulated (exact)", amp(d["amplitude_simulated"]), "mm"),
-        ("slave amplitude, equivalent damping", amp(d["amplitude_equivalent"]), "mm"),
-        ("slave amplitude, paper's Eq. (6)", amp(d["amplitude_paper_formula"]), "mm"),
-        ("stops per cycle", d["stops_per_cycle"], ""),
-        ("stick fraction", d["stick_fraction"], ""),
-        ("max lag |r1 - r2|", amp(d["max_lag"]), "mm"),
-        ("omega_n", d["omega_n"], "rad/s"),
-        ("zeta", d["zeta"], ""),
-        ("breakaway amplitude", d["breakaway_amplitude"] * mm, "mm"),
-        ("dead band F_k/K", d["dead_band"] * mm, "mm"),
-    ])
+
+    return table(
+        [
+            ("regime", d["regime"], ""),
+            ("master amplitude", d["master_amplitude"] * mm, "mm"),
+            ("frequency", d["frequency"], "Hz"),
+            ("frequency ratio r", d["frequency_ratio"], ""),
+            ("slave amplitude, exact (no stops)", amp(d["amplitude_exact"]), "mm"),
+            ("slave amplitude, simulated (exact)", amp(d["amplitude_simulated"]), "mm"),
+            ("slave amplitude, equivalent damping", amp(d["amplitude_equivalent"]), "mm"),
+            ("slave amplitude, paper's Eq. (6)", amp(d["amplitude_paper_formula"]), "mm"),
+            ("stops per cycle", d["stops_per_cycle"], ""),
+            ("stick fraction", d["stick_fraction"], ""),
+            ("max lag |r1 - r2|", amp(d["max_lag"]), "mm"),
+            ("omega_n", d["omega_n"], "rad/s"),
+            ("zeta", d["zeta"], ""),
+            ("breakaway amplitude", d["breakaway_amplitude"] * mm, "mm"),
+            ("dead band F_k/K", d["dead_band"] * mm, "mm"),
+        ]
+    )
 
 
 def _master(a: argparse.Namespace) -> Any:
@@ -65,22 +72,33 @@ def _master(a: argparse.Namespace) -> Any:
         try:
             if kind == "sine":
                 amp, freq = rest.split("@")
-                return motions.sine(parse_quantity(amp, "length", "--master amplitude"),
-                                    parse_quantity(freq, "frequency", "--master frequency"),
-                                    dur, fs)
+                return motions.sine(
+                    parse_quantity(amp, "length", "--master amplitude"),
+                    parse_quantity(freq, "frequency", "--master frequency"),
+                    dur,
+                    fs,
+                )
             if kind == "chirp":
                 amp, band = rest.split("@")
                 f0, f1 = band.split("-")
-                return motions.chirp(parse_quantity(amp, "length", "--master amplitude"),
-                                     parse_quantity(f0, "frequency", "--master f0"),
-                                     parse_quantity(f1, "frequency", "--master f1"), dur, fs)
+                return motions.chirp(
+                    parse_quantity(amp, "length", "--master amplitude"),
+                    parse_quantity(f0, "frequency", "--master f0"),
+                    parse_quantity(f1, "frequency", "--master f1"),
+                    dur,
+                    fs,
+                )
             if kind == "ramp":
                 return motions.ramp(parse_quantity(rest, "velocity", "--master rate"), dur, fs)
             amp, _, tail = rest.partition("@")
             bw, _, seed = tail.partition(",")
-            return motions.hand_motion(parse_quantity(amp, "length", "--master amplitude"),
-                                       parse_quantity(bw or "3Hz", "frequency", "--master bw"),
-                                       dur, fs, seed=int(seed) if seed else 0)
+            return motions.hand_motion(
+                parse_quantity(amp, "length", "--master amplitude"),
+                parse_quantity(bw or "3Hz", "frequency", "--master bw"),
+                dur,
+                fs,
+                seed=int(seed) if seed else 0,
+            )
         except ValueError as exc:
             if isinstance(exc, InputError):
                 raise
@@ -100,24 +118,34 @@ def cmd_simulate(a: argparse.Namespace) -> str:
     mm = _master(a)
     eq: dict[str, float] = {}
     if a.equivalent_amplitude is not None:
-        eq["amplitude"] = parse_quantity(a.equivalent_amplitude, "length",
-                                         "--equivalent-amplitude")
+        eq["amplitude"] = parse_quantity(
+            a.equivalent_amplitude, "length", "--equivalent-amplitude"
+        )
     if a.equivalent_frequency is not None:
-        eq["frequency"] = parse_quantity(a.equivalent_frequency, "frequency",
-                                         "--equivalent-frequency")
+        eq["frequency"] = parse_quantity(
+            a.equivalent_frequency, "frequency", "--equivalent-frequency"
+        )
     if eq and a.model != "equivalent":
-        raise InputError("--equivalent-amplitude/--equivalent-frequency go with "
-                         "--model equivalent.")
-    res = simulate(params, mm.t, mm.r1, a.model, amplitude=eq.get("amplitude"),
-                   frequency=eq.get("frequency"))
+        raise InputError(
+            "--equivalent-amplitude/--equivalent-frequency go with --model equivalent."
+        )
+    res = simulate(
+        params, mm.t, mm.r1, a.model, amplitude=eq.get("amplitude"), frequency=eq.get("frequency")
+    )
     if a.out:
         import io as _io
 
         import numpy as np
 
         buf = _io.StringIO()
-        np.savetxt(buf, np.column_stack([res.t, res.r1, res.r2, res.v2, res.stuck]),
-                   delimiter=",", header="time,r1,r2,v2,stuck", comments="", fmt="%.10g")
+        np.savetxt(
+            buf,
+            np.column_stack([res.t, res.r1, res.r2, res.v2, res.stuck]),
+            delimiter=",",
+            header="time,r1,r2,v2,stuck",
+            comments="",
+            fmt="%.10g",
+        )
         write_atomic(Path(a.out), buf.getvalue().encode())
     if a.plot:
         from ..report.figures import save_figure, simulation_figure
@@ -145,20 +173,45 @@ def cmd_paper(a: argparse.Namespace) -> str:
     t1 = grid_table(
         "Table 1: impact-hammer identification (printed, and recomputed from omega_n, zeta)",
         ["gap mm", "omega_n rad/s", "K N/m", "zeta", "C N s/m", "m omega_n^2", "2 sqrt(Km) zeta"],
-        [[r["gap"] * 1e3, r["omega_n"], r["stiffness"], r["zeta"], r["damping"],
-          r["stiffness_recomputed"], r["damping_recomputed"]] for r in s["table1"]])
+        [
+            [
+                r["gap"] * 1e3,
+                r["omega_n"],
+                r["stiffness"],
+                r["zeta"],
+                r["damping"],
+                r["stiffness_recomputed"],
+                r["damping_recomputed"],
+            ]
+            for r in s["table1"]
+        ],
+    )
     e8 = s["eq8"]
-    eq8 = (f"Eq. (8): K = {e8['force']} N / {e8['displacement'] * 1e3} mm = "
-           f"{e8['stiffness']:.0f} N/m, omega_n = {e8['omega_n']:.2f} rad/s")
+    eq8 = (
+        f"Eq. (8): K = {e8['force']} N / {e8['displacement'] * 1e3} mm = "
+        f"{e8['stiffness']:.0f} N/m, omega_n = {e8['omega_n']:.2f} rad/s"
+    )
     t2 = grid_table(
         "Table 2: friction at different plate thickness (F_k = 0.17 F_z)",
         ["plate mm", "gap mm", "F_z N", "F_k N", "0.17 F_z", "K used N/m", "breakaway mm"],
-        [[r["plate_thickness"] * 1e3, r["gap"] * 1e3, r["axial_force"], r["friction_force"],
-          r["friction_recomputed"], r["stiffness"], r["breakaway_amplitude"] * 1e3]
-         for r in s["table2"]])
+        [
+            [
+                r["plate_thickness"] * 1e3,
+                r["gap"] * 1e3,
+                r["axial_force"],
+                r["friction_force"],
+                r["friction_recomputed"],
+                r["stiffness"],
+                r["breakaway_amplitude"] * 1e3,
+            ]
+            for r in s["table2"]
+        ],
+    )
     e14 = s["eq14"]
-    eq14 = (f"Eq. (14): G(s) = (C_eq s + {e14['stiffness']:g}) / "
-            f"({e14['mass']} s^2 + C_eq s + {e14['stiffness']:g})")
+    eq14 = (
+        f"Eq. (14): G(s) = (C_eq s + {e14['stiffness']:g}) / "
+        f"({e14['mass']} s^2 + C_eq s + {e14['stiffness']:g})"
+    )
     errs = "Errata:\n" + "\n".join(f"- {e['where']}: {e['what']}" for e in s["errata"])
     return "\n\n".join([s["source"], t1, eq8, t2, eq14, errs])
 
@@ -181,8 +234,13 @@ def cmd_magnets(a: argparse.Namespace) -> str:
     if a.layout == "pair":
         layout = MagnetLayout.pair(d, h, j, recess=recess)
     else:
-        layout = MagnetLayout.clamp(d, h, j, set_radius=parse_quantity(
-            a.set_radius, "length", "--set-radius"), recess=recess)
+        layout = MagnetLayout.clamp(
+            d,
+            h,
+            j,
+            set_radius=parse_quantity(a.set_radius, "length", "--set-radius"),
+            recess=recess,
+        )
     gaps = quantity_list(a.gaps, "length", "--gaps")
     offset = parse_quantity(a.offset, "length", "--offset") if a.offset else 0.0
     res = magnet_forces(layout, gaps, offset)
@@ -200,8 +258,10 @@ def cmd_magnets(a: argparse.Namespace) -> str:
     if layout.name != "pair":
         head.append("K_theta N m/rad")
         cols.append(list(res.rotational_stiffness))
-    title = (f"{layout.name}: {len(layout.master)} + {len(layout.slave)} magnets, "
-             f"{d * 1e3:g} x {h * 1e3:g} mm, J = {j:g} T")
+    title = (
+        f"{layout.name}: {len(layout.master)} + {len(layout.slave)} magnets, "
+        f"{d * 1e3:g} x {h * 1e3:g} mm, J = {j:g} T"
+    )
     return grid_table(title, head, list(zip(*cols, strict=True)))
 
 
@@ -212,23 +272,39 @@ def cmd_parameters(a: argparse.Namespace) -> str:
     layout = None
     if a.source == "magnets" and a.diameter is not None:
         dia = parse_quantity(a.diameter, "length", "--diameter")
-        layout = MagnetLayout.clamp(dia, dia, parse_quantity(a.polarization, "flux_density",
-                                                         "--polarization"),
-                                    recess=parse_quantity(a.recess, "length", "--recess"))
-    gp = gap_parameters(parse_quantity(a.panel, "length", "--panel"),
-                        parse_quantity(a.pad, "length", "--pad"), source=a.source,
-                        mass=parse_quantity(a.mass, "mass", "--mass"),
-                        friction_coefficient=float(a.friction_coefficient), layout=layout)
-    d = {"gap": gp.gap, "axial_force": gp.axial_force, "parameters": gp.params.as_dict(),
-         "sources": gp.sources}
+        layout = MagnetLayout.clamp(
+            dia,
+            dia,
+            parse_quantity(a.polarization, "flux_density", "--polarization"),
+            recess=parse_quantity(a.recess, "length", "--recess"),
+        )
+    gp = gap_parameters(
+        parse_quantity(a.panel, "length", "--panel"),
+        parse_quantity(a.pad, "length", "--pad"),
+        source=a.source,
+        mass=parse_quantity(a.mass, "mass", "--mass"),
+        friction_coefficient=float(a.friction_coefficient),
+        layout=layout,
+    )
+    d = {
+        "gap": gp.gap,
+        "axial_force": gp.axial_force,
+        "parameters": gp.params.as_dict(),
+        "sources": gp.sources,
+    }
     if a.json:
         return json.dumps(d)
     p = gp.params
-    rows = [("gap (panel + pads)", gp.gap * 1e3, "mm"), ("axial force F_z", gp.axial_force, "N"),
-            ("stiffness", p.stiffness, "N/m"), ("damping", p.damping, "N s/m"),
-            ("friction force", p.friction_force, "N"), ("omega_n", p.omega_n, "rad/s"),
-            ("dead band F_k/K", p.dead_band * 1e3, "mm"),
-            ("breakaway amplitude", p.breakaway_amplitude * 1e3, "mm")]
+    rows = [
+        ("gap (panel + pads)", gp.gap * 1e3, "mm"),
+        ("axial force F_z", gp.axial_force, "N"),
+        ("stiffness", p.stiffness, "N/m"),
+        ("damping", p.damping, "N s/m"),
+        ("friction force", p.friction_force, "N"),
+        ("omega_n", p.omega_n, "rad/s"),
+        ("dead band F_k/K", p.dead_band * 1e3, "mm"),
+        ("breakaway amplitude", p.breakaway_amplitude * 1e3, "mm"),
+    ]
     return table(rows) + "\n\n" + "\n".join(f"{k}: {v}" for k, v in gp.sources.items())
 
 
@@ -243,17 +319,26 @@ def register(sub: Any) -> None:
 
     s = sub.add_parser("simulate", help="simulate the slave for a master motion")
     params_args(s)
-    s.add_argument("--master", required=True,
-                   help="FILE (a recording), sine:AMP@FREQ, chirp:AMP@F0-F1, ramp:RATE, "
-                        "hand:AMP@BANDWIDTH[,SEED]")
+    s.add_argument(
+        "--master",
+        required=True,
+        help="FILE (a recording), sine:AMP@FREQ, chirp:AMP@F0-F1, ramp:RATE, "
+        "hand:AMP@BANDWIDTH[,SEED]",
+    )
     s.add_argument("--channel", default=None, help="column of the master in FILE")
     s.add_argument("--duration", default=None, help="duration of a generated motion (s)")
     s.add_argument("--fs", default=None, help="sample rate (Hz): generator, or FILE without time")
     s.add_argument("--model", default="coulomb", choices=["coulomb", "equivalent", "none"])
-    s.add_argument("--equivalent-amplitude", default=None,
-                   help="master amplitude for C_eq (default: the dominant component's)")
-    s.add_argument("--equivalent-frequency", default=None,
-                   help="master frequency for C_eq (default: the dominant component's)")
+    s.add_argument(
+        "--equivalent-amplitude",
+        default=None,
+        help="master amplitude for C_eq (default: the dominant component's)",
+    )
+    s.add_argument(
+        "--equivalent-frequency",
+        default=None,
+        help="master frequency for C_eq (default: the dominant component's)",
+    )
     s.add_argument("--out", default=None, help="CSV of time, r1, r2, v2, stuck")
     s.add_argument("--plot", default=None, help="PNG of master, slave and stick intervals")
     common(s)
@@ -262,12 +347,19 @@ def register(sub: Any) -> None:
     s = sub.add_parser("parameters", help="clamp parameters for a panel thickness")
     s.add_argument("--panel", required=True, help="panel thickness (m), e.g. 3mm")
     s.add_argument("--pad", default="2.5mm", help="both slide pads together (m)")
-    s.add_argument("--source", default="measured", choices=["measured", "magnets"],
-                   help="the paper's measured tables (fits) or the magnet model")
+    s.add_argument(
+        "--source",
+        default="measured",
+        choices=["measured", "magnets"],
+        help="the paper's measured tables (fits) or the magnet model",
+    )
     s.add_argument("--mass", default="0.67kg", help="slave mass (kg)")
     s.add_argument("--friction-coefficient", default="0.17", help="mu_k of pad on panel")
-    s.add_argument("--diameter", default=None,
-                   help="magnets: diameter = height (default: calibrated to Table 2)")
+    s.add_argument(
+        "--diameter",
+        default=None,
+        help="magnets: diameter = height (default: calibrated to Table 2)",
+    )
     s.add_argument("--polarization", default="1.3T", help="magnets: polarisation (T)")
     s.add_argument("--recess", default="0", help="magnets: extra face distance (m)")
     common(s)

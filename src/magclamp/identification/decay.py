@@ -70,12 +70,14 @@ def decay_curves(res: IdentificationResult, hit: int = 0) -> DecayCurves:
         _, r = damped_sinusoid(tt, a[st:], sigma, e.omega_d)
         fit = r + a[st:]
     _, x = integrate(t, a, res.integration or Integration("highpass", e.omega_d / (10 * np.pi)))
-    x0 = float(np.max(np.abs(x[st:st + int(0.2 * (t.size - st))])))
+    x0 = float(np.max(np.abs(x[st : st + int(0.2 * (t.size - st))])))
     if e.decay == "viscous":
         env = x0 * np.exp(-sigma * tt)
     else:
-        env = np.maximum(x0 * np.exp(-sigma * tt) - 2 * e.friction_force / e.stiffness
-                         * e.omega_d / np.pi * tt, 0.0)
+        env = np.maximum(
+            x0 * np.exp(-sigma * tt) - 2 * e.friction_force / e.stiffness * e.omega_d / np.pi * tt,
+            0.0,
+        )
     pt: NDArray[np.float64] | None
     pv: NDArray[np.float64] | None
     try:

@@ -45,20 +45,36 @@ class Estimate:
     info: dict[str, object] = field(default_factory=dict)
 
 
-def _from_modal(method: str, mass: float, omega_d: float, sigma: float,
-                cov: NDArray[np.float64] | None, dof: int, **kw: object) -> Estimate:
+def _from_modal(
+    method: str,
+    mass: float,
+    omega_d: float,
+    sigma: float,
+    cov: NDArray[np.float64] | None,
+    dof: int,
+    **kw: object,
+) -> Estimate:
     """Estimate from the decay rate ``sigma`` and the damped frequency.
 
     Intervals come by the delta method from the covariance of ``(omega_d, sigma)``.
     """
     wn = math.hypot(omega_d, sigma)
-    vals = {"omega_n": wn, "omega_d": omega_d, "zeta": sigma / wn,
-            "stiffness": mass * wn * wn, "damping": 2.0 * mass * sigma}
+    vals = {
+        "omega_n": wn,
+        "omega_d": omega_d,
+        "zeta": sigma / wn,
+        "stiffness": mass * wn * wn,
+        "damping": 2.0 * mass * sigma,
+    }
     iv: dict[str, tuple[float, float]] = {}
     if cov is not None and np.all(np.isfinite(cov)):
-        jac = {"omega_n": (omega_d / wn, sigma / wn), "omega_d": (1.0, 0.0),
-               "zeta": (-sigma * omega_d / wn**3, omega_d**2 / wn**3),
-               "stiffness": (2 * mass * omega_d, 2 * mass * sigma), "damping": (0.0, 2 * mass)}
+        jac = {
+            "omega_n": (omega_d / wn, sigma / wn),
+            "omega_d": (1.0, 0.0),
+            "zeta": (-sigma * omega_d / wn**3, omega_d**2 / wn**3),
+            "stiffness": (2 * mass * omega_d, 2 * mass * sigma),
+            "damping": (0.0, 2 * mass),
+        }
         q = float(stats.t.ppf(0.975, max(dof, 1)))
         for k, j in jac.items():
             g = np.asarray(j)
@@ -69,13 +85,22 @@ def _from_modal(method: str, mass: float, omega_d: float, sigma: float,
     if isinstance(ivx, dict):
         iv.update(ivx)
     info = kw.get("info")
-    return Estimate(method, vals["omega_n"], omega_d, vals["zeta"], vals["stiffness"],
-                    vals["damping"], intervals=iv,
-                    info=info if isinstance(info, dict) else {}, **extra)  # type: ignore[arg-type]
+    return Estimate(
+        method,
+        vals["omega_n"],
+        omega_d,
+        vals["zeta"],
+        vals["stiffness"],
+        vals["damping"],
+        intervals=iv,
+        info=info if isinstance(info, dict) else {},
+        **extra,
+    )  # type: ignore[arg-type]
 
 
-def _damped(wn: float, zeta: float, cov: NDArray[np.float64]
-            ) -> tuple[float, float, NDArray[np.float64]]:
+def _damped(
+    wn: float, zeta: float, cov: NDArray[np.float64]
+) -> tuple[float, float, NDArray[np.float64]]:
     """``(omega_d, sigma)`` and their covariance from ``(omega_n, zeta)`` and theirs."""
     root = math.sqrt(max(1 - zeta * zeta, 1e-300))
     jac = np.array([[root, -wn * zeta / root], [zeta, wn]])
@@ -102,13 +127,15 @@ def _decay_frequency(t: NDArray[np.float64], a: NDArray[np.float64]) -> float:
 
 def _band(t: NDArray[np.float64], a: NDArray[np.float64], f0: float) -> NDArray[np.float64]:
     fs = sample_rate(t)
-    sos = signal.butter(2, [0.6 * f0, min(1.4 * f0, 0.45 * fs)], btype="bandpass", fs=fs,
-                        output="sos")
+    sos = signal.butter(
+        2, [0.6 * f0, min(1.4 * f0, 0.45 * fs)], btype="bandpass", fs=fs, output="sos"
+    )
     return signal.sosfiltfilt(sos, a - a.mean())
 
 
-def _peaks(t: NDArray[np.float64], y: NDArray[np.float64], f0: float
-           ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def _peaks(
+    t: NDArray[np.float64], y: NDArray[np.float64], f0: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     fs = sample_rate(t)
     idx, _ = signal.find_peaks(y, distance=max(1, int(0.7 * fs / f0)))
     # refine each peak with a parabola through its neighbours
@@ -117,8 +144,9 @@ def _peaks(t: NDArray[np.float64], y: NDArray[np.float64], f0: float
     return t[idx] + dl / fs, peak
 
 
-def _usable(tp: NDArray[np.float64], yp: NDArray[np.float64], fraction: float = 0.1,
-            trim: int = 2) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def _usable(
+    tp: NDArray[np.float64], yp: NDArray[np.float64], fraction: float = 0.1, trim: int = 2
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """The decaying run of peaks: from the largest until the first below ``fraction`` of it.
 
     The first ``trim`` peaks after the largest are kept; peaks before it (the pulse, the
@@ -131,13 +159,15 @@ def _usable(tp: NDArray[np.float64], yp: NDArray[np.float64], fraction: float = 
     end = i0 + (int(below[0]) if below.size else yp.size - i0)
     tp, yp = tp[i0:end], yp[i0:end]
     if tp.size < 4 + trim:
-        raise RecordingError(f"the decay is too short: {tp.size} peaks above "
-                             f"{fraction:.0%} of the largest.")
+        raise RecordingError(
+            f"the decay is too short: {tp.size} peaks above {fraction:.0%} of the largest."
+        )
     return tp[trim:] if trim else tp, yp[trim:] if trim else yp
 
 
-def logdec(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start: int = 0,
-           **_kw: object) -> Estimate:
+def logdec(
+    t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start: int = 0, **_kw: object
+) -> Estimate:
     """Least-squares fit of log peak amplitudes of the band-passed acceleration."""
     t, a = t[start:], a[start:]
     f0 = _decay_frequency(t, a)
@@ -147,12 +177,12 @@ def logdec(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start
     (period, _), cp = np.polyfit(np.arange(tp.size), tp, 1, cov=True)
     wd = 2 * math.pi / period
     cov = np.diag([(wd / period) ** 2 * cp[0, 0], cs[0, 0]])
-    return _from_modal("logdec", mass, wd, -slope, cov, tp.size - 2,
-                       info={"peaks": int(tp.size)})
+    return _from_modal("logdec", mass, wd, -slope, cov, tp.size - 2, info={"peaks": int(tp.size)})
 
 
-def hilbert(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start: int = 0,
-            **_kw: object) -> Estimate:
+def hilbert(
+    t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start: int = 0, **_kw: object
+) -> Estimate:
     """Hilbert envelope and phase of the band-passed acceleration."""
     t, a = t[start:], a[start:]
     f0 = _decay_frequency(t, a)
@@ -164,8 +194,11 @@ def hilbert(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, star
     i0 = sel[int(np.argmax(env[sel]))]
     sel = sel[(sel >= i0) & (env[sel] > 0.1 * env[i0])]
     if sel.size:
-        sel = sel[: int(np.flatnonzero(np.diff(sel) > 1)[0]) + 1] if np.any(np.diff(sel) > 1) \
+        sel = (
+            sel[: int(np.flatnonzero(np.diff(sel) > 1)[0]) + 1]
+            if np.any(np.diff(sel) > 1)
             else sel
+        )
     if sel.size < 32:
         raise RecordingError("the decay is too short for a Hilbert envelope.")
     (slope, _), cs = np.polyfit(t[sel], np.log(env[sel]), 1, cov=True)
@@ -176,8 +209,9 @@ def hilbert(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, star
     return _from_modal("hilbert", mass, wd, -slope, cov, int(sel.size / corr) - 2)
 
 
-def damped_sinusoid(t: NDArray[np.float64], a: NDArray[np.float64], sigma: float, wd: float
-                    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def damped_sinusoid(
+    t: NDArray[np.float64], a: NDArray[np.float64], sigma: float, wd: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Least-squares ``e^{-sigma t}(A cos + B sin)(wd t) + c`` to ``a``: coefficients, residual."""
     e = np.exp(-sigma * t)
     basis = np.column_stack([e * np.cos(wd * t), e * np.sin(wd * t), np.ones_like(t)])
@@ -185,8 +219,9 @@ def damped_sinusoid(t: NDArray[np.float64], a: NDArray[np.float64], sigma: float
     return coef, basis @ coef - a
 
 
-def nls(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start: int = 0,
-        **_kw: object) -> Estimate:
+def nls(
+    t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start: int = 0, **_kw: object
+) -> Estimate:
     """Nonlinear least squares of a damped sinusoid on the acceleration itself.
 
     ``a(t) = exp(-sigma t) (p cos(omega_d t) + q sin(omega_d t)) + c``; the linear
@@ -200,27 +235,46 @@ def nls(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start: i
         x0 = np.array([first.omega_d, first.zeta * first.omega_n])
     except RecordingError:  # too few clean peaks (a short, frictional decay): rough start
         x0 = np.array([2 * math.pi * _decay_frequency(t, a), 1.0])
-    sol = optimize.least_squares(lambda p: damped_sinusoid(tt, a, p[1], p[0])[1], x0,
-                                 x_scale=np.abs(x0) + 1e-3, method="lm")
+    sol = optimize.least_squares(
+        lambda p: damped_sinusoid(tt, a, p[1], p[0])[1], x0, x_scale=np.abs(x0) + 1e-3, method="lm"
+    )
     wd, sigma = (float(v) for v in sol.x)
     coef, res = damped_sinusoid(tt, a, sigma, wd)
     e = np.exp(-sigma * tt)
     cw, sw = np.cos(wd * tt), np.sin(wd * tt)
     p, q = coef[0], coef[1]
-    jac = np.column_stack([
-        e * tt * (-p * sw + q * cw),  # d/d omega_d
-        -tt * e * (p * cw + q * sw),  # d/d sigma
-        e * cw, e * sw, np.ones_like(tt),
-    ])
+    jac = np.column_stack(
+        [
+            e * tt * (-p * sw + q * cw),  # d/d omega_d
+            -tt * e * (p * cw + q * sw),  # d/d sigma
+            e * cw,
+            e * sw,
+            np.ones_like(tt),
+        ]
+    )
     dof = tt.size - 5
     s2 = float(res @ res) / dof
     cov = s2 * np.linalg.inv(jac.T @ jac)[:2, :2]
-    return _from_modal("nls", mass, wd, sigma, cov, dof,
-                       info={"rms_residual": math.sqrt(s2), "amplitude": math.hypot(p, q)})
+    return _from_modal(
+        "nls",
+        mass,
+        wd,
+        sigma,
+        cov,
+        dof,
+        info={"rms_residual": math.sqrt(s2), "amplitude": math.hypot(p, q)},
+    )
 
 
-def paper(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start: int = 0,
-          integration: Integration | None = None, **_kw: object) -> Estimate:
+def paper(
+    t: NDArray[np.float64],
+    a: NDArray[np.float64],
+    mass: float,
+    *,
+    start: int = 0,
+    integration: Integration | None = None,
+    **_kw: object,
+) -> Estimate:
     """The paper's procedure, exactly as printed (Eq. 9-13), on integrated displacement.
 
     Peaks of the doubly integrated acceleration; ``delta = ln(x_0 / x_k) / k``,
@@ -245,13 +299,32 @@ def paper(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start:
     wd = math.sqrt(4 * math.pi**2 + delta**2) / period
     wn = wd / math.sqrt(1 - zeta**2)
     kk = wn**2 * mass
-    return Estimate("paper", wn, wd, zeta, kk, 2 * math.sqrt(kk * mass) * zeta,
-                    info={"peaks": int(tp.size), "delta": delta, "period": period,
-                          "peak_times": tp.tolist(), "peak_values": yp.tolist()})
+    return Estimate(
+        "paper",
+        wn,
+        wd,
+        zeta,
+        kk,
+        2 * math.sqrt(kk * mass) * zeta,
+        info={
+            "peaks": int(tp.size),
+            "delta": delta,
+            "period": period,
+            "peak_times": tp.tolist(),
+            "peak_values": yp.tolist(),
+        },
+    )
 
 
-def frf(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start: int = 0,
-        force: NDArray[np.float64] | None = None, **_kw: object) -> Estimate:
+def frf(
+    t: NDArray[np.float64],
+    a: NDArray[np.float64],
+    mass: float,
+    *,
+    start: int = 0,
+    force: NDArray[np.float64] | None = None,
+    **_kw: object,
+) -> Estimate:
     """H1 accelerance from hammer and accelerometer, and a single-mode fit.
 
     The hammer channel gets a force window (zero outside the pulse, 1 ms margins), both
@@ -296,26 +369,41 @@ def frf(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start: i
     wd, sig_w, cov = _damped(wn, z, cov3[:2, :2])
     # frequency points of a zero-padded spectrum are not independent
     cov = cov * 8.0
-    return _from_modal("frf", mass, wd, sig_w - 1.0 / tau, cov, max(dof // 8, 1),
-                       info={"modal_mass": float(mm), "window_tau": tau})
+    return _from_modal(
+        "frf",
+        mass,
+        wd,
+        sig_w - 1.0 / tau,
+        cov,
+        max(dof // 8, 1),
+        info={"modal_mass": float(mm), "window_tau": tau},
+    )
 
 
-def free_decay(t: NDArray[np.float64], theta: NDArray[np.float64], mass: float,
-               ) -> NDArray[np.float64]:
+def free_decay(
+    t: NDArray[np.float64],
+    theta: NDArray[np.float64],
+    mass: float,
+) -> NDArray[np.float64]:
     """Exact stick-slip free-decay acceleration for ``theta = (wn, zeta, beta, x0, v0, c)``."""
     from ..slave import simulate
 
     wn, zeta, beta, x0, v0, c = theta
     k = mass * wn * wn
-    p = ClampParameters(mass=mass, stiffness=k, damping=max(2 * zeta * math.sqrt(k * mass), 0.0),
-                        friction_force=max(beta * mass, 0.0))
+    p = ClampParameters(
+        mass=mass,
+        stiffness=k,
+        damping=max(2 * zeta * math.sqrt(k * mass), 0.0),
+        friction_force=max(beta * mass, 0.0),
+    )
     zeros = np.zeros_like(t)
     res = simulate(p, t, zeros, "coulomb", initial_position=x0, initial_velocity=v0)
     return res.acceleration(zeros) + c
 
 
-def decay_fit(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start: int = 0,
-              **_kw: object) -> Estimate:
+def decay_fit(
+    t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, start: int = 0, **_kw: object
+) -> Estimate:
     """Friction-aware decay: viscous, Coulomb and mixed models fitted, chosen by AIC.
 
     Each model is the exact stick-slip simulator's free decay (master held still) from
@@ -337,8 +425,9 @@ def decay_fit(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, st
     beta0 = math.pi * wn * sig * amp_x / 2
     n = tt.size
 
-    def fit(free: list[int], full: NDArray[np.float64]
-            ) -> tuple[float, NDArray[np.float64], NDArray[np.float64], int]:
+    def fit(
+        free: list[int], full: NDArray[np.float64]
+    ) -> tuple[float, NDArray[np.float64], NDArray[np.float64], int]:
         def resid(q: NDArray[np.float64]) -> NDArray[np.float64]:
             th = full.copy()
             th[free] = q
@@ -346,8 +435,9 @@ def decay_fit(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, st
 
         q0 = full[free]
         floor = np.array([1.0, 1e-4, 1e-4, 1e-4, 1e-3, 1e-3])[free]
-        sol = optimize.least_squares(resid, q0, x_scale=np.maximum(np.abs(q0), floor),
-                                     diff_step=1e-7)
+        sol = optimize.least_squares(
+            resid, q0, x_scale=np.maximum(np.abs(q0), floor), diff_step=1e-7
+        )
         th = full.copy()
         th[free] = sol.x
         rss = float(sol.fun @ sol.fun)
@@ -376,14 +466,29 @@ def decay_fit(t: NDArray[np.float64], a: NDArray[np.float64], mass: float, *, st
     q = float(stats.t.ppf(0.975, max(dof, 1)))
     fk = beta * mass
     sd_fk = math.sqrt(max(cov[2, 2], 0.0)) * mass
-    return _from_modal("decay-fit", mass, wd, sigma, cov2, dof, friction_force=fk, decay=best,
-                       intervals={"friction_force": (fk - q * sd_fk, fk + q * sd_fk)},
-                       info={"aic": {k: v[0] for k, v in fits.items()},
-                             "theta": [float(v) for v in th],
-                             "initial_amplitude": float(math.hypot(th[3], th[4] / th[0]))})
+    return _from_modal(
+        "decay-fit",
+        mass,
+        wd,
+        sigma,
+        cov2,
+        dof,
+        friction_force=fk,
+        decay=best,
+        intervals={"friction_force": (fk - q * sd_fk, fk + q * sd_fk)},
+        info={
+            "aic": {k: v[0] for k, v in fits.items()},
+            "theta": [float(v) for v in th],
+            "initial_amplitude": float(math.hypot(th[3], th[4] / th[0])),
+        },
+    )
 
 
 METHODS: dict[str, Callable[..., Estimate]] = {
-    "nls": nls, "logdec": logdec, "hilbert": hilbert, "paper": paper, "frf": frf,
+    "nls": nls,
+    "logdec": logdec,
+    "hilbert": hilbert,
+    "paper": paper,
+    "frf": frf,
     "decay-fit": decay_fit,
 }

@@ -94,27 +94,45 @@ class IdentificationResult:
 
         def est(e: Estimate) -> dict[str, Any]:
             d: dict[str, Any] = {k: getattr(e, k) for k in QUANTITIES}
-            d.update(method=e.method, decay=e.decay,
-                     confidence_intervals={k: list(v) for k, v in e.intervals.items()})
+            d.update(
+                method=e.method,
+                decay=e.decay,
+                confidence_intervals={k: list(v) for k, v in e.intervals.items()},
+            )
             return d
 
         hits = []
         for h in self.hits:
             d = est(h.estimate)
-            d.update(time=h.impact.time, peak_force=h.impact.peak_force,
-                     pulse_width=h.impact.width, double_hit=h.impact.double,
-                     overload=h.impact.overload)
+            d.update(
+                time=h.impact.time,
+                peak_force=h.impact.peak_force,
+                pulse_width=h.impact.width,
+                double_hit=h.impact.double,
+                overload=h.impact.overload,
+            )
             if h.others:
-                d["methods"] = {k: (est(v) if isinstance(v, Estimate) else {"error": v})
-                                for k, v in h.others.items()}
+                d["methods"] = {
+                    k: (est(v) if isinstance(v, Estimate) else {"error": v})
+                    for k, v in h.others.items()
+                }
             hits.append(d)
         out: dict[str, Any] = {k: getattr(self, k) for k in QUANTITIES}
-        out.update(decay=self.decay, method=self.method, reason=self.reason,
-                   confidence_intervals={k: list(v) for k, v in self.intervals.items()},
-                   hits=hits, warnings=list(self.warnings), mass=self.mass,
-                   integration=(self.integration.as_dict() if self.integration else
-                                {"method": "highpass", "cutoff": "decay frequency / 5",
-                                 "order": 2}), source=self.source)
+        out.update(
+            decay=self.decay,
+            method=self.method,
+            reason=self.reason,
+            confidence_intervals={k: list(v) for k, v in self.intervals.items()},
+            hits=hits,
+            warnings=list(self.warnings),
+            mass=self.mass,
+            integration=(
+                self.integration.as_dict()
+                if self.integration
+                else {"method": "highpass", "cutoff": "decay frequency / 5", "order": 2}
+            ),
+            source=self.source,
+        )
         return out
 
 
@@ -124,8 +142,9 @@ def _combine(ests: list[Estimate]) -> tuple[dict[str, float], dict[str, tuple[fl
     for q in QUANTITIES:
         x = np.array([getattr(e, q) for e in ests])
         if all(q in e.intervals for e in ests):
-            sd = np.array([(e.intervals[q][1] - e.intervals[q][0]) / (2 * estimators.Z95)
-                           for e in ests])
+            sd = np.array(
+                [(e.intervals[q][1] - e.intervals[q][0]) / (2 * estimators.Z95) for e in ests]
+            )
             if np.all(sd > 0):
                 w = 1 / sd**2
                 m = float(np.sum(w * x) / np.sum(w))
@@ -162,9 +181,13 @@ class HitWindow:
     warnings: list[str]
 
 
-def locate_impacts(recording: Recording, acceleration: NDArray[np.float64],
-                   force: NDArray[np.float64] | None, *, pre_trigger: float = 0.05
-                   ) -> list[Impact]:
+def locate_impacts(
+    recording: Recording,
+    acceleration: NDArray[np.float64],
+    force: NDArray[np.float64] | None,
+    *,
+    pre_trigger: float = 0.05,
+) -> list[Impact]:
     """The hits of a recording: on the hammer channel, or the one spike of a free decay.
 
     Raises
@@ -182,18 +205,25 @@ def locate_impacts(recording: Recording, acceleration: NDArray[np.float64],
     a0 = acceleration - np.median(acceleration[: max(8, acceleration.size // 20)])
     i = int(np.argmax(np.abs(a0)))
     lo, _, _ = pulse_extent(a0, i, i + 1)
-    pre = a0[max(0, lo - int(pre_trigger * fs)): lo]
+    pre = a0[max(0, lo - int(pre_trigger * fs)) : lo]
     quiet = float(np.sqrt(np.mean(pre**2))) / abs(a0[i]) if pre.size else 0.0
     if quiet > 0.1:
         raise RecordingError(
             f"{src}: no impact found: before its largest spike the signal is not "
-            f"quiet ({quiet:.0%} of the peak); is this an impact test? Give --hammer.")
+            f"quiet ({quiet:.0%} of the peak); is this an impact test? Give --hammer."
+        )
     return [Impact(lo, float(t[lo]), i + 1, float("nan"), float(t[i] - t[lo]))]
 
 
-def hit_windows(recording: Recording, acceleration: NDArray[np.float64],
-                force: NDArray[np.float64] | None, impacts: list[Impact], *,
-                pre_trigger: float = 0.05, guard: float = 3e-3) -> list[HitWindow]:
+def hit_windows(
+    recording: Recording,
+    acceleration: NDArray[np.float64],
+    force: NDArray[np.float64] | None,
+    impacts: list[Impact],
+    *,
+    pre_trigger: float = 0.05,
+    guard: float = 3e-3,
+) -> list[HitWindow]:
     """Cut the recording into one :class:`HitWindow` per impact, with its warnings."""
     t, fs = recording.t, recording.fs
     out = []
@@ -207,23 +237,33 @@ def hit_windows(recording: Recording, acceleration: NDArray[np.float64],
         ring = float(np.sqrt(np.mean(pre**2))) / max(float(np.max(np.abs(aw))), 1e-300)
         notes = []
         if pre.size and ring > 0.02:
-            notes.append(f"hit at {imp.time:.3f} s: the slave was still vibrating before it "
-                         f"({ring:.0%} of the peak); the FRF suffers most.")
+            notes.append(
+                f"hit at {imp.time:.3f} s: the slave was still vibrating before it "
+                f"({ring:.0%} of the peak); the FRF suffers most."
+            )
         if imp.double:
             notes.append(f"hit at {imp.time:.3f} s is a double hit: its decay is disturbed.")
         if imp.overload:
             notes.append(f"hit at {imp.time:.3f} s overloaded the hammer channel.")
         if tw.size - start < 32:
-            raise RecordingError(f"{recording.source}: the record after the hit at "
-                                 f"{imp.time:.3f} s is too short to analyse.")
-        out.append(HitWindow(imp, tw, aw, None if force is None else force[a_start:a_end],
-                             start, notes))
+            raise RecordingError(
+                f"{recording.source}: the record after the hit at "
+                f"{imp.time:.3f} s is too short to analyse."
+            )
+        out.append(
+            HitWindow(imp, tw, aw, None if force is None else force[a_start:a_end], start, notes)
+        )
     return out
 
 
-def analyse_hit(window: HitWindow, mass: float, *, method: str = "auto",
-                integration: Integration | None = None, source: str = ""
-                ) -> tuple[HitResult, list[str]]:
+def analyse_hit(
+    window: HitWindow,
+    mass: float,
+    *,
+    method: str = "auto",
+    integration: Integration | None = None,
+    source: str = "",
+) -> tuple[HitResult, list[str]]:
     """Run the chosen estimator (and, for ``"all"``, every other) on one hit.
 
     Returns
@@ -266,14 +306,22 @@ def analyse_hit(window: HitWindow, mass: float, *, method: str = "auto",
     if isinstance(frf, Estimate):
         mm = frf.info.get("modal_mass")
         if isinstance(mm, float) and abs(mm / mass - 1) > 0.1:
-            notes.append(f"the FRF's modal mass {mm:.3f} kg differs from the given "
-                         f"mass {mass:g} kg by more than 10 %.")
+            notes.append(
+                f"the FRF's modal mass {mm:.3f} kg differs from the given "
+                f"mass {mass:g} kg by more than 10 %."
+            )
     return HitResult(imp, chosen, others, tw, aw, start), notes
 
 
-def combine_hits(hits: list[HitResult], mass: float, *, method: str = "auto",
-                 warnings: list[str] | None = None, integration: Integration | None = None,
-                 source: str = "") -> IdentificationResult:
+def combine_hits(
+    hits: list[HitResult],
+    mass: float,
+    *,
+    method: str = "auto",
+    warnings: list[str] | None = None,
+    integration: Integration | None = None,
+    source: str = "",
+) -> IdentificationResult:
     """One result from the hits: inverse-variance weighted means and their intervals."""
     ests = [h.estimate for h in hits]
     vals, ivs = _combine(ests)
@@ -283,17 +331,33 @@ def combine_hits(hits: list[HitResult], mass: float, *, method: str = "auto",
     decay = decays.pop() if len(decays) == 1 else "mixed"
     name = ests[0].method
     if method in ("auto", "all"):
-        reason = ("viscous decay (AIC of the viscous, Coulomb and mixed fits): damped-sinusoid "
-                  "least squares on the acceleration, no integration, intervals from the "
-                  "Jacobian" if name == "nls" else
-                  f"{decay} decay (AIC): the exact stick-slip free decay fitted to the "
-                  "acceleration, which estimates the friction force")
+        reason = (
+            "viscous decay (AIC of the viscous, Coulomb and mixed fits): damped-sinusoid "
+            "least squares on the acceleration, no integration, intervals from the "
+            "Jacobian"
+            if name == "nls"
+            else f"{decay} decay (AIC): the exact stick-slip free decay fitted to the "
+            "acceleration, which estimates the friction force"
+        )
     else:
         reason = f"requested: {method}"
     return IdentificationResult(
-        vals["omega_n"], vals["omega_d"], vals["zeta"], vals["stiffness"], vals["damping"],
-        vals["friction_force"], decay, name, reason, ivs, hits, list(warnings or []), mass,
-        integration, source)
+        vals["omega_n"],
+        vals["omega_d"],
+        vals["zeta"],
+        vals["stiffness"],
+        vals["damping"],
+        vals["friction_force"],
+        decay,
+        name,
+        reason,
+        ivs,
+        hits,
+        list(warnings or []),
+        mass,
+        integration,
+        source,
+    )
 
 
 def identify(
@@ -356,18 +420,21 @@ def identify(
     _, acc = channel_si(rec, ch, "acceleration", sensitivity=sensitivity)
     force = None
     if hammer is not None:
-        _, force = channel_si(rec, hammer, "force", sensitivity=hammer_sensitivity,
-                              check_clipping=False)
+        _, force = channel_si(
+            rec, hammer, "force", sensitivity=hammer_sensitivity, check_clipping=False
+        )
         force -= float(np.mean(force[: max(8, int(pre_trigger * rec.fs))]))  # our copy
     impacts = locate_impacts(rec, acc, force, pre_trigger=pre_trigger)
     hits, notes = [], []
     for w in hit_windows(rec, acc, force, impacts, pre_trigger=pre_trigger, guard=guard):
-        hit, hit_notes = analyse_hit(w, m, method=method, integration=integration,
-                                     source=rec.source)
+        hit, hit_notes = analyse_hit(
+            w, m, method=method, integration=integration, source=rec.source
+        )
         hits.append(hit)
         notes += hit_notes
-    return combine_hits(hits, m, method=method, warnings=notes, integration=integration,
-                        source=rec.source)
+    return combine_hits(
+        hits, m, method=method, warnings=notes, integration=integration, source=rec.source
+    )
 
 
 def static_stiffness(force: float, displacement: float, mass: float) -> dict[str, float]:
@@ -398,5 +465,11 @@ def static_stiffness(force: float, displacement: float, mass: float) -> dict[str
     mm = check_scalar("mass", mass, "kg", gt=0.0)
     k = f / x
     wn = math.sqrt(k / mm)
-    return {"stiffness": k, "omega_n": wn, "frequency": wn / (2 * math.pi), "force": f,
-            "displacement": x, "mass": mm}
+    return {
+        "stiffness": k,
+        "omega_n": wn,
+        "frequency": wn / (2 * math.pi),
+        "force": f,
+        "displacement": x,
+        "mass": mm,
+    }

@@ -20,8 +20,9 @@ __all__ = [
 ]
 
 
-def pulse_extent(x: NDArray[np.float64], lo: int, hi: int, fraction: float = 0.05
-                 ) -> tuple[int, int, float]:
+def pulse_extent(
+    x: NDArray[np.float64], lo: int, hi: int, fraction: float = 0.05
+) -> tuple[int, int, float]:
     """Widen ``x[lo:hi]`` to where ``|x|`` falls below ``fraction`` of its peak there.
 
     Returns
@@ -76,7 +77,10 @@ class Impact:
 
 
 def find_impacts(
-    t: NDArray[np.float64], force: NDArray[np.float64], *, threshold: float | None = None,
+    t: NDArray[np.float64],
+    force: NDArray[np.float64],
+    *,
+    threshold: float | None = None,
     min_separation: float = 0.5,
 ) -> list[Impact]:
     """Detect hammer impacts on a force channel (N).
@@ -117,13 +121,29 @@ def find_impacts(
     for a, b in zip(starts, ends, strict=True):
         if hits and t[a] - hits[-1].time < min_separation:
             last = hits[-1]  # a rebound inside the decay: the hit is a double hit
-            hits[-1] = Impact(last.index, last.time, last.end_index, last.peak_force,
-                              last.width, True, last.overload)
+            hits[-1] = Impact(
+                last.index,
+                last.time,
+                last.end_index,
+                last.peak_force,
+                last.width,
+                True,
+                last.overload,
+            )
             continue
         lo, hi, pk = pulse_extent(force, int(a), int(b))
         flat = int(np.count_nonzero(np.abs(force[lo:hi]) == clip))
-        hits.append(Impact(int(lo), float(t[lo]), int(hi), pk, float(t[min(hi, t.size - 1)] -
-                           t[lo]), False, flat >= 3))
+        hits.append(
+            Impact(
+                int(lo),
+                float(t[lo]),
+                int(hi),
+                pk,
+                float(t[min(hi, t.size - 1)] - t[lo]),
+                False,
+                flat >= 3,
+            )
+        )
     return hits
 
 

@@ -36,9 +36,16 @@ def _j1_over_x(x: np.ndarray) -> np.ndarray:
     return out
 
 
-def pair_integrals(a: np.ndarray, b: np.ndarray, h1: np.ndarray, h2: np.ndarray,
-                   s: np.ndarray, faces: np.ndarray, *, refine: float = 1.0
-                   ) -> tuple[np.ndarray, ...]:
+def pair_integrals(
+    a: np.ndarray,
+    b: np.ndarray,
+    h1: np.ndarray,
+    h2: np.ndarray,
+    s: np.ndarray,
+    faces: np.ndarray,
+    *,
+    refine: float = 1.0,
+) -> tuple[np.ndarray, ...]:
     """The pair integrals for ``u`` geometries at ``G`` face gaps, each ``(G, u)``.
 
     Parameters
@@ -61,10 +68,19 @@ def pair_integrals(a: np.ndarray, b: np.ndarray, h1: np.ndarray, h2: np.ndarray,
     width = 2 * math.pi / float(np.max(a + b + s)) / refine
     k, wk = _k_grid(kmax, width)
     ka, kb, ks = k[None, :] * a[:, None], k[None, :] * b[:, None], k[None, :] * s[:, None]
-    base = special.j1(ka) * special.j1(kb) * (1 - np.exp(-k * h1[:, None])) \
-        * (1 - np.exp(-k * h2[:, None]))  # (u, N)
+    base = (
+        special.j1(ka)
+        * special.j1(kb)
+        * (1 - np.exp(-k * h1[:, None]))
+        * (1 - np.exp(-k * h2[:, None]))
+    )  # (u, N)
     j0, j1 = special.j0(ks), special.j1(ks)
     j1x = _j1_over_x(ks)
     eg = np.exp(-np.outer(faces, k)) * wk  # (G, N)
-    return (eg @ (base * j0 / k).T, eg @ (base * j1 / k).T, eg @ (base * j1x).T,
-            eg @ (base * (j0 - j1x)).T, -eg @ (base * j0).T)
+    return (
+        eg @ (base * j0 / k).T,
+        eg @ (base * j1 / k).T,
+        eg @ (base * j1x).T,
+        eg @ (base * (j0 - j1x)).T,
+        -eg @ (base * j0).T,
+    )

@@ -23,8 +23,13 @@ from ..parameters import ClampParameters
 from .forces import magnet_forces
 from .layout import MagnetLayout
 
-__all__ = ["GapParameters", "MagnetCalibration", "calibrate_magnets", "gap_parameters",
-           "paper_gap_parameters"]
+__all__ = [
+    "GapParameters",
+    "MagnetCalibration",
+    "calibrate_magnets",
+    "gap_parameters",
+    "paper_gap_parameters",
+]
 
 
 @dataclass(frozen=True)
@@ -73,8 +78,9 @@ class MagnetCalibration:
         )
 
 
-def calibrate_magnets(*, polarization: float = 1.3, set_radius: float = 40e-3
-                      ) -> MagnetCalibration:
+def calibrate_magnets(
+    *, polarization: float = 1.3, set_radius: float = 40e-3
+) -> MagnetCalibration:
     """Fit the clamp's unpublished magnet diameter (= height) and recess to Table 2.
 
     Parameters
@@ -98,14 +104,16 @@ def calibrate_magnets(*, polarization: float = 1.3, set_radius: float = 40e-3
     fz = np.array([r.axial_force for r in paper.TABLE2])
 
     def layout(p: NDArray[np.float64]) -> MagnetLayout:
-        return MagnetLayout.clamp(p[0], p[0], polarization, set_radius=set_radius,
-                                  recess=max(p[1], 0.0))
+        return MagnetLayout.clamp(
+            p[0], p[0], polarization, set_radius=set_radius, recess=max(p[1], 0.0)
+        )
 
     def resid(p: NDArray[np.float64]) -> NDArray[np.float64]:
         return np.log(magnet_forces(layout(p), g).axial_force / fz)
 
-    sol = optimize.least_squares(resid, x0=[10e-3, 3e-3], bounds=([3e-3, 0.0], [30e-3, 30e-3]),
-                                 x_scale=[1e-3, 1e-3])
+    sol = optimize.least_squares(
+        resid, x0=[10e-3, 3e-3], bounds=([3e-3, 0.0], [30e-3, 30e-3]), x_scale=[1e-3, 1e-3]
+    )
     lay = layout(sol.x)
     g1 = np.array([r.gap for r in paper.TABLE1])
     k1 = np.array([r.stiffness for r in paper.TABLE1])
@@ -190,14 +198,17 @@ def gap_parameters(
     sources = {"damping": "Table 1, interpolated linearly in gap"}
     if source == "measured":
         kfit = fit_offset_exponential(g1, [r.stiffness for r in paper.TABLE1])
-        ffit = fit_exponential([r.gap for r in paper.TABLE2],
-                               [r.axial_force for r in paper.TABLE2])
+        ffit = fit_exponential(
+            [r.gap for r in paper.TABLE2], [r.axial_force for r in paper.TABLE2]
+        )
         k = float(kfit(g))
         fz = float(ffit(g))
-        sources["stiffness"] = (f"Table 1 fit A + B exp(-g/L) ({k:.0f} +- "
-                                f"{float(kfit.uncertainty(g)):.0f} N/m)")
-        sources["friction_force"] = (f"mu_k x Table 2 fit A exp(-g/L) ({fz:.2f} +- "
-                                     f"{float(ffit.uncertainty(g)):.2f} N)")
+        sources["stiffness"] = (
+            f"Table 1 fit A + B exp(-g/L) ({k:.0f} +- {float(kfit.uncertainty(g)):.0f} N/m)"
+        )
+        sources["friction_force"] = (
+            f"mu_k x Table 2 fit A exp(-g/L) ({fz:.2f} +- {float(ffit.uncertainty(g)):.2f} N)"
+        )
     elif source == "magnets":
         lay = layout if layout is not None else calibrate_magnets().layout
         mf = magnet_forces(lay, [g])
@@ -207,8 +218,9 @@ def gap_parameters(
         sources["friction_force"] = f"mu_k x magnet model axial force, layout '{lay.name}'"
     else:
         raise InputError(f"`source` must be 'measured' or 'magnets'; got {source!r}.")
-    params = ClampParameters(mass=mass, stiffness=k, damping=damping,
-                             friction_force=mu * max(fz, 0.0))
+    params = ClampParameters(
+        mass=mass, stiffness=k, damping=damping, friction_force=mu * max(fz, 0.0)
+    )
     return GapParameters(params, g, fz, sources)
 
 
@@ -234,10 +246,20 @@ def paper_gap_parameters(gap: float) -> GapParameters:
     for row in paper.TABLE2:
         if abs(row.gap - g) < 1e-7:
             near = min(paper.TABLE1, key=lambda r: abs(r.gap - g))
-            p = ClampParameters(mass=paper.MASS, stiffness=row.stiffness, damping=near.damping,
-                                friction_force=row.friction_force)
-            return GapParameters(p, g, row.axial_force, {
-                "stiffness": row.stiffness_source,
-                "friction_force": f"Table 2 at {row.gap * 1e3:g} mm",
-                "damping": f"Table 1 row {near.gap * 1e3:g} mm"})
+            p = ClampParameters(
+                mass=paper.MASS,
+                stiffness=row.stiffness,
+                damping=near.damping,
+                friction_force=row.friction_force,
+            )
+            return GapParameters(
+                p,
+                g,
+                row.axial_force,
+                {
+                    "stiffness": row.stiffness_source,
+                    "friction_force": f"Table 2 at {row.gap * 1e3:g} mm",
+                    "damping": f"Table 1 row {near.gap * 1e3:g} mm",
+                },
+            )
     return gap_parameters(max(g - 2.5e-3, 0.0), min(g, 2.5e-3))

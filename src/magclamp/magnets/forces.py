@@ -94,8 +94,13 @@ class MagnetForces:
         return d
 
 
-def magnet_forces(layout: MagnetLayout, gaps: ArrayLike,
-                  offset: Sequence[float] | float = 0.0, *, refine: float = 1.0) -> MagnetForces:
+def magnet_forces(
+    layout: MagnetLayout,
+    gaps: ArrayLike,
+    offset: Sequence[float] | float = 0.0,
+    *,
+    refine: float = 1.0,
+) -> MagnetForces:
     """Axial and lateral forces and the in-plane stiffness of the slave at each gap.
 
     Parameters
@@ -154,10 +159,20 @@ def magnet_forces(layout: MagnetLayout, gaps: ArrayLike,
     geo = np.array(list(keys))  # (u, 5): radii, heights, distance
     a, b, h1, h2, su = (geo[:, i] for i in range(5))
     i_fz, i_f, i_fs, i_df, i_dz = pair_integrals(a, b, h1, h2, su, faces, refine=refine)
-    jj = np.array([[mm.polarization * mm.polarity * ms.polarization * ms.polarity
-                    for ms in layout.slave] for mm in layout.master])
-    cpair = math.pi * jj * np.array([[mm.diameter * ms.diameter / 4 for ms in layout.slave]
-                                     for mm in layout.master]) / MU0  # (M, S)
+    jj = np.array(
+        [
+            [mm.polarization * mm.polarity * ms.polarization * ms.polarity for ms in layout.slave]
+            for mm in layout.master
+        ]
+    )
+    cpair = (
+        math.pi
+        * jj
+        * np.array(
+            [[mm.diameter * ms.diameter / 4 for ms in layout.slave] for mm in layout.master]
+        )
+        / MU0
+    )  # (M, S)
 
     def per_pair(arr: np.ndarray) -> np.ndarray:
         return arr[:, idx] * cpair[None]  # (G, M, S)
@@ -168,7 +183,7 @@ def magnet_forces(layout: MagnetLayout, gaps: ArrayLike,
     lateral = -np.einsum("gms,msi->gi", fmag, dhat)
     eye = np.eye(2)
     dd = np.einsum("msi,msj->msij", dhat, dhat)
-    kt = (df[..., None, None] * dd[None] + fs_[..., None, None] * (eye - dd)[None])
+    kt = df[..., None, None] * dd[None] + fs_[..., None, None] * (eye - dd)[None]
     kt = np.where((s == 0)[None, :, :, None, None], df[..., None, None] * eye, kt)
     rot = np.array([[0.0, -1.0], [1.0, 0.0]])
     jp = (rot @ (ps - off).T).T  # (S, 2): d(offset of pair)/d(theta)
@@ -177,6 +192,7 @@ def magnet_forces(layout: MagnetLayout, gaps: ArrayLike,
     cross = np.einsum("gmsij,sj->gi", kt, jp)
     k3[:, :2, 2] = cross
     k3[:, 2, :2] = cross
-    k3[:, 2, 2] = (np.einsum("si,gmsij,sj->g", jp, kt, jp)
-                   - np.einsum("gms,msi,si->g", fmag, dhat, ps - off))
+    k3[:, 2, 2] = np.einsum("si,gmsij,sj->g", jp, kt, jp) - np.einsum(
+        "gms,msi,si->g", fmag, dhat, ps - off
+    )
     return MagnetForces(g, off, fz.sum(axis=(1, 2)), lateral, k3, dz.sum(axis=(1, 2)), layout)

@@ -14,8 +14,14 @@ MU0 = 4e-7 * math.pi
 
 #: Typical remanence (T) of sintered NdFeB grades, the middle of the usual range.
 GRADES: dict[str, float] = {
-    "N35": 1.19, "N38": 1.24, "N40": 1.27, "N42": 1.30, "N45": 1.35, "N48": 1.40,
-    "N50": 1.43, "N52": 1.46,
+    "N35": 1.19,
+    "N38": 1.24,
+    "N40": 1.27,
+    "N42": 1.30,
+    "N45": 1.35,
+    "N48": 1.40,
+    "N50": 1.43,
+    "N52": 1.46,
 }
 
 
@@ -50,9 +56,14 @@ class CylinderMagnet:
             raise InputError(f"`polarity` must be +1 or -1; got {self.polarity!r}.")
 
     @classmethod
-    def from_grade(cls, grade: str, diameter: float, height: float,
-                   position: tuple[float, float] = (0.0, 0.0), polarity: int = 1
-                   ) -> CylinderMagnet:
+    def from_grade(
+        cls,
+        grade: str,
+        diameter: float,
+        height: float,
+        position: tuple[float, float] = (0.0, 0.0),
+        polarity: int = 1,
+    ) -> CylinderMagnet:
         """A magnet of an NdFeB grade (``"N42"`` ...), see :data:`GRADES`."""
         key = grade.upper()
         if key not in GRADES:
@@ -84,16 +95,29 @@ class MagnetLayout:
         check_scalar("recess", self.recess, "m", ge=0.0)
 
     @classmethod
-    def pair(cls, diameter: float = 12.7e-3, height: float = 12.7e-3,
-             polarization: float = 1.3, *, recess: float = 0.0) -> MagnetLayout:
+    def pair(
+        cls,
+        diameter: float = 12.7e-3,
+        height: float = 12.7e-3,
+        polarization: float = 1.3,
+        *,
+        recess: float = 0.0,
+    ) -> MagnetLayout:
         """One master magnet facing one equal slave magnet."""
         m = CylinderMagnet(diameter, height, polarization)
         return cls((m,), (m,), recess, "pair")
 
     @classmethod
-    def clamp(cls, diameter: float = 12.7e-3, height: float = 12.7e-3,
-              polarization: float = 1.3, *, set_radius: float = 40e-3,
-              spacing: float | None = None, recess: float = 0.0) -> MagnetLayout:
+    def clamp(
+        cls,
+        diameter: float = 12.7e-3,
+        height: float = 12.7e-3,
+        polarization: float = 1.3,
+        *,
+        set_radius: float = 40e-3,
+        spacing: float | None = None,
+        recess: float = 0.0,
+    ) -> MagnetLayout:
         """The paper's layout: three sets of three magnets at the corners of a triangle.
 
         Parameters
@@ -114,8 +138,11 @@ class MagnetLayout:
         defaults are placeholders to be calibrated (:mod:`magclamp.calibration`).
         """
         check_scalar("set_radius", set_radius, "m", gt=0.0)
-        d = 1.1 * diameter if spacing is None else check_scalar("spacing", spacing, "m",
-                                                                ge=diameter)
+        d = (
+            1.1 * diameter
+            if spacing is None
+            else check_scalar("spacing", spacing, "m", ge=diameter)
+        )
         r_in = d / math.sqrt(3.0)
         mags = []
         for i in range(3):
@@ -123,6 +150,12 @@ class MagnetLayout:
             cx, cy = set_radius * math.cos(phi), set_radius * math.sin(phi)
             for j in range(3):
                 psi = phi + 2 * math.pi * j / 3
-                mags.append(CylinderMagnet(diameter, height, polarization,
-                                           (cx + r_in * math.cos(psi), cy + r_in * math.sin(psi))))
+                mags.append(
+                    CylinderMagnet(
+                        diameter,
+                        height,
+                        polarization,
+                        (cx + r_in * math.cos(psi), cy + r_in * math.sin(psi)),
+                    )
+                )
         return cls(tuple(mags), tuple(mags), recess, "clamp")

@@ -73,8 +73,14 @@ class Recording:
         return name, self.channels[name]
 
 
-def checked(src: str, t: NDArray[np.float64], chans: dict[str, NDArray[np.float64]],
-             units: dict[str, str], *, time_checked: bool = False) -> Recording:
+def checked(
+    src: str,
+    t: NDArray[np.float64],
+    chans: dict[str, NDArray[np.float64]],
+    units: dict[str, str],
+    *,
+    time_checked: bool = False,
+) -> Recording:
     """The checks every reader shares; ``time_checked`` skips the time checks already done.
 
     Raises
@@ -87,22 +93,26 @@ def checked(src: str, t: NDArray[np.float64], chans: dict[str, NDArray[np.float6
         raise RecordingError(f"{src}: needs at least 2 samples; got {t.size}.")
     if not time_checked:  # generated from a sample interval, or checked by the reader
         if not np.isfinite(t).all():
-            raise RecordingError(f"{src}: time is not finite at sample "
-                                 f"{int(np.flatnonzero(~np.isfinite(t))[0])}.")
+            raise RecordingError(
+                f"{src}: time is not finite at sample {int(np.flatnonzero(~np.isfinite(t))[0])}."
+            )
         bad = np.flatnonzero(~(np.diff(t) > 0))
         if bad.size:
-            raise RecordingError(f"{src}: time not strictly increasing at sample "
-                                 f"{int(bad[0]) + 1}.")
+            raise RecordingError(
+                f"{src}: time not strictly increasing at sample {int(bad[0]) + 1}."
+            )
     if not chans:
         raise RecordingError(f"{src}: no channel besides time.")
     for name, x in chans.items():
         if x.size != t.size:
-            raise RecordingError(f"{src}: channel {name!r} has {x.size} samples, time {t.size} "
-                                 "(truncated?).")
+            raise RecordingError(
+                f"{src}: channel {name!r} has {x.size} samples, time {t.size} (truncated?)."
+            )
         nf = np.flatnonzero(~np.isfinite(x))
         if nf.size:
-            raise RecordingError(f"{src}: channel {name!r}, sample {int(nf[0])}: {x[nf[0]]!r} "
-                                 "is not finite.")
+            raise RecordingError(
+                f"{src}: channel {name!r}, sample {int(nf[0])}: {x[nf[0]]!r} is not finite."
+            )
     return Recording(t, chans, units, src)
 
 
@@ -146,8 +156,14 @@ def parse_sensitivity(text: str, kind: str, name: str = "--sensitivity") -> floa
     return v
 
 
-def channel_si(rec: Recording, name: str | None, kind: str, *, sensitivity: float | None = None,
-               check_clipping: bool = True) -> tuple[str, NDArray[np.float64]]:
+def channel_si(
+    rec: Recording,
+    name: str | None,
+    kind: str,
+    *,
+    sensitivity: float | None = None,
+    check_clipping: bool = True,
+) -> tuple[str, NDArray[np.float64]]:
     """A channel converted to SI (``kind``: acceleration, force, displacement, velocity).
 
     Parameters
@@ -174,8 +190,9 @@ def channel_si(rec: Recording, name: str | None, kind: str, *, sensitivity: floa
     unit = rec.units.get(key, "")
     if sensitivity is not None:
         if unit and unit.lower() not in ("v", "volt", "volts"):
-            raise RecordingError(f"{rec.source}: channel {key!r} is in {unit!r}, not volts; "
-                                 "drop the sensitivity.")
+            raise RecordingError(
+                f"{rec.source}: channel {key!r} is in {unit!r}, not volts; drop the sensitivity."
+            )
         out = x / sensitivity
     elif not unit:
         out = x.copy()
@@ -183,11 +200,16 @@ def channel_si(rec: Recording, name: str | None, kind: str, *, sensitivity: floa
         raise RecordingError(f"{rec.source}: channel {key!r} is in volts; give its sensitivity.")
     else:
         try:
-            factor = float(_registry().Quantity(1.0, _pint_unit(unit)).to(
-                SI_OF_KIND[kind].replace("^", "**")).magnitude)
+            factor = float(
+                _registry()
+                .Quantity(1.0, _pint_unit(unit))
+                .to(SI_OF_KIND[kind].replace("^", "**"))
+                .magnitude
+            )
         except (pint.DimensionalityError, pint.UndefinedUnitError, ValueError):
-            raise RecordingError(f"{rec.source}: channel {key!r} is in {unit!r}, not a unit of "
-                                 f"{kind}.") from None
+            raise RecordingError(
+                f"{rec.source}: channel {key!r} is in {unit!r}, not a unit of {kind}."
+            ) from None
         out = x * factor
     if check_clipping:
         refuse_clipped(rec.source, key, x)
@@ -197,8 +219,9 @@ def channel_si(rec: Recording, name: str | None, kind: str, *, sensitivity: floa
 def refuse_clipped(src: str, key: str, x: NDArray[np.float64]) -> None:
     """Refuse a dead (constant) or clipped (flat-topped) channel."""
     if np.ptp(x) == 0:
-        raise RecordingError(f"{src}: channel {key!r} is constant ({x[0]:g}): a dead or "
-                             "unconnected sensor.")
+        raise RecordingError(
+            f"{src}: channel {key!r} is constant ({x[0]:g}): a dead or unconnected sensor."
+        )
     for extreme in (x.max(), x.min()):
         if extreme == 0:
             continue
@@ -206,8 +229,8 @@ def refuse_clipped(src: str, key: str, x: NDArray[np.float64]) -> None:
         runs = np.diff(np.flatnonzero(np.diff(np.r_[False, at, False])))[::2]
         if runs.size and runs.max() >= 4:
             i = int(np.flatnonzero(at)[0])
-            raise RecordingError(f"{src}: channel {key!r} is clipped (overloaded): "
-                                 f"{int(runs.max())} samples stuck at {extreme:g} from "
-                                 f"sample {i}.")
-
-
+            raise RecordingError(
+                f"{src}: channel {key!r} is clipped (overloaded): "
+                f"{int(runs.max())} samples stuck at {extreme:g} from "
+                f"sample {i}."
+            )

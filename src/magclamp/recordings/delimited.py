@@ -51,11 +51,11 @@ def read_csv(path: Path, *, fs: float | None = None) -> Recording:
             try:
                 v = float(c)
             except ValueError:
-                raise RecordingError(f"{src}: row {i}, column {names[j]!r}: {c!r} is not a "
-                                     "number.") from None
+                raise RecordingError(
+                    f"{src}: row {i}, column {names[j]!r}: {c!r} is not a number."
+                ) from None
             if not math.isfinite(v):
-                raise RecordingError(f"{src}: row {i}, column {names[j]!r}: {c!r} is not "
-                                     "finite.")
+                raise RecordingError(f"{src}: row {i}, column {names[j]!r}: {c!r} is not finite.")
             data[i - 2, j] = v
     if data.shape[0] < 2:
         raise RecordingError(f"{src}: needs at least 2 samples; got {data.shape[0]}.")
@@ -71,14 +71,17 @@ def read_csv(path: Path, *, fs: float | None = None) -> Recording:
     return checked(src, t, cols, units, time_checked=True)  # rows checked above
 
 
-
-
 def write_csv(rec: Recording, path: Path) -> bytes:
     """The bytes of ``rec`` as CSV (``time`` and ``name [unit]`` headers)."""
     names = list(rec.channels)
-    head = ",".join(["time"] + [f"{k} [{rec.units[k]}]" if rec.units.get(k) else k
-                                for k in names])
+    head = ",".join(["time"] + [f"{k} [{rec.units[k]}]" if rec.units.get(k) else k for k in names])
     buf = io.StringIO()
-    np.savetxt(buf, np.column_stack([rec.t] + [rec.channels[k] for k in names]),
-               delimiter=",", header=head, comments="", fmt="%.9g")
+    np.savetxt(
+        buf,
+        np.column_stack([rec.t] + [rec.channels[k] for k in names]),
+        delimiter=",",
+        header=head,
+        comments="",
+        fmt="%.9g",
+    )
     return buf.getvalue().encode()

@@ -57,7 +57,8 @@ def read_lvm(path: Path, *, fs: float | None = None) -> Recording:
                 raise RecordingError(f"{src}: no Delta_X; give the sample rate with --fs.")
             dx = 1.0 / fs
         t = np.arange(arr.shape[0], dtype=np.float64) * float(dx) + float(
-            x0 if np.isfinite(x0) else 0.0)
+            x0 if np.isfinite(x0) else 0.0
+        )
         time_checked = True
     if len(set(names)) != len(names):
         raise RecordingError(f"{src}: channel names repeat: {names}.")

@@ -86,8 +86,9 @@ def read_recording(path: Path | str, *, fs: float | None = None) -> Recording:
         raise RecordingError(f"{p}: empty file.")
     fmt = format_for(p)
     if fmt is None:
-        raise RecordingError(f"{p}: unknown format {p.suffix.lower()!r}; expected "
-                             f"{', '.join(SUFFIXES)}.")
+        raise RecordingError(
+            f"{p}: unknown format {p.suffix.lower()!r}; expected {', '.join(SUFFIXES)}."
+        )
     return fmt.reader(p, fs=fs)
 
 

@@ -16,6 +16,7 @@ from .base import Recording, checked, time_base
 
 __all__ = ["read_tdms", "write_tdms"]
 
+
 def read_tdms(path: Path, *, fs: float | None = None) -> Recording:
     """Read a TDMS file; channel names clash across groups become ``group/channel``."""
     from nptdms import TdmsFile
@@ -49,11 +50,8 @@ def read_tdms(path: Path, *, fs: float | None = None) -> Recording:
         raise RecordingError(f"{src}: channels have different lengths {sorted(n)} (truncated?).")
     size = n.pop()
     del f  # the arrays kept are the file's own buffers; nothing else of it is needed
-    t = np.arange(size, dtype=np.float64) * dt if dt else time_base(src, size, fs,
-                                                                     "wf_increment")
+    t = np.arange(size, dtype=np.float64) * dt if dt else time_base(src, size, fs, "wf_increment")
     return checked(src, t, chans, units, time_checked=True)
-
-
 
 
 def write_tdms(rec: Recording, path: Path) -> bytes:
@@ -65,7 +63,19 @@ def write_tdms(rec: Recording, path: Path) -> bytes:
     dt = float(rec.t[1] - rec.t[0])
     b = io.BytesIO()
     with TdmsWriter(b) as wr:
-        wr.write_segment([ChannelObject("recording", k, v, properties={
-            "wf_increment": dt, "wf_start_offset": float(rec.t[0]),
-            "unit_string": rec.units.get(k, "")}) for k, v in rec.channels.items()])
+        wr.write_segment(
+            [
+                ChannelObject(
+                    "recording",
+                    k,
+                    v,
+                    properties={
+                        "wf_increment": dt,
+                        "wf_start_offset": float(rec.t[0]),
+                        "unit_string": rec.units.get(k, ""),
+                    },
+                )
+                for k, v in rec.channels.items()
+            ]
+        )
     return b.getvalue()

@@ -40,8 +40,9 @@ def read_uff(path: Path, *, fs: float | None = None) -> Recording:
         name = str(s.get("id1") or s.get("rsp_ent_name") or f"set{len(chans) + 1}").strip()
         x = np.asarray(s["data"])
         if np.iscomplexobj(x):
-            raise RecordingError(f"{src}: data set {name!r} is complex (a spectrum), "
-                                 "not a time signal.")
+            raise RecordingError(
+                f"{src}: data set {name!r} is complex (a spectrum), not a time signal."
+            )
         chans[name] = x.astype(float)
         lab = str(s.get("ordinate_axis_units_lab", "")).strip()
         units[name] = lab or UFF_TYPES.get(int(s.get("ordinate_spec_data_type", 0)), "")
@@ -49,8 +50,6 @@ def read_uff(path: Path, *, fs: float | None = None) -> Recording:
             t = np.asarray(s["x"], dtype=np.float64)
     assert t is not None
     return checked(src, t, chans, units)
-
-
 
 
 def write_uff(rec: Recording, path: Path) -> bytes:
@@ -61,14 +60,33 @@ def write_uff(rec: Recording, path: Path) -> bytes:
     import pyuff
 
     dt = float(rec.t[1] - rec.t[0])
-    sets = [pyuff.prepare_58(
-        func_type=1, rsp_node=1, rsp_dir=1, ref_node=1, ref_dir=1, data=v, x=rec.t,
-        abscissa_min=float(rec.t[0]), abscissa_inc=dt, abscissa_spacing=1, ord_data_type=4,
-        id1=k, rsp_ent_name=k, ref_ent_name=k, ordinate_spec_data_type=0,
-        ordinate_axis_units_lab=rec.units.get(k, ""), abscissa_spec_data_type=17,
-        abscissa_axis_units_lab="s", orddenom_spec_data_type=0, z_axis_spec_data_type=0,
-        orddenom_axis_units_lab="", z_axis_axis_units_lab="")
-        for k, v in rec.channels.items()]
+    sets = [
+        pyuff.prepare_58(
+            func_type=1,
+            rsp_node=1,
+            rsp_dir=1,
+            ref_node=1,
+            ref_dir=1,
+            data=v,
+            x=rec.t,
+            abscissa_min=float(rec.t[0]),
+            abscissa_inc=dt,
+            abscissa_spacing=1,
+            ord_data_type=4,
+            id1=k,
+            rsp_ent_name=k,
+            ref_ent_name=k,
+            ordinate_spec_data_type=0,
+            ordinate_axis_units_lab=rec.units.get(k, ""),
+            abscissa_spec_data_type=17,
+            abscissa_axis_units_lab="s",
+            orddenom_spec_data_type=0,
+            z_axis_spec_data_type=0,
+            orddenom_axis_units_lab="",
+            z_axis_axis_units_lab="",
+        )
+        for k, v in rec.channels.items()
+    ]
     fd, tmp = tempfile.mkstemp(suffix=path.suffix)  # pyuff writes to a path only
     os.close(fd)
     try:

@@ -17,9 +17,16 @@ from .html import Report
 __all__ = ["build_report"]
 
 
-def build_report(paths: list[Path], out: Path, *, mass: float, sensitivity: float | None,
-                 hammer_sensitivity: float | None, gap: float | None = None,
-                 quiet: bool = True) -> Path:
+def build_report(
+    paths: list[Path],
+    out: Path,
+    *,
+    mass: float,
+    sensitivity: float | None,
+    hammer_sensitivity: float | None,
+    gap: float | None = None,
+    quiet: bool = True,
+) -> Path:
     """Identify and validate what the recordings allow, and write one HTML report.
 
     Parameters
@@ -48,16 +55,20 @@ def build_report(paths: list[Path], out: Path, *, mass: float, sensitivity: floa
         inp.impacts = [(f, r, g if g is not None else gap) for f, r, g in inp.impacts]
         inp.validations = [(f, r, g if g is not None else gap) for f, r, g in inp.validations]
     rep = Report("magclamp report")
-    rep.paragraph(f"magclamp {__version__}: {len(inp.impacts)} impact recording(s), "
-                  f"{len(inp.validations)} master/slave recording(s). Units SI unless a "
-                  "column says otherwise.")
+    rep.paragraph(
+        f"magclamp {__version__}: {len(inp.impacts)} impact recording(s), "
+        f"{len(inp.validations)} master/slave recording(s). Units SI unless a "
+        "column says otherwise."
+    )
     if inp.problems:
-        rep.table("Files that could not be read.", ["problem"], [[p] for p in inp.problems],
-                  left=1)
+        rep.table(
+            "Files that could not be read.", ["problem"], [[p] for p in inp.problems], left=1
+        )
     by_gap: dict[float, IdentificationResult] = {}
     if inp.impacts:
-        by_gap = sections.add_identification(rep, inp, mass=mass, sensitivity=sensitivity,
-                                             hammer_sensitivity=hammer_sensitivity)
+        by_gap = sections.add_identification(
+            rep, inp, mass=mass, sensitivity=sensitivity, hammer_sensitivity=hammer_sensitivity
+        )
 
     def params_for_gap(g: float | None) -> ClampParameters:
         base = paper_gap_parameters(g if g is not None else 5.04e-3).params.with_(mass=mass)
@@ -70,27 +81,44 @@ def build_report(paths: list[Path], out: Path, *, mass: float, sensitivity: floa
 
     used = [params_for_gap(g) for _, _, g in inp.validations]
     if inp.validations:
-        sections.add_validation(rep, inp, params_for_gap=params_for_gap,
-                                sensitivity=sensitivity)
+        sections.add_validation(rep, inp, params_for_gap=params_for_gap, sensitivity=sensitivity)
     p = used[0] if used else params_for_gap(gap)
     rep.heading("Steady state under harmonic master motion")
     rm = regime_map(p, np.logspace(np.log10(0.3), 2, 60), np.logspace(-4, np.log10(2e-2), 50))
-    rep.figure(figures.regime_figure(rm),
-               f"Regimes for K = {p.stiffness:.0f} N/m, C = {p.damping:.3g} N s/m, F_k = "
-               f"{p.friction_force:.3g} N, m = {p.mass:g} kg: where the slave does not move, "
-               "sticks part of each cycle, or follows without stops (exact amplitude ratio "
-               "contours).")
+    rep.figure(
+        figures.regime_figure(rm),
+        f"Regimes for K = {p.stiffness:.0f} N/m, C = {p.damping:.3g} N s/m, F_k = "
+        f"{p.friction_force:.3g} N, m = {p.mass:g} kg: where the slave does not move, "
+        "sticks part of each cycle, or follows without stops (exact amplitude ratio "
+        "contours).",
+    )
     rep.heading("Parameters and units")
-    rep.table("Parameters used for validation and the regime map.", ["quantity", "value", "unit"],
-              [[k, v, u] for k, v, u in (
-                  ("mass", p.mass, "kg"), ("stiffness", p.stiffness, "N/m"),
-                  ("damping", p.damping, "N s/m"), ("kinetic friction", p.friction_force, "N"),
-                  ("static friction", p.static_friction, "N"), ("omega_n", p.omega_n, "rad/s"),
-                  ("zeta", p.zeta, "-"), ("dead band", p.dead_band * 1e3, "mm"),
-                  ("breakaway amplitude", p.breakaway_amplitude * 1e3, "mm"))], left=1)
+    rep.table(
+        "Parameters used for validation and the regime map.",
+        ["quantity", "value", "unit"],
+        [
+            [k, v, u]
+            for k, v, u in (
+                ("mass", p.mass, "kg"),
+                ("stiffness", p.stiffness, "N/m"),
+                ("damping", p.damping, "N s/m"),
+                ("kinetic friction", p.friction_force, "N"),
+                ("static friction", p.static_friction, "N"),
+                ("omega_n", p.omega_n, "rad/s"),
+                ("zeta", p.zeta, "-"),
+                ("dead band", p.dead_band * 1e3, "mm"),
+                ("breakaway amplitude", p.breakaway_amplitude * 1e3, "mm"),
+            )
+        ],
+        left=1,
+    )
     rep.heading("Errata of Mahmud, Mayer & Baron (2015)")
-    rep.table("What the paper gets wrong or leaves implicit.", ["where", "what"],
-              [[e["where"], e["what"]] for e in paper.errata()], left=2)
+    rep.table(
+        "What the paper gets wrong or leaves implicit.",
+        ["where", "what"],
+        [[e["where"], e["what"]] for e in paper.errata()],
+        left=2,
+    )
     if not out.parent.is_dir():
         out.parent.mkdir(parents=True)
     return rep.write(out)

@@ -53,61 +53,127 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
 
     _progress(quiet, "parameters and tables")
     rep.heading("The clamp at the 5.04 mm gap")
-    rep.table("Parameters (Eq. 14, Table 1 at 5 mm, Table 2 at 5.04 mm).",
-              ["quantity", "value", "unit"],
-              [["slave mass m", p.mass, "kg"], ["lateral stiffness K_r", p.stiffness, "N/m"],
-               ["viscous damping C", p.damping, "N s/m"],
-               ["kinetic friction F_k = 0.17 F_z", p.friction_force, "N"],
-               ["natural frequency omega_n", p.omega_n, "rad/s"],
-               ["natural frequency f_n", p.omega_n / (2 * math.pi), "Hz"],
-               ["damping ratio zeta", p.zeta, "-"],
-               ["dead band F_k/K", p.dead_band * 1e3, "mm"],
-               ["breakaway amplitude 4 F_k/(pi K)", p.breakaway_amplitude * 1e3, "mm"]],
-              left=1)
+    rep.table(
+        "Parameters (Eq. 14, Table 1 at 5 mm, Table 2 at 5.04 mm).",
+        ["quantity", "value", "unit"],
+        [
+            ["slave mass m", p.mass, "kg"],
+            ["lateral stiffness K_r", p.stiffness, "N/m"],
+            ["viscous damping C", p.damping, "N s/m"],
+            ["kinetic friction F_k = 0.17 F_z", p.friction_force, "N"],
+            ["natural frequency omega_n", p.omega_n, "rad/s"],
+            ["natural frequency f_n", p.omega_n / (2 * math.pi), "Hz"],
+            ["damping ratio zeta", p.zeta, "-"],
+            ["dead band F_k/K", p.dead_band * 1e3, "mm"],
+            ["breakaway amplitude 4 F_k/(pi K)", p.breakaway_amplitude * 1e3, "mm"],
+        ],
+        left=1,
+    )
 
     rep.heading("The paper's tables, recomputed")
-    rep.table("Table 1 of the paper with K = m omega_n^2 (Eq. 12) and C = 2 sqrt(K m) zeta "
-              "(Eq. 13) recomputed from the printed omega_n and zeta.",
-              ["gap (mm)", "omega_n (rad/s)", "K (N/m)", "zeta", "C (N s/m)",
-               "m omega_n^2 (N/m)", "2 sqrt(Km) zeta (N s/m)"],
-              [[r["gap"] * 1e3, r["omega_n"], r["stiffness"], r["zeta"], r["damping"],
-                r["stiffness_recomputed"], r["damping_recomputed"]] for r in s["table1"]])
+    rep.table(
+        "Table 1 of the paper with K = m omega_n^2 (Eq. 12) and C = 2 sqrt(K m) zeta "
+        "(Eq. 13) recomputed from the printed omega_n and zeta.",
+        [
+            "gap (mm)",
+            "omega_n (rad/s)",
+            "K (N/m)",
+            "zeta",
+            "C (N s/m)",
+            "m omega_n^2 (N/m)",
+            "2 sqrt(Km) zeta (N s/m)",
+        ],
+        [
+            [
+                r["gap"] * 1e3,
+                r["omega_n"],
+                r["stiffness"],
+                r["zeta"],
+                r["damping"],
+                r["stiffness_recomputed"],
+                r["damping_recomputed"],
+            ]
+            for r in s["table1"]
+        ],
+    )
     e8 = s["eq8"]
-    rep.paragraph(f"Eq. (8), static test: K = {e8['force']} N / {e8['displacement'] * 1e3:g} mm "
-                  f"= {e8['stiffness']:.0f} N/m, omega_n = {e8['omega_n']:.2f} rad/s.")
-    rep.table("Table 2 of the paper with the stiffness used at each gap and the breakaway "
-              "amplitude below which the equivalent-damping model has no solution.",
-              ["plate (mm)", "gap (mm)", "F_z (N)", "F_k (N)", "0.17 F_z (N)", "K (N/m)",
-               "breakaway (mm)", "stiffness from"],
-              [[r["plate_thickness"] * 1e3, r["gap"] * 1e3, r["axial_force"],
-                r["friction_force"], r["friction_recomputed"], r["stiffness"],
-                r["breakaway_amplitude"] * 1e3, r["stiffness_source"]] for r in s["table2"]])
+    rep.paragraph(
+        f"Eq. (8), static test: K = {e8['force']} N / {e8['displacement'] * 1e3:g} mm "
+        f"= {e8['stiffness']:.0f} N/m, omega_n = {e8['omega_n']:.2f} rad/s."
+    )
+    rep.table(
+        "Table 2 of the paper with the stiffness used at each gap and the breakaway "
+        "amplitude below which the equivalent-damping model has no solution.",
+        [
+            "plate (mm)",
+            "gap (mm)",
+            "F_z (N)",
+            "F_k (N)",
+            "0.17 F_z (N)",
+            "K (N/m)",
+            "breakaway (mm)",
+            "stiffness from",
+        ],
+        [
+            [
+                r["plate_thickness"] * 1e3,
+                r["gap"] * 1e3,
+                r["axial_force"],
+                r["friction_force"],
+                r["friction_recomputed"],
+                r["stiffness"],
+                r["breakaway_amplitude"] * 1e3,
+                r["stiffness_source"],
+            ]
+            for r in s["table2"]
+        ],
+    )
 
     _progress(quiet, "transfer functions")
     rep.heading("Transfer functions (Eq. 3 and Eq. 7)")
     fr = np.logspace(-1, 2.5, 600)
-    cases = [(f"Eq. (3), gap {r.gap * 1e3:g} mm", p.with_(stiffness=r.stiffness,
-              damping=r.damping), 0.0) for r in paper.TABLE1]
+    cases = [
+        (
+            f"Eq. (3), gap {r.gap * 1e3:g} mm",
+            p.with_(stiffness=r.stiffness, damping=r.damping),
+            0.0,
+        )
+        for r in paper.TABLE1
+    ]
     for y in (2e-3, 5e-3):
         lf = linearised_friction(p, y, 2.0)
         if lf.moves and lf.equivalent_damping is not None:
-            cases.append((f"Eq. (7), 5.04 mm, C_eq at Y = {y * 1e3:g} mm, 2 Hz "
-                          f"({lf.equivalent_damping:.0f} N s/m)", p, lf.equivalent_damping))
-    rep.figure(figures.bode_figure(cases, fr),
-               "Master-to-slave frequency response R2/R1: Eq. (3) with each gap's Table 1 "
-               "stiffness and damping, and Eq. (7) at 5.04 mm with the equivalent damping of "
-               "Eq. (4) for two master amplitudes at 2 Hz.")
+            cases.append(
+                (
+                    f"Eq. (7), 5.04 mm, C_eq at Y = {y * 1e3:g} mm, 2 Hz "
+                    f"({lf.equivalent_damping:.0f} N s/m)",
+                    p,
+                    lf.equivalent_damping,
+                )
+            )
+    rep.figure(
+        figures.bode_figure(cases, fr),
+        "Master-to-slave frequency response R2/R1: Eq. (3) with each gap's Table 1 "
+        "stiffness and damping, and Eq. (7) at 5.04 mm with the equivalent damping of "
+        "Eq. (4) for two master amplitudes at 2 Hz.",
+    )
 
     rep.heading("Stiffness versus gap (the paper's Fig. 12)")
     a, length = paper.axial_force_fit()
     gi = np.linspace(4e-3, 15e-3, 100)
-    rep.figure(figures.stiffness_gap_figure(
-        np.array([r.gap for r in paper.TABLE1]), np.array([r.stiffness for r in paper.TABLE1]),
-        gi, a * np.exp(-gi / length) / (2 * length), (5e-3, e8["stiffness"])),
+    rep.figure(
+        figures.stiffness_gap_figure(
+            np.array([r.gap for r in paper.TABLE1]),
+            np.array([r.stiffness for r in paper.TABLE1]),
+            gi,
+            a * np.exp(-gi / length) / (2 * length),
+            (5e-3, e8["stiffness"]),
+        ),
         "Lateral stiffness versus gap: Table 1 and the static test of Eq. (8), beside the "
         "stiffness that rigid-magnet physics (K_r = -1/2 dF_z/dg) implies from Table 2's "
         f"axial forces fitted as F_z = {a:.1f} exp(-g / {length * 1e3:.2f} mm) N. The two "
-        "disagree by 1.5-3.3x: see the errata.")
+        "disagree by 1.5-3.3x: see the errata.",
+    )
 
     _progress(quiet, "magnets")
     from ..magnets import calibrate_magnets, magnet_forces
@@ -115,48 +181,92 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
     rep.heading("Magnets: attraction and stiffness from geometry")
     cal = calibrate_magnets()
     gm = np.linspace(3e-3, 16e-3, 60)
-    rep.figure(figures.magnets_figure(magnet_forces(cal.layout, gm), calibration=cal),
-               "Axial attraction and lateral stiffness versus gap from the magnet model "
-               "(Bessel-integral pair sums over the 9 x 9 magnets of the clamp layout), with the "
-               "magnet size and recess fitted to Table 2 since the paper does not publish "
-               "them, beside the paper's measured points. " + cal.statement())
-    rep.table("Stiffness at the gaps of Table 1: measured, and predicted by magnets that "
-              "reproduce Table 2's attraction.",
-              ["gap (mm)", "Table 1 K_r (N/m)", "magnet model K_r (N/m)", "ratio"],
-              [[g * 1e3, k, kp, r] for g, k, kp, r in zip(
-                  cal.table1_gaps, cal.table1_stiffness, cal.predicted_stiffness,
-                  cal.stiffness_ratio, strict=True)])
+    rep.figure(
+        figures.magnets_figure(magnet_forces(cal.layout, gm), calibration=cal),
+        "Axial attraction and lateral stiffness versus gap from the magnet model "
+        "(Bessel-integral pair sums over the 9 x 9 magnets of the clamp layout), with the "
+        "magnet size and recess fitted to Table 2 since the paper does not publish "
+        "them, beside the paper's measured points. " + cal.statement(),
+    )
+    rep.table(
+        "Stiffness at the gaps of Table 1: measured, and predicted by magnets that "
+        "reproduce Table 2's attraction.",
+        ["gap (mm)", "Table 1 K_r (N/m)", "magnet model K_r (N/m)", "ratio"],
+        [
+            [g * 1e3, k, kp, r]
+            for g, k, kp, r in zip(
+                cal.table1_gaps,
+                cal.table1_stiffness,
+                cal.predicted_stiffness,
+                cal.stiffness_ratio,
+                strict=True,
+            )
+        ],
+    )
 
     _progress(quiet, "steady state and regime map")
     rep.heading("Steady state under harmonic master motion")
     rows = []
-    for y, f in ((2e-3, 2.0), (2e-3, 20.0), (2e-3, 50.0), (5e-3, 30.0), (5e-3, 3.0),
-                 (0.7e-3, 3.0)):
+    for y, f in (
+        (2e-3, 2.0),
+        (2e-3, 20.0),
+        (2e-3, 50.0),
+        (5e-3, 30.0),
+        (5e-3, 3.0),
+        (0.7e-3, 3.0),
+    ):
         st = steady_state(p, y, f)
         d = st.as_dict()
+
         def mm(v: float | None) -> str | float:
             return "-" if v is None else v * 1e3
-        rows.append([y * 1e3, f, d["regime"], mm(d["amplitude_exact"]),
-                     mm(d["amplitude_simulated"]), mm(d["amplitude_equivalent"]),
-                     mm(d["amplitude_paper_formula"]), mm(d["max_lag"]),
-                     d["stops_per_cycle"]])
-    rep.table("Steady slave amplitude (half peak-to-peak) by each method. 'exact' is Den "
-              "Hartog / Hundal, defined only without stops; 'simulated' is the exact "
-              "stick-slip periodic orbit found by shooting.",
-              ["Y (mm)", "f (Hz)", "regime", "exact (mm)", "simulated (mm)",
-               "equivalent (mm)", "Eq. (6) printed (mm)", "max lag (mm)", "stops/cycle"],
-              rows)
+
+        rows.append(
+            [
+                y * 1e3,
+                f,
+                d["regime"],
+                mm(d["amplitude_exact"]),
+                mm(d["amplitude_simulated"]),
+                mm(d["amplitude_equivalent"]),
+                mm(d["amplitude_paper_formula"]),
+                mm(d["max_lag"]),
+                d["stops_per_cycle"],
+            ]
+        )
+    rep.table(
+        "Steady slave amplitude (half peak-to-peak) by each method. 'exact' is Den "
+        "Hartog / Hundal, defined only without stops; 'simulated' is the exact "
+        "stick-slip periodic orbit found by shooting.",
+        [
+            "Y (mm)",
+            "f (Hz)",
+            "regime",
+            "exact (mm)",
+            "simulated (mm)",
+            "equivalent (mm)",
+            "Eq. (6) printed (mm)",
+            "max lag (mm)",
+            "stops/cycle",
+        ],
+        rows,
+    )
     fgrid = np.logspace(np.log10(0.5), np.log10(80.0), 40)
-    rep.figure(figures.amplitude_figure(amplitude_sweep(p, 2e-3, fgrid)),
-               "Slave-to-master amplitude ratio at Y = 2 mm. Below ~10 Hz the slave sticks "
-               "part of every cycle and the equivalent-damping model overestimates its "
-               "amplitude; the paper's printed Eq. (6) is off by about 2x above resonance.")
-    rm = regime_map(p, np.logspace(np.log10(0.3), np.log10(100.0), 70),
-                    np.logspace(-4, np.log10(2e-2), 60))
-    rep.figure(figures.regime_figure(rm),
-               "Regimes of the steady motion over master frequency and amplitude, with "
-               "contours of the exact amplitude ratio X/Y where the motion has no stops. "
-               "Grey: the slave never moves (Y sqrt(K^2 + (C omega)^2) <= F_s).")
+    rep.figure(
+        figures.amplitude_figure(amplitude_sweep(p, 2e-3, fgrid)),
+        "Slave-to-master amplitude ratio at Y = 2 mm. Below ~10 Hz the slave sticks "
+        "part of every cycle and the equivalent-damping model overestimates its "
+        "amplitude; the paper's printed Eq. (6) is off by about 2x above resonance.",
+    )
+    rm = regime_map(
+        p, np.logspace(np.log10(0.3), np.log10(100.0), 70), np.logspace(-4, np.log10(2e-2), 60)
+    )
+    rep.figure(
+        figures.regime_figure(rm),
+        "Regimes of the steady motion over master frequency and amplitude, with "
+        "contours of the exact amplitude ratio X/Y where the motion has no stops. "
+        "Grey: the slave never moves (Y sqrt(K^2 + (C omega)^2) <= F_s).",
+    )
 
     _progress(quiet, "virtual experiments: impact tests and hand-driven tests")
     recs = out / "recordings"
@@ -167,21 +277,28 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
         write_recording(test.recording, recs / f"impact_{row.gap * 1e3:g}mm.tdms")
     # with the plate in place (the paper's Fig. 14) friction stops the slave within a cycle:
     # the log decrement fails there, the friction-aware fit finds F_k
-    plate = synth_impact(paper_gap_parameters(5.04e-3).params, noise=0.01, seed=2,
-                         peak_force=500.0, full_scale=5.0)
+    plate = synth_impact(
+        paper_gap_parameters(5.04e-3).params, noise=0.01, seed=2, peak_force=500.0, full_scale=5.0
+    )
     write_recording(plate.recording, recs / "impact_plate_5.04mm.tdms")
     for gap in (5.04e-3, 7.55e-3):
         hand = synth_hand(paper_gap_parameters(gap).params, seed=int(gap * 1e5))
         write_recording(hand.recording, recs / f"hand_{gap * 1e3:g}mm.csv")
     inp = sections.classify([recs])
     sens = 10e-3 / STANDARD_GRAVITY
-    sections.add_identification(rep, inp, mass=paper.MASS, sensitivity=sens,
-                                hammer_sensitivity=0.23e-3, synthetic=True)
-    sections.add_validation(rep, inp, params_for_gap=sections.default_params_for_gap,
-                            sensitivity=sens, synthetic=True)
+    sections.add_identification(
+        rep, inp, mass=paper.MASS, sensitivity=sens, hammer_sensitivity=0.23e-3, synthetic=True
+    )
+    sections.add_validation(
+        rep, inp, params_for_gap=sections.default_params_for_gap, sensitivity=sens, synthetic=True
+    )
 
     rep.heading("Errata")
-    rep.table("What the paper gets wrong or leaves implicit.", ["where", "what"],
-              [[e["where"], e["what"]] for e in s["errata"]], left=2)
+    rep.table(
+        "What the paper gets wrong or leaves implicit.",
+        ["where", "what"],
+        [[e["where"], e["what"]] for e in s["errata"]],
+        left=2,
+    )
     _progress(quiet, "writing")
     return rep.write(out / "report.html")

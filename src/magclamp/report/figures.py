@@ -51,8 +51,7 @@ def _shade_stuck(ax, t: np.ndarray, stuck: np.ndarray, label: str = "slave stuck
     edges = np.flatnonzero(np.diff(np.r_[0, stuck.astype(np.int8), 0]))
     first = True
     for a, b in zip(edges[::2], edges[1::2], strict=True):
-        ax.axvspan(t[a], t[min(b, t.size - 1)], color="0.85", lw=0,
-                   label=label if first else None)
+        ax.axvspan(t[a], t[min(b, t.size - 1)], color="0.85", lw=0, label=label if first else None)
         first = False
 
 
@@ -77,8 +76,7 @@ def simulation_figure(res: SimulationResult, *, title: str = "") -> Figure:
     return fig
 
 
-def bode_figure(cases: list[tuple[str, ClampParameters, float]],
-                frequency: np.ndarray) -> Figure:
+def bode_figure(cases: list[tuple[str, ClampParameters, float]], frequency: np.ndarray) -> Figure:
     """Bode plot of ``R2/R1`` for each ``(label, params, equivalent_damping)``."""
     fig = Figure(figsize=(8, 5.5))
     ax1, ax2 = fig.subplots(2, 1, sharex=True)
@@ -95,16 +93,24 @@ def bode_figure(cases: list[tuple[str, ClampParameters, float]],
     return fig
 
 
-def stiffness_gap_figure(gaps: np.ndarray, stiffness: np.ndarray,
-                         implied_gap: np.ndarray, implied: np.ndarray,
-                         eq8: tuple[float, float]) -> Figure:
+def stiffness_gap_figure(
+    gaps: np.ndarray,
+    stiffness: np.ndarray,
+    implied_gap: np.ndarray,
+    implied: np.ndarray,
+    eq8: tuple[float, float],
+) -> Figure:
     """Stiffness versus gap (the paper's Fig. 12) beside the value Table 2 implies."""
     fig = Figure(figsize=(7, 4.2))
     ax = fig.subplots()
     ax.plot(gaps * 1e3, stiffness, "o-", label="Table 1 (impact hammer, string rig)")
     ax.plot([eq8[0] * 1e3], [eq8[1]], "s", label="Eq. (8) static test")
-    ax.plot(implied_gap * 1e3, implied, "--",
-            label="$-\\frac{1}{2} dF_z/dg$ from Table 2's axial forces (exp. fit)")
+    ax.plot(
+        implied_gap * 1e3,
+        implied,
+        "--",
+        label="$-\\frac{1}{2} dF_z/dg$ from Table 2's axial forces (exp. fit)",
+    )
     ax.set_xlabel("master-slave gap (mm)")
     ax.set_ylabel("lateral stiffness $K_r$ (N/m)")
     ax.grid(True, alpha=0.3)
@@ -117,23 +123,33 @@ def regime_figure(rm: RegimeMap) -> Figure:
     fig = Figure(figsize=(8, 5))
     ax = fig.subplots()
     f, a = rm.frequency, rm.amplitude * 1e3
-    ax.pcolormesh(f, a, rm.codes(), cmap=ListedColormap(REGIME_COLOURS), vmin=-0.5, vmax=2.5,
-                  shading="nearest")
-    cs = ax.contour(f, a, rm.amplitude_ratio, levels=[0.5, 0.9, 1.1, 2, 5], colors="k",
-                    linewidths=0.6)
+    ax.pcolormesh(
+        f,
+        a,
+        rm.codes(),
+        cmap=ListedColormap(REGIME_COLOURS),
+        vmin=-0.5,
+        vmax=2.5,
+        shading="nearest",
+    )
+    cs = ax.contour(
+        f, a, rm.amplitude_ratio, levels=[0.5, 0.9, 1.1, 2, 5], colors="k", linewidths=0.6
+    )
     ax.clabel(cs, fmt="X/Y=%g", fontsize=7)
     p = rm.params
-    ax.axhline(p.breakaway_amplitude * 1e3, color="C3", ls="--", lw=0.8,
-               label="breakaway $4F_k/(\\pi K)$")
+    ax.axhline(
+        p.breakaway_amplitude * 1e3, color="C3", ls="--", lw=0.8, label="breakaway $4F_k/(\\pi K)$"
+    )
     ax.axvline(p.omega_n / (2 * math.pi), color="C0", ls=":", lw=0.8, label="$f_n$")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("master frequency (Hz)")
     ax.set_ylabel("master amplitude Y (mm)")
-    handles = [Patch(color=c, label=n) for c, n in
-               zip(REGIME_COLOURS, ["no motion", "stick-slip", "continuous"], strict=True)]
-    ax.legend(handles=handles + ax.get_legend_handles_labels()[0], fontsize=8,
-              loc="lower left")
+    handles = [
+        Patch(color=c, label=n)
+        for c, n in zip(REGIME_COLOURS, ["no motion", "stick-slip", "continuous"], strict=True)
+    ]
+    ax.legend(handles=handles + ax.get_legend_handles_labels()[0], fontsize=8, loc="lower left")
     return fig
 
 
@@ -154,8 +170,9 @@ def amplitude_figure(sweep: AmplitudeSweep) -> Figure:
     return fig
 
 
-def magnets_figure(forces: MagnetForces, *, calibration: MagnetCalibration | None = None
-                   ) -> Figure:
+def magnets_figure(
+    forces: MagnetForces, *, calibration: MagnetCalibration | None = None
+) -> Figure:
     """Axial force and lateral stiffness versus gap; the paper's points for the clamp."""
     from .. import paper
 
@@ -165,10 +182,18 @@ def magnets_figure(forces: MagnetForces, *, calibration: MagnetCalibration | Non
     ax1.plot(g, forces.axial_force, "-", label=f"magnet model ({forces.layout.name})")
     ax2.plot(g, forces.lateral_stiffness, "-", label=f"magnet model ({forces.layout.name})")
     if forces.layout.name == "clamp":
-        ax1.plot([r.gap * 1e3 for r in paper.TABLE2], [r.axial_force for r in paper.TABLE2],
-                 "ks", label="paper, Table 2 (measured)")
-        ax2.plot([r.gap * 1e3 for r in paper.TABLE1], [r.stiffness for r in paper.TABLE1],
-                 "ko", label="paper, Table 1 (measured)")
+        ax1.plot(
+            [r.gap * 1e3 for r in paper.TABLE2],
+            [r.axial_force for r in paper.TABLE2],
+            "ks",
+            label="paper, Table 2 (measured)",
+        )
+        ax2.plot(
+            [r.gap * 1e3 for r in paper.TABLE1],
+            [r.stiffness for r in paper.TABLE1],
+            "ko",
+            label="paper, Table 1 (measured)",
+        )
     ax1.set_xlabel("gap (mm)")
     ax1.set_ylabel("axial attraction $F_z$ (N)")
     ax2.set_xlabel("gap (mm)")
@@ -178,8 +203,11 @@ def magnets_figure(forces: MagnetForces, *, calibration: MagnetCalibration | Non
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)
     if calibration is not None:
-        fig.suptitle(f"magnets fitted to Table 2: {calibration.diameter * 1e3:.1f} mm, "
-                     f"recess {calibration.recess * 1e3:.1f} mm", fontsize=9)
+        fig.suptitle(
+            f"magnets fitted to Table 2: {calibration.diameter * 1e3:.1f} mm, "
+            f"recess {calibration.recess * 1e3:.1f} mm",
+            fontsize=9,
+        )
     fig.tight_layout()
     return fig
 
@@ -204,30 +232,43 @@ def decay_figure(curves: DecayCurves) -> Figure:
     ax2.legend(fontsize=8, loc="upper right")
     if c.decay_end is not None:  # zoom onto the decay
         ax2.set_xlim(t[0], c.decay_end)
-    ax1.set_title(f"omega_n = {e.omega_n:.2f} rad/s, zeta = {e.zeta:.4f}, "
-                  f"K = {e.stiffness:.0f} N/m, F_k = {e.friction_force:.3g} N ({e.decay})",
-                  fontsize=9)
+    ax1.set_title(
+        f"omega_n = {e.omega_n:.2f} rad/s, zeta = {e.zeta:.4f}, "
+        f"K = {e.stiffness:.0f} N/m, F_k = {e.friction_force:.3g} N ({e.decay})",
+        fontsize=9,
+    )
     return fig
 
 
-def gap_figure(gaps: np.ndarray, stiffness: np.ndarray, damping: np.ndarray,
-               fit: CurveFit | None = None) -> Figure:
+def gap_figure(
+    gaps: np.ndarray, stiffness: np.ndarray, damping: np.ndarray, fit: CurveFit | None = None
+) -> Figure:
     """Identified stiffness and damping versus gap beside Table 1 (the paper's Fig. 12)."""
     from .. import paper
 
     fig = Figure(figsize=(8, 3.8))
     ax1, ax2 = fig.subplots(1, 2)
     ax1.plot(gaps * 1e3, stiffness, "C0o", label="identified")
-    ax1.plot([r.gap * 1e3 for r in paper.TABLE1], [r.stiffness for r in paper.TABLE1], "ks",
-             mfc="none", label="paper, Table 1")
+    ax1.plot(
+        [r.gap * 1e3 for r in paper.TABLE1],
+        [r.stiffness for r in paper.TABLE1],
+        "ks",
+        mfc="none",
+        label="paper, Table 1",
+    )
     if fit is not None:
         gg = np.linspace(gaps.min(), gaps.max(), 100)
         y, dy = fit(gg), fit.uncertainty(gg)
         ax1.plot(gg * 1e3, y, "C0-", lw=1, label="fit A + B exp(-g/L)")
         ax1.fill_between(gg * 1e3, y - dy, y + dy, color="C0", alpha=0.2, lw=0)
     ax2.plot(gaps * 1e3, damping, "C3o", label="identified")
-    ax2.plot([r.gap * 1e3 for r in paper.TABLE1], [r.damping for r in paper.TABLE1], "ks",
-             mfc="none", label="paper, Table 1")
+    ax2.plot(
+        [r.gap * 1e3 for r in paper.TABLE1],
+        [r.damping for r in paper.TABLE1],
+        "ks",
+        mfc="none",
+        label="paper, Table 1",
+    )
     ax1.set_xlabel("gap (mm)")
     ax1.set_ylabel("lateral stiffness $K_r$ (N/m)")
     ax2.set_xlabel("gap (mm)")
@@ -239,8 +280,9 @@ def gap_figure(gaps: np.ndarray, stiffness: np.ndarray, damping: np.ndarray,
     return fig
 
 
-def validation_figure(results: list[tuple[SimulationResult, str]], measured: np.ndarray,
-                      measured_label: str) -> Figure:
+def validation_figure(
+    results: list[tuple[SimulationResult, str]], measured: np.ndarray, measured_label: str
+) -> Figure:
     """Master on top; measured slave and each model's simulated slave below (Fig. 17)."""
     base = results[0][0]
     fig = Figure(figsize=(8, 5.5))

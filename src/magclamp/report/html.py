@@ -57,12 +57,15 @@ class Report:
         cls = ' class="note"' if note else ""
         self._parts.append(f"<p{cls}>{html.escape(text)}</p>")
 
-    def table(self, caption: str, head: Sequence[str], rows: Sequence[Sequence[Any]],
-              *, left: int = 0) -> None:
+    def table(
+        self, caption: str, head: Sequence[str], rows: Sequence[Sequence[Any]], *, left: int = 0
+    ) -> None:
         """Add a table; the first ``left`` columns are left-aligned text."""
         self._n_tab += 1
+
         def cls(i: int) -> str:
             return ' class="l"' if i < left else ""
+
         th = "".join(f"<th{cls(i)}>{html.escape(h)}</th>" for i, h in enumerate(head))
         body = "".join(
             "<tr>" + "".join(f"<td{cls(i)}>{_cell(c)}</td>" for i, c in enumerate(r)) + "</tr>"
@@ -86,7 +89,7 @@ class Report:
     def to_html(self) -> str:
         """The whole page."""
         return (
-            "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\">"
+            '<!DOCTYPE html><html lang="en"><head><meta charset="utf-8">'
             f"<title>{html.escape(self.title)}</title><style>{_CSS}</style></head><body>"
             f"<h1>{html.escape(self.title)}</h1>" + "\n".join(self._parts) + "</body></html>"
         )

@@ -71,9 +71,15 @@ def classify(paths: list[Path], *, quiet: bool = True) -> Inputs:
     return inp
 
 
-def add_identification(rep: Report, inp: Inputs, *, mass: float, sensitivity: float | None,
-                       hammer_sensitivity: float | None, synthetic: bool = False
-                       ) -> dict[float, IdentificationResult]:
+def add_identification(
+    rep: Report,
+    inp: Inputs,
+    *,
+    mass: float,
+    sensitivity: float | None,
+    hammer_sensitivity: float | None,
+    synthetic: bool = False,
+) -> dict[float, IdentificationResult]:
     """Identify every impact recording.
 
     A table per file, and stiffness and damping versus gap with fitted curves beside
@@ -81,63 +87,120 @@ def add_identification(rep: Report, inp: Inputs, *, mass: float, sensitivity: fl
     """
     rep.heading("Identification from impact-hammer recordings")
     if synthetic:
-        rep.paragraph("VIRTUAL EXPERIMENTS: synthetic impact recordings of the paper's clamp "
-                      "(Table 1 parameters, 1 % noise, 16-bit quantisation, sensor outputs in "
-                      "volts), not measurements.", note=True)
+        rep.paragraph(
+            "VIRTUAL EXPERIMENTS: synthetic impact recordings of the paper's clamp "
+            "(Table 1 parameters, 1 % noise, 16-bit quantisation, sensor outputs in "
+            "volts), not measurements.",
+            note=True,
+        )
     rows, by_gap = [], {}
     shown: dict[str, IdentificationResult] = {}  # the first decay of each kind, for figures
     order = sorted(inp.impacts, key=lambda x: (x[2] is None, x[2] or 0.0, x[0].name))
     for f, rec, gap in order:
         hammer = "hammer" if "hammer" in rec.channels else None
         try:
-            res = identify(rec, mass, hammer=hammer, sensitivity=sensitivity,
-                           hammer_sensitivity=hammer_sensitivity)
+            res = identify(
+                rec,
+                mass,
+                hammer=hammer,
+                sensitivity=sensitivity,
+                hammer_sensitivity=hammer_sensitivity,
+            )
         except MagclampError as exc:
-            rows.append([f.name, "-" if gap is None else gap * 1e3, "-", "-", "-", "-", "-",
-                         "-", f"not identified: {exc}"])
+            rows.append(
+                [
+                    f.name,
+                    "-" if gap is None else gap * 1e3,
+                    "-",
+                    "-",
+                    "-",
+                    "-",
+                    "-",
+                    "-",
+                    f"not identified: {exc}",
+                ]
+            )
             continue
         shown.setdefault("viscous" if res.decay == "viscous" else "friction", res)
         if gap is not None and res.decay == "viscous":  # the string rig: Fig. 12's data
             by_gap[gap] = res
         iv = res.intervals.get("stiffness")
-        rows.append([f.name, "-" if gap is None else gap * 1e3, res.omega_n, res.zeta,
-                     res.stiffness, "-" if iv is None else f"{iv[0]:.0f}-{iv[1]:.0f}",
-                     res.damping, res.friction_force,
-                     f"{res.decay}, {res.method}, {len(res.hits)} hit(s)"])
-    rep.table("Identified parameters per recording (95 % interval of the stiffness).",
-              ["file", "gap (mm)", "omega_n (rad/s)", "zeta", "K (N/m)", "K interval (N/m)",
-               "C (N s/m)", "F_k (N)", "decay, method"], rows, left=1)
+        rows.append(
+            [
+                f.name,
+                "-" if gap is None else gap * 1e3,
+                res.omega_n,
+                res.zeta,
+                res.stiffness,
+                "-" if iv is None else f"{iv[0]:.0f}-{iv[1]:.0f}",
+                res.damping,
+                res.friction_force,
+                f"{res.decay}, {res.method}, {len(res.hits)} hit(s)",
+            ]
+        )
+    rep.table(
+        "Identified parameters per recording (95 % interval of the stiffness).",
+        [
+            "file",
+            "gap (mm)",
+            "omega_n (rad/s)",
+            "zeta",
+            "K (N/m)",
+            "K interval (N/m)",
+            "C (N s/m)",
+            "F_k (N)",
+            "decay, method",
+        ],
+        rows,
+        left=1,
+    )
     for kind, res in shown.items():
-        what = ("a viscous decay (the paper's Fig. 10)" if kind == "viscous" else
-                "a decay stopped by friction, where the paper's method fails (its Fig. 14); "
-                "the fit uses the acceleration, since integration cannot keep the offset "
-                "where friction holds the slave")
-        rep.figure(figures.decay_figure(decay_curves(res)),
-                   f"Decay after the first hit of {Path(res.source).name}, {what}: "
-                   "acceleration with the fitted model, and the displacement integrated "
-                   "from it with the fitted envelope and, where it applies, the peaks the "
-                   "paper's method uses.")
+        what = (
+            "a viscous decay (the paper's Fig. 10)"
+            if kind == "viscous"
+            else "a decay stopped by friction, where the paper's method fails (its Fig. 14); "
+            "the fit uses the acceleration, since integration cannot keep the offset "
+            "where friction holds the slave"
+        )
+        rep.figure(
+            figures.decay_figure(decay_curves(res)),
+            f"Decay after the first hit of {Path(res.source).name}, {what}: "
+            "acceleration with the fitted model, and the displacement integrated "
+            "from it with the fitted envelope and, where it applies, the peaks the "
+            "paper's method uses.",
+        )
     if len(by_gap) >= 4:
         g = np.array(sorted(by_gap))
         k = np.array([by_gap[x].stiffness for x in g])
         c = np.array([by_gap[x].damping for x in g])
         fit = fit_offset_exponential(g, k)
-        rep.figure(figures.gap_figure(g, k, c, fit),
-                   "Identified stiffness and damping versus gap (the paper's Fig. 12), with "
-                   f"the fit K = {fit.params[0]:.0f} + {fit.params[1]:.4g} exp(-g / "
-                   f"{fit.params[2] * 1e3:.2f} mm) N/m and its one-sigma band, beside the "
-                   "paper's Table 1.")
+        rep.figure(
+            figures.gap_figure(g, k, c, fit),
+            "Identified stiffness and damping versus gap (the paper's Fig. 12), with "
+            f"the fit K = {fit.params[0]:.0f} + {fit.params[1]:.4g} exp(-g / "
+            f"{fit.params[2] * 1e3:.2f} mm) N/m and its one-sigma band, beside the "
+            "paper's Table 1.",
+        )
     return by_gap
 
 
-def add_validation(rep: Report, inp: Inputs, *, params_for_gap, sensitivity: float | None,  # type: ignore[no-untyped-def]
-                   synthetic: bool = False) -> list[ValidationResult]:
+def add_validation(
+    rep: Report,
+    inp: Inputs,
+    *,
+    params_for_gap,
+    sensitivity: float | None,  # type: ignore[no-untyped-def]
+    synthetic: bool = False,
+) -> list[ValidationResult]:
     """Validate every master/slave recording with all models (the paper's Fig. 17)."""
     rep.heading("Validation against master/slave recordings")
     if synthetic:
-        rep.paragraph("VIRTUAL EXPERIMENTS: synthetic hand-driven recordings (accelerometers "
-                      "on master and slave, 1 % noise) made with the exact stick-slip model "
-                      "and the paper's parameters at each gap, not measurements.", note=True)
+        rep.paragraph(
+            "VIRTUAL EXPERIMENTS: synthetic hand-driven recordings (accelerometers "
+            "on master and slave, 1 % noise) made with the exact stick-slip model "
+            "and the paper's parameters at each gap, not measurements.",
+            note=True,
+        )
     out = []
     for f, rec, gap in inp.validations:
         params: ClampParameters = params_for_gap(gap)
@@ -148,19 +211,27 @@ def add_validation(rep: Report, inp: Inputs, *, params_for_gap, sensitivity: flo
             continue
         out.append(res)
         d = res.as_dict()
-        rep.table(f"{f.name}: measured slave displacement against each model "
-                  f"(K = {params.stiffness:.0f} N/m, C = {params.damping:.3g} N s/m, "
-                  f"F_k = {params.friction_force:.3g} N).",
-                  ["model", "R^2 displacement", "NRMSE", "R^2 acceleration"],
-                  [[k, v["r_squared"], v["nrmse"], v["r_squared_acceleration"]]
-                   for k, v in d["models"].items()], left=1)
-        rep.figure(figures.validation_figure(res.figure_series(), res.slave,
-                                             "measured slave (integrated)"),
+        rep.table(
+            f"{f.name}: measured slave displacement against each model "
+            f"(K = {params.stiffness:.0f} N/m, C = {params.damping:.3g} N s/m, "
+            f"F_k = {params.friction_force:.3g} N).",
+            ["model", "R^2 displacement", "NRMSE", "R^2 acceleration"],
+            [
+                [k, v["r_squared"], v["nrmse"], v["r_squared_acceleration"]]
+                for k, v in d["models"].items()
+            ],
+            left=1,
+        )
+        rep.figure(
+            figures.validation_figure(
+                res.figure_series(), res.slave, "measured slave (integrated)"
+            ),
             f"{f.name}: master displacement (top); measured and simulated slave (bottom), "
             "stick intervals of the stick-slip model shaded. The measured slave is integrated "
             f"from acceleration ({res.integration.method}, {res.integration.cutoff:g} Hz) and "
             "each simulated one high-passed the same way, as compared; the "
-            f"equivalent damping is {d.get('equivalent_damping') or 0:.0f} N s/m.")
+            f"equivalent damping is {d.get('equivalent_damping') or 0:.0f} N s/m.",
+        )
     if not out:
         rep.paragraph("No master/slave recording was given.")
     return out

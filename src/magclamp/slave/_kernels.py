@@ -153,8 +153,15 @@ def _slip_state(
 
 @numba.njit(cache=True)
 def _first_root(
-    lo: float, hi: float, e0: float, de0: float, wn: float, zeta: float, s: float,
-    sigma: float, tol: float,
+    lo: float,
+    hi: float,
+    e0: float,
+    de0: float,
+    wn: float,
+    zeta: float,
+    s: float,
+    sigma: float,
+    tol: float,
 ) -> float:
     """Root of ``sigma v`` in ``(lo, hi]`` given ``sigma v(lo) >= 0 > sigma v(hi)``.
 
@@ -178,8 +185,15 @@ def _first_root(
 
 @numba.njit(cache=True)
 def _root_of_accel(
-    lo: float, hi: float, e0: float, de0: float, wn: float, zeta: float, s: float,
-    sigma: float, tol: float,
+    lo: float,
+    hi: float,
+    e0: float,
+    de0: float,
+    wn: float,
+    zeta: float,
+    s: float,
+    sigma: float,
+    tol: float,
 ) -> float:
     """Root of ``sigma a`` in ``(lo, hi)`` given ``sigma a(lo) < 0 < sigma a(hi)`` (bisection)."""
     for _ in range(200):
@@ -378,6 +392,21 @@ def coulomb_batch(
     f_ext = np.zeros(t.shape[0])
     for i in numba.prange(prm.shape[0]):
         n_events[i] = coulomb_kernel(
-            t, u[i], f_ext, prm[i, 0], prm[i, 1], prm[i, 2], prm[i, 3], prm[i, 4],
-            init[i, 0], init[i, 1], dt, x_out[i], v_out[i], stuck_out[i], ev_t, ev_k, ev_t,
+            t,
+            u[i],
+            f_ext,
+            prm[i, 0],
+            prm[i, 1],
+            prm[i, 2],
+            prm[i, 3],
+            prm[i, 4],
+            init[i, 0],
+            init[i, 1],
+            dt,
+            x_out[i],
+            v_out[i],
+            stuck_out[i],
+            ev_t,
+            ev_k,
+            ev_t,
         )

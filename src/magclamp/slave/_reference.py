@@ -72,8 +72,13 @@ def simulate_reference(
                         tc = t1
                         break
                     target = fs if f1 > 0 else -fs
-                    tc = brentq(lambda tt, tg=target, xx=x: force(tt, xx) - tg, tc, t1,
-                                xtol=1e-15, rtol=1e-15)
+                    tc = brentq(
+                        lambda tt, tg=target, xx=x: force(tt, xx) - tg,
+                        tc,
+                        t1,
+                        xtol=1e-15,
+                        rtol=1e-15,
+                    )
                     mode = 1 if f1 > 0 else -1
                 v = 0.0
                 ev_t.append(tc)
@@ -81,8 +86,14 @@ def simulate_reference(
                 continue
             sigma = float(mode)
 
-            def rhs(tt: float, y: NDArray[np.float64], sigma: float = sigma,
-                    u0: float = u0, t0: float = t0, s: float = s) -> list[float]:
+            def rhs(
+                tt: float,
+                y: NDArray[np.float64],
+                sigma: float = sigma,
+                u0: float = u0,
+                t0: float = t0,
+                s: float = s,
+            ) -> list[float]:
                 u = u0 + s * (tt - t0)
                 return [y[1], (k * (u - y[0]) + c * (s - y[1]) - sigma * fk) / m]
 
@@ -91,8 +102,9 @@ def simulate_reference(
 
             stop.terminal = True  # type: ignore[attr-defined]
             stop.direction = -sigma  # type: ignore[attr-defined]
-            sol = solve_ivp(rhs, (tc, t1), [x, v], method=method, rtol=rtol, atol=atol,
-                            events=stop)
+            sol = solve_ivp(
+                rhs, (tc, t1), [x, v], method=method, rtol=rtol, atol=atol, events=stop
+            )
             if sol.status == 1 and sol.t_events[0].size:
                 tc = float(sol.t_events[0][0])
                 x = float(sol.y_events[0][0][0])
@@ -112,5 +124,11 @@ def simulate_reference(
         xs.append(x)
         vs.append(v)
         st.append(mode == 0)
-    return ReferenceResult(np.asarray(t, float), np.array(xs), np.array(vs), np.array(st),
-                           np.array(ev_t), np.array(ev_k, dtype=np.int8))
+    return ReferenceResult(
+        np.asarray(t, float),
+        np.array(xs),
+        np.array(vs),
+        np.array(st),
+        np.array(ev_t),
+        np.array(ev_k, dtype=np.int8),
+    )

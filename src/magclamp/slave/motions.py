@@ -95,8 +95,9 @@ def hand_motion(
     return MasterMotion(t, r1, f"hand-driven {y:g} m peak, {bw:g} Hz bandwidth, seed {seed}")
 
 
-def read_motion_channel(path: Path | str, channel: str | None, *, fs: float | None = None
-                        ) -> MasterMotion:
+def read_motion_channel(
+    path: Path | str, channel: str | None, *, fs: float | None = None
+) -> MasterMotion:
     """Read one channel of a recording as a master motion (displacement in m)."""
     from ..recordings import channel_si, read_recording
 

@@ -138,8 +138,14 @@ def periodic_orbit(
     scale = max(y, 1e-300)
 
     def cycle(z: NDArray[np.float64]) -> SimulationResult:
-        return simulate(params, t, r1, "coulomb", initial_position=float(z[0]),
-                        initial_velocity=float(z[1]) * omega)
+        return simulate(
+            params,
+            t,
+            r1,
+            "coulomb",
+            initial_position=float(z[0]),
+            initial_velocity=float(z[1]) * omega,
+        )
 
     def step(z: NDArray[np.float64]) -> NDArray[np.float64]:
         res = cycle(z)
@@ -154,8 +160,9 @@ def periodic_orbit(
         m = max(16, math.ceil(n * (period - t_s) / period) + 1)
         ts = np.linspace(t_s, period, m)
         if ts.size and ts[-1] > ts[0]:
-            part = simulate(params, ts, y * np.sin(omega * ts), "coulomb",
-                            initial_position=float(start[1]))
+            part = simulate(
+                params, ts, y * np.sin(omega * ts), "coulomb", initial_position=float(start[1])
+            )
             z = np.array([part.r2[-1], part.v2[-1] / omega])
         else:
             z = np.array([float(start[1]), 0.0])

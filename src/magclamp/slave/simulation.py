@@ -21,8 +21,11 @@ __all__ = ["Events", "SimulationResult", "simulate", "simulate_batch"]
 
 Model = Literal["coulomb", "equivalent", "none"]
 MODELS: tuple[str, ...] = ("coulomb", "equivalent", "none")
-EVENT_NAMES = {_kernels.STICK: "stick", _kernels.SLIP_FORWARD: "slip forward",
-               _kernels.SLIP_BACKWARD: "slip backward"}
+EVENT_NAMES = {
+    _kernels.STICK: "stick",
+    _kernels.SLIP_FORWARD: "slip forward",
+    _kernels.SLIP_BACKWARD: "slip backward",
+}
 
 
 @dataclass(frozen=True)
@@ -142,8 +145,9 @@ class SimulationResult:
             stuck_time += self.t[-1] - last
         return float(stuck_time / dur)
 
-    def acceleration(self, master_velocity: ArrayLike | None = None,
-                     force: ArrayLike | None = None) -> NDArray[np.float64]:
+    def acceleration(
+        self, master_velocity: ArrayLike | None = None, force: ArrayLike | None = None
+    ) -> NDArray[np.float64]:
         """Slave acceleration in m/s^2 from the simulated state: spring, damper, friction.
 
         Parameters
@@ -161,8 +165,11 @@ class SimulationResult:
             is ``C + C_eq`` and no friction force acts; for ``"none"`` only the linear terms.
         """
         p = self.params
-        v1 = (np.gradient(self.r1, self.t) if master_velocity is None
-              else np.asarray(master_velocity, dtype=float))
+        v1 = (
+            np.gradient(self.r1, self.t)
+            if master_velocity is None
+            else np.asarray(master_velocity, dtype=float)
+        )
         c, fk, stuck = p.damping, p.friction_force, self.stuck
         if self.model != "coulomb":
             fk, stuck = 0.0, np.zeros(self.t.size, dtype=bool)
@@ -202,19 +209,31 @@ class SimulationResult:
         }
 
 
-def _run_linear(t: NDArray[np.float64], r1: NDArray[np.float64], dt: float,
-                params: ClampParameters, c_rel: float, c_abs: float, x0: float, v0: float
-                ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def _run_linear(
+    t: NDArray[np.float64],
+    r1: NDArray[np.float64],
+    dt: float,
+    params: ClampParameters,
+    c_rel: float,
+    c_abs: float,
+    x0: float,
+    v0: float,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     x = np.empty_like(t)
     v = np.empty_like(t)
-    _kernels.linear_kernel(t, r1, params.mass, params.stiffness, c_rel, c_abs, x0, v0,
-                           dt, x, v)
+    _kernels.linear_kernel(t, r1, params.mass, params.stiffness, c_rel, c_abs, x0, v0, dt, x, v)
     return x, v
 
 
-def _run_coulomb(t: NDArray[np.float64], r1: NDArray[np.float64], f_ext: NDArray[np.float64],
-                 dt: float, params: ClampParameters, x0: float, v0: float
-                 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_], Events]:
+def _run_coulomb(
+    t: NDArray[np.float64],
+    r1: NDArray[np.float64],
+    f_ext: NDArray[np.float64],
+    dt: float,
+    params: ClampParameters,
+    x0: float,
+    v0: float,
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_], Events]:
     x = np.empty_like(t)
     v = np.empty_like(t)
     st = np.empty(t.size, dtype=np.bool_)
@@ -224,8 +243,23 @@ def _run_coulomb(t: NDArray[np.float64], r1: NDArray[np.float64], f_ext: NDArray
         ev_k = np.empty(cap, dtype=np.int8)
         ev_x = np.empty(cap)
         n = _kernels.coulomb_kernel(
-            t, r1, f_ext, params.mass, params.stiffness, params.damping, params.friction_force,
-            params.static_friction, x0, v0, dt, x, v, st, ev_t, ev_k, ev_x,
+            t,
+            r1,
+            f_ext,
+            params.mass,
+            params.stiffness,
+            params.damping,
+            params.friction_force,
+            params.static_friction,
+            x0,
+            v0,
+            dt,
+            x,
+            v,
+            st,
+            ev_t,
+            ev_k,
+            ev_x,
         )
         if n <= cap:
             return x, v, st, Events(ev_t[:n].copy(), ev_k[:n].copy(), ev_x[:n].copy())
@@ -300,14 +334,19 @@ def simulate(
     (17, 0.92, 0.551)
     """
     ta, ra, dt = check_time(t, r1)
-    x0 = ra[0] if initial_position is None else check_scalar(
-        "initial_position", initial_position, "m")
+    x0 = (
+        ra[0]
+        if initial_position is None
+        else check_scalar("initial_position", initial_position, "m")
+    )
     v0 = check_scalar("initial_velocity", initial_velocity, "m/s")
     f_ext = np.zeros_like(ta)
     if force is not None:
         if model != "coulomb":
-            raise InputError("`force` is supported by model='coulomb' (set friction to 0 "
-                             "for a linear response).")
+            raise InputError(
+                "`force` is supported by model='coulomb' (set friction to 0 "
+                "for a linear response)."
+            )
         _, f_ext, _ = check_time(ta, force)
     if model == "none":
         x, v = _run_linear(ta, ra, dt, params, params.damping, 0.0, x0, v0)
@@ -322,8 +361,16 @@ def simulate(
         lf = linearised_friction(params, amplitude, frequency, formula=formula)
         if not lf.moves:
             x = np.full_like(ta, x0)
-            return SimulationResult(ta, ra, x, np.zeros_like(ta), np.ones(ta.size, bool),
-                                    "equivalent", params, equivalent=lf)
+            return SimulationResult(
+                ta,
+                ra,
+                x,
+                np.zeros_like(ta),
+                np.ones(ta.size, bool),
+                "equivalent",
+                params,
+                equivalent=lf,
+            )
         ceq = lf.equivalent_damping or 0.0
         if coupling == "paper":
             c_rel, c_abs = params.damping + ceq, 0.0
@@ -332,8 +379,9 @@ def simulate(
         else:
             raise InputError(f"`coupling` must be 'paper' or 'grounded'; got {coupling!r}.")
         x, v = _run_linear(ta, ra, dt, params, c_rel, c_abs, x0, v0)
-        return SimulationResult(ta, ra, x, v, np.zeros(ta.size, bool), "equivalent", params,
-                                equivalent=lf)
+        return SimulationResult(
+            ta, ra, x, v, np.zeros(ta.size, bool), "equivalent", params, equivalent=lf
+        )
     if model == "coulomb":
         if params.static_friction == 0.0 and force is None:
             x, v = _run_linear(ta, ra, dt, params, params.damping, 0.0, x0, v0)
@@ -405,10 +453,14 @@ def simulate_batch(
         raise InputError("`r1` must be finite.")
     n = max(len(plist), u.shape[0])
     if len(plist) not in (1, n) or u.shape[0] not in (1, n):
-        raise InputError(f"got {len(plist)} parameter sets and {u.shape[0]} signals; "
-                         "give one of either, or equally many.")
-    prm = np.array([[p.mass, p.stiffness, p.damping, p.friction_force, p.static_friction]
-                    for p in plist], dtype=float)
+        raise InputError(
+            f"got {len(plist)} parameter sets and {u.shape[0]} signals; "
+            "give one of either, or equally many."
+        )
+    prm = np.array(
+        [[p.mass, p.stiffness, p.damping, p.friction_force, p.static_friction] for p in plist],
+        dtype=float,
+    )
     prm = np.broadcast_to(prm, (n, 5)).copy()
     u = np.ascontiguousarray(np.broadcast_to(u, (n, ta.size)))
     init = np.column_stack([u[:, 0], np.zeros(n)])

@@ -336,15 +336,30 @@ def steady_state(
             orb_rest = periodic_orbit(params, y, f, samples_per_cycle=samples_per_cycle)
             orb = orb_rest
             if regime == "continuous" and exact is not None and t_top is not None:
-                orb = periodic_orbit(params, y, f, samples_per_cycle=samples_per_cycle,
-                                     start=(t_top, exact))
+                orb = periodic_orbit(
+                    params, y, f, samples_per_cycle=samples_per_cycle, start=(t_top, exact)
+                )
             rest = orb_rest.slave_amplitude
             sim = orb.slave_amplitude
-            coexist = bool(orb_rest.stops_per_cycle != orb.stops_per_cycle
-                           or abs(rest - sim) > 1e-6 * sim)
+            coexist = bool(
+                orb_rest.stops_per_cycle != orb.stops_per_cycle or abs(rest - sim) > 1e-6 * sim
+            )
             stops, stick, lag = orb.stops_per_cycle, orb.stick_fraction, orb.max_lag
-    return SteadyState(regime, exact, eq.slave_amplitude, pf.slave_amplitude, sim, y, f, params,
-                       stops, stick, lag, rest, coexist)
+    return SteadyState(
+        regime,
+        exact,
+        eq.slave_amplitude,
+        pf.slave_amplitude,
+        sim,
+        y,
+        f,
+        params,
+        stops,
+        stick,
+        lag,
+        rest,
+        coexist,
+    )
 
 
 @dataclass(frozen=True)
@@ -375,9 +390,7 @@ class RegimeMap:
         return np.vectorize(lut.__getitem__)(self.regime)
 
 
-def regime_map(
-    params: ClampParameters, frequency: np.ndarray, amplitude: np.ndarray
-) -> RegimeMap:
+def regime_map(params: ClampParameters, frequency: np.ndarray, amplitude: np.ndarray) -> RegimeMap:
     """Classify the steady motion over a frequency x master-amplitude grid.
 
     Parameters
@@ -428,8 +441,13 @@ class AmplitudeSweep:
     paper_formula: NDArray[np.float64]
 
 
-def amplitude_sweep(params: ClampParameters, amplitude: float, frequency: ArrayLike, *,
-                    samples_per_cycle: int = 2000) -> AmplitudeSweep:
+def amplitude_sweep(
+    params: ClampParameters,
+    amplitude: float,
+    frequency: ArrayLike,
+    *,
+    samples_per_cycle: int = 2000,
+) -> AmplitudeSweep:
     """:func:`steady_state` and :func:`linearised_friction` over a frequency grid.
 
     Parameters
@@ -450,10 +468,13 @@ def amplitude_sweep(params: ClampParameters, amplitude: float, frequency: ArrayL
     rows = []
     for f in fr:
         s = steady_state(params, amplitude, float(f), samples_per_cycle=samples_per_cycle)
-        rows.append((np.nan if s.amplitude_exact is None else s.amplitude_exact,
-                     np.nan if s.amplitude_simulated is None else s.amplitude_simulated,
-                     linearised_friction(params, amplitude, float(f)).slave_amplitude,
-                     linearised_friction(params, amplitude, float(f),
-                                         formula="paper").slave_amplitude))
+        rows.append(
+            (
+                np.nan if s.amplitude_exact is None else s.amplitude_exact,
+                np.nan if s.amplitude_simulated is None else s.amplitude_simulated,
+                linearised_friction(params, amplitude, float(f)).slave_amplitude,
+                linearised_friction(params, amplitude, float(f), formula="paper").slave_amplitude,
+            )
+        )
     cols = np.array(rows, dtype=float).reshape(-1, 4).T
     return AmplitudeSweep(fr, float(amplitude), *cols)

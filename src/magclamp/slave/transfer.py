@@ -103,7 +103,10 @@ def equivalent_transfer_function(
 
 
 def frequency_response(
-    params: ClampParameters, frequency: ArrayLike, *, equivalent_damping: float = 0.0,
+    params: ClampParameters,
+    frequency: ArrayLike,
+    *,
+    equivalent_damping: float = 0.0,
     coupling: Coupling = "paper",
 ) -> NDArray[np.complex128]:
     """Complex frequency response ``R2/R1`` at frequencies in Hz.
