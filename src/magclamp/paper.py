@@ -204,7 +204,8 @@ def errata() -> list[dict[str, str]]:
         },
         {
             "where": "Eq. (11)-(12)",
-            "what": "sqrt(4 pi^2 + delta^2) / T is omega_n, not omega_d (delta = zeta omega_n T and "
+            "what": "sqrt(4 pi^2 + delta^2) / T is omega_n, not omega_d (delta = zeta omega_n T "
+            "and "
             "2 pi = omega_d T give 4 pi^2 + delta^2 = omega_n^2 T^2); Eq. (12) then divides "
             "by sqrt(1 - zeta^2) once more, overestimating omega_n by that factor: 1e-5 at "
             "zeta = 0.0045, 0.5 % at zeta = 0.1. method='paper' reproduces it as printed.",

@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
+from ..slave import MODELS
 from ..units import parse_quantity
 from ._util import (
     common,
@@ -328,7 +329,7 @@ def register(sub: Any) -> None:
     s.add_argument("--channel", default=None, help="column of the master in FILE")
     s.add_argument("--duration", default=None, help="duration of a generated motion (s)")
     s.add_argument("--fs", default=None, help="sample rate (Hz): generator, or FILE without time")
-    s.add_argument("--model", default="coulomb", choices=["coulomb", "equivalent", "none"])
+    s.add_argument("--model", default="coulomb", choices=list(MODELS))
     s.add_argument(
         "--equivalent-amplitude",
         default=None,

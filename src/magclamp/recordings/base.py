@@ -199,17 +199,22 @@ def channel_si(
     elif unit.lower() in ("v", "volt", "volts"):
         raise RecordingError(f"{rec.source}: channel {key!r} is in volts; give its sensitivity.")
     else:
-        try:
-            factor = float(
-                _registry()
-                .Quantity(1.0, _pint_unit(unit))
-                .to(SI_OF_KIND[kind].replace("^", "**"))
-                .magnitude
-            )
-        except (pint.DimensionalityError, pint.UndefinedUnitError, ValueError):
+        factor = None
+        # LabVIEW writes unit labels such as "Newtons": retry a label pint does not know in
+        # lower case ("newtons"), never guessing further
+        for label in dict.fromkeys((unit, unit.lower())):
+            try:
+                q = _registry().Quantity(1.0, _pint_unit(label))
+                factor = float(q.to(SI_OF_KIND[kind].replace("^", "**")).magnitude)
+                break
+            except pint.UndefinedUnitError:
+                continue
+            except (pint.DimensionalityError, ValueError):
+                break
+        if factor is None:
             raise RecordingError(
                 f"{rec.source}: channel {key!r} is in {unit!r}, not a unit of {kind}."
-            ) from None
+            )
         out = x * factor
     if check_clipping:
         refuse_clipped(rec.source, key, x)

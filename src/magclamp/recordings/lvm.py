@@ -41,9 +41,13 @@ def read_lvm(path: Path, *, fs: float | None = None) -> Recording:
     names = [str(n).strip() for n in seg.get("Channel names", [])]
     if arr.ndim != 2 or arr.shape[0] < 2:
         raise RecordingError(f"{src}: needs at least 2 samples; got {arr.shape[0]}.")
+    if names and names[-1] == "Comment":  # free text, not a channel
+        names = names[:-1]
+    if arr.shape[1] < len(names):
+        raise RecordingError(
+            f"{src}: {len(names)} channels named, {arr.shape[1]} columns of data."
+        )
     arr = arr[:, : len(names)]
-    if names and names[-1] == "Comment":
-        names, arr = names[:-1], arr[:, :-1]
     labels = [str(u).strip() for u in seg.get("Y_Unit_Label", [])]
     t: NDArray[np.float64]
     if names and names[0] == "X_Value":

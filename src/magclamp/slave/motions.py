@@ -8,7 +8,6 @@ from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy import signal
 
 from .._validation import check_scalar
 from ..errors import InputError
@@ -61,6 +60,8 @@ def chirp(amplitude: float, f0: float, f1: float, duration: float, fs: float) ->
     a = check_scalar("f0", f0, "Hz", gt=0.0)
     b = check_scalar("f1", f1, "Hz", gt=0.0)
     t = _grid(duration, fs)
+    from scipy import signal
+
     r1 = y * signal.chirp(t, f0=a, t1=t[-1], f1=b, method="linear", phi=-90.0)
     return MasterMotion(t, r1, f"chirp {y:g} m, {a:g}-{b:g} Hz")
 
@@ -85,6 +86,8 @@ def hand_motion(
     t = _grid(duration, fs)
     f = check_scalar("fs", fs, "Hz", gt=2.0 * bw)
     rng = np.random.default_rng(seed)
+    from scipy import signal
+
     sos = signal.butter(4, bw, fs=f, output="sos")
     pad = int(3 * f / bw)
     x = signal.sosfiltfilt(sos, rng.standard_normal(t.size + 2 * pad))[pad:-pad]

@@ -1,0 +1,137 @@
+"""The import rules of docs/architecture.md: each floor imports only the floors below it.
+
+Every import in every module is read with ``ast`` (those inside functions too) and
+resolved to the unit it names; a unit may import its own modules, the ground floor, and
+units of lower floors. The rule table is here, and docs/architecture.md shows the same.
+"""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+SRC = Path(__file__).resolve().parents[1] / "src" / "magclamp"
+
+#: Floor of each unit (a subpackage, or a module of the package's top level).
+FLOORS: dict[str, int] = {
+    **dict.fromkeys(
+        [
+            "errors",
+            "units",
+            "_validation",
+            "atomic",
+            "sampling",
+            "curves",
+            "parameters",
+            "metrics",
+            "paper",
+        ],
+        0,
+    ),
+    "magnets": 1,
+    "recordings": 1,
+    "slave": 2,
+    "identification": 3,
+    "planar": 3,
+    "validation": 4,
+    "synth": 4,
+    "toolpath": 4,
+    "sweep": 5,
+    "report": 6,
+    "cli": 7,
+}
+
+
+def _unit(module: str) -> str | None:
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 and parts[0] == "magclamp" else None
+
+
+def imported_units(module: str, source: str, is_package: bool = False) -> list[tuple[int, str]]:
+    """(line, unit) for every magclamp unit that ``source`` (module ``module``) imports."""
+    pkg = module.split(".") if is_package else module.split(".")[:-1]
+    out = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.Import):
+            targets = [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = pkg[: len(pkg) - node.level + 1]
+                stem = ".".join(base + ([node.module] if node.module else []))
+            else:
+                stem = node.module or ""
+            targets = [stem] if node.module else [f"{stem}.{a.name}" for a in node.names]
+        else:
+            continue
+        for t in targets:
+            u = _unit(t)
+            if u is not None:
+                out.append((node.lineno, u))
+    return out
+
+
+def violations(module: str, source: str, is_package: bool = False) -> list[str]:
+    """Imports of ``module`` that break the floor rules, as readable lines."""
+    own = _unit(module)
+    if own is None:  # magclamp/__init__.py: the public face imports any floor
+        return []
+    mine = FLOORS[own]
+    bad = []
+    for line, u in imported_units(module, source, is_package):
+        if u == own or u == "__version__":
+            continue
+        theirs = FLOORS.get(u)
+        if theirs is None:
+            bad.append(f"{module}:{line} imports {u!r}, which has no floor in FLOORS")
+        elif theirs > mine or (theirs == mine and mine != 0):
+            bad.append(f"{module}:{line} (floor {mine}) imports {u} (floor {theirs})")
+    return bad
+
+
+def _modules() -> list[tuple[str, Path, bool]]:
+    out = []
+    for f in sorted(SRC.rglob("*.py")):
+        rel = f.relative_to(SRC.parent).with_suffix("")
+        parts = list(rel.parts)
+        is_pkg = parts[-1] == "__init__"
+        if is_pkg:
+            parts = parts[:-1]
+        out.append((".".join(parts), f, is_pkg))
+    return out
+
+
+def test_every_unit_has_a_floor():
+    units = {_unit(m) for m, _, _ in _modules()} - {None}
+    assert units <= set(FLOORS), units - set(FLOORS)
+
+
+@pytest.mark.parametrize("module,path,is_pkg", _modules(), ids=lambda v: str(v))
+def test_module_imports_only_lower_floors(module, path, is_pkg):
+    assert violations(module, path.read_text(encoding="utf-8"), is_pkg) == []
+
+
+def test_the_rule_catches_a_lower_floor_importing_a_higher_one():
+    # round trip of the checker itself: a kernel reaching up into the report must fail
+    src = "from ..report import figures\n\ndef f():\n    from ..cli import main\n"
+    bad = violations("magclamp.slave.fake", src)
+    assert len(bad) == 2 and "imports report" in bad[0] and "imports cli" in bad[1]
+    # and two units of one floor must not lean on each other
+    assert violations("magclamp.magnets.fake", "from ..recordings import Recording\n")
+    assert violations("magclamp.slave.fake", "from ..errors import InputError\n") == []
+
+
+def test_architecture_doc_names_every_unit():
+    doc = (SRC.parents[1] / "docs" / "architecture.md").read_text(encoding="utf-8")
+    missing = [u for u in FLOORS if f"`{u}" not in doc]
+    assert missing == []
+
+
+def test_cli_choices_are_the_library_registries():
+    # the CLI keeps its own tuple so that `magclamp --help` does not import scipy.stats;
+    # it must name exactly what the library registers
+    from magclamp.cli._util import METHOD_CHOICES
+    from magclamp.identification.pipeline import METHOD_NAMES
+
+    assert tuple(METHOD_CHOICES) == tuple(METHOD_NAMES)

@@ -1,0 +1,130 @@
+"""Recording formats behind one registry: every writer round-trips through its reader,
+and LabVIEW LVM files read as LabVIEW writes them."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from magclamp.errors import RecordingError
+from magclamp.recordings import (
+    FORMATS,
+    SUFFIXES,
+    Recording,
+    channel_si,
+    read_recording,
+    write_recording,
+)
+
+# The header layout of a LabVIEW "Write to Measurement File" export with decimal commas
+# and no X column (the layout of lvm-read's own short.lvm sample); the samples are ours.
+LVM_NO_X = """LabVIEW Measurement\t
+Writer_Version\t2
+Reader_Version\t2
+Separator\tTab
+Decimal_Separator\t,
+Multi_Headings\tYes
+X_Columns\tNo
+Time_Pref\tAbsolute
+Operator\tmagclamp
+Date\t2026/12/14
+Time\t09:51:39,19
+***End_of_Header***\t
+\t
+Channels\t2\t\t
+Samples\t4\t4\t
+Date\t2026/12/14\t2026/12/14\t
+Time\t09:51:40,72\t09:51:40,72\t
+Y_Unit_Label\tNewtons\tm/s^2\t
+X_Dimension\tTime\tTime\t
+X0\t0,0000000000000000E+0\t0,0000000000000000E+0\t
+Delta_X\t3,906250E-5\t3,906250E-5\t
+***End_of_Header***\t\t\t
+X_Value\tExcitation (Trigger)\tResponse (Trigger)\tComment
+\t0,914018\t1,204792
+\t0,537321\t1,208403
+\t0,616905\t1,213915
+\t-0,895449\t1,212205
+"""
+
+LVM_WITH_X = """LabVIEW Measurement\t
+Writer_Version\t2
+Separator\tTab
+Decimal_Separator\t.
+X_Columns\tOne
+***End_of_Header***\t
+\t
+Channels\t1\t
+Samples\t3\t
+Y_Unit_Label\tV\t
+X_Dimension\tTime\t
+X0\t0.0\t
+Delta_X\t0.001\t
+***End_of_Header***\t\t
+X_Value\tslave\tComment
+0.000\t0.25
+0.001\t-0.5
+0.002\t0.125
+"""
+
+
+def test_lvm_decimal_commas_and_delta_x(tmp_path):
+    p = tmp_path / "hit.lvm"
+    p.write_text(LVM_NO_X, encoding="utf-8")
+    rec = read_recording(p)
+    assert list(rec.channels) == ["Excitation (Trigger)", "Response (Trigger)"]
+    # decimal commas read as the header declares: 0,914018 is 0.914018, never 914018
+    np.testing.assert_array_equal(
+        rec.channels["Excitation (Trigger)"], [0.914018, 0.537321, 0.616905, -0.895449]
+    )
+    np.testing.assert_allclose(rec.t, np.arange(4) * 3.90625e-5, rtol=0, atol=1e-18)
+    assert rec.fs == pytest.approx(25600.0, rel=1e-12)  # 1 / 3.90625e-5
+    # LabVIEW's "Newtons" label is a unit of force (1:1 to N)
+    _, f = channel_si(rec, "Excitation (Trigger)", "force", check_clipping=False)
+    np.testing.assert_array_equal(f, rec.channels["Excitation (Trigger)"])
+    assert not (tmp_path / "hit.lvm.pkl").exists()  # lvm_read.read would leave a pickle
+
+
+def test_lvm_time_from_its_x_column(tmp_path):
+    p = tmp_path / "decay.lvm"
+    p.write_text(LVM_WITH_X, encoding="utf-8")
+    rec = read_recording(p)
+    np.testing.assert_array_equal(rec.t, [0.0, 0.001, 0.002])
+    np.testing.assert_array_equal(rec.channels["slave"], [0.25, -0.5, 0.125])
+    assert rec.units["slave"] == "V"
+
+
+def test_lvm_not_lvm_is_refused_with_the_file_named(tmp_path):
+    p = tmp_path / "bad.lvm"
+    p.write_text("this is not\na measurement\n", encoding="utf-8")
+    with pytest.raises(RecordingError, match="bad.lvm"):
+        read_recording(p)
+
+
+@pytest.mark.parametrize("fmt", [f for f in FORMATS if f.writer], ids=lambda f: f.name)
+def test_every_writer_round_trips_through_its_reader(tmp_path, fmt):
+    t = np.arange(50) / 1000.0
+    rec = Recording(
+        t,
+        {"slave": np.sin(40 * t), "hammer": np.cos(9 * t)},
+        {"slave": "V", "hammer": "N"},
+        "round trip",
+    )
+    p = tmp_path / f"rec{fmt.suffixes[0]}"
+    write_recording(rec, p)
+    back = read_recording(p)
+    assert set(back.channels) == {"slave", "hammer"}
+    # text formats keep what they print, half a unit of the last digit: CSV 9 significant
+    # digits (5e-9 relative), UFF 58 ASCII 12 (5e-12); TDMS and MAT keep every bit
+    rtol = {"CSV": 5e-9, "UFF 58": 5e-12}.get(fmt.name, 0.0)
+    for k in rec.channels:
+        np.testing.assert_allclose(back.channels[k], rec.channels[k], rtol=rtol, atol=1e-300)
+    np.testing.assert_allclose(back.t, t, rtol=0, atol=1e-12)
+
+
+def test_registry_is_the_one_list_of_suffixes(tmp_path):
+    assert SUFFIXES == tuple(s for f in FORMATS for s in f.suffixes)
+    p = tmp_path / "x.wav"
+    p.write_bytes(b"RIFF")
+    with pytest.raises(RecordingError, match=r"\.lvm"):  # the message lists the registry
+        read_recording(p)
