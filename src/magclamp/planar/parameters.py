@@ -1,0 +1,206 @@
+"""Parameters of the slave in the plane: mass, inertia, magnetic stiffness, contact."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .._validation import check_scalar
+from ..errors import ModelNotAvailableError, ParameterError
+from ..parameters import ClampParameters
+
+__all__ = ["CONTACTS", "PlanarParameters"]
+
+Contact = Literal["disc", "annulus", "pads", "ellipsoid"]
+#: Contact models the planar simulator solves.
+CONTACTS: tuple[str, ...] = ("disc", "annulus", "ellipsoid")
+
+
+@dataclass(frozen=True)
+class PlanarParameters:
+    """The planar slave (x, y, theta about the cutter axis), SI units.
+
+    Parameters
+    ----------
+    mass : float
+        Slave mass in kg, > 0.
+    inertia : float
+        Moment of inertia about the cutter axis in kg m^2, > 0.
+    stiffness : float
+        Lateral magnetic stiffness ``K_r`` in N/m, > 0 (x and y alike).
+    rotational_stiffness : float
+        Magnetic stiffness about the cutter axis ``K_theta`` in N m/rad, > 0.
+    damping : float
+        Translational viscous damping in N s/m, >= 0.
+    rotational_damping : float
+        Rotational viscous damping in N m s/rad, >= 0.
+    friction_force : float
+        Kinetic friction ``mu_k N`` in N, >= 0.
+    static_friction_force : float, optional
+        Static friction ``mu_s N`` in N, >= the kinetic one (default: equal).
+    contact : {"disc", "annulus", "ellipsoid"}
+        The pad's limit surface: a uniform disc of ``contact_radius`` (exact closed form),
+        an annulus between ``inner_radius`` and ``contact_radius`` (exact, two discs), or
+        the ellipsoid ``(F/(mu N))^2 + (M/M_max)^2 <= 1`` with the disc's ``M_max``
+        (a labelled approximation: it overstates a disc's combined capacity by up to 7 %).
+    contact_radius : float
+        Outer radius of the pad in m, > 0.
+    inner_radius : float
+        Inner radius of an annulus in m, ``0 <= inner < contact_radius``.
+    gravity : (float, float)
+        In-plane part of gravity in m/s^2 (a vertical panel: ``(0, -9.81)``).
+    coupling : {"relative", "grounded"}
+        Damping between master and slave (Eq. 7) or to the panel.
+    stiffness_matrix : (3, 3) array_like, optional
+        The full in-plane stiffness (N/m, N/rad, N m/rad), symmetric positive definite;
+        replaces ``stiffness`` and ``rotational_stiffness`` when given.
+    pull_out_offset : float, optional
+        Offset in m past which the magnets' lateral force falls (the peak of the restoring
+        force): a run that exceeds it is flagged ``lost_coupling``.
+    skip_angle : float, optional
+        Rotation in rad past which the restoring torque falls (the slave skips).
+
+    Examples
+    --------
+    >>> p = PlanarParameters(mass=0.67, inertia=1.2e-3, stiffness=14967.0,
+    ...                      rotational_stiffness=30.0, damping=0.909, friction_force=11.3,
+    ...                      contact_radius=0.04)
+    >>> round(p.max_torque, 4)  # 2/3 mu N R of a uniform disc
+    0.3013
+    """
+
+    mass: float
+    inertia: float
+    stiffness: float
+    rotational_stiffness: float
+    damping: float = 0.0
+    rotational_damping: float = 0.0
+    friction_force: float = 0.0
+    static_friction_force: float | None = None
+    contact: Contact = "disc"
+    contact_radius: float = 0.04
+    inner_radius: float = 0.0
+    gravity: tuple[float, float] = (0.0, 0.0)
+    coupling: Literal["relative", "grounded"] = "relative"
+    stiffness_matrix: NDArray[np.float64] | None = field(default=None, repr=False)
+    pull_out_offset: float | None = None
+    skip_angle: float | None = None
+
+    def __post_init__(self) -> None:
+        check_scalar("mass", self.mass, "kg", gt=0.0)
+        check_scalar("inertia", self.inertia, "kg m^2", gt=0.0)
+        check_scalar("stiffness", self.stiffness, "N/m", gt=0.0)
+        check_scalar("rotational_stiffness", self.rotational_stiffness, "N m/rad", gt=0.0)
+        check_scalar("damping", self.damping, "N s/m", ge=0.0)
+        check_scalar("rotational_damping", self.rotational_damping, "N m s/rad", ge=0.0)
+        fk = check_scalar("friction_force", self.friction_force, "N", ge=0.0)
+        if self.static_friction_force is not None:
+            fs = check_scalar("static_friction_force", self.static_friction_force, "N", ge=0.0)
+            if fs < fk:
+                raise ParameterError(
+                    f"`static_friction_force` must be >= `friction_force` ({fk!r} N); "
+                    f"got {fs!r} N."
+                )
+        if self.contact == "pads":
+            raise ModelNotAvailableError(
+                "contact='pads' (point pads, a faceted limit surface) is not implemented yet; "
+                "use 'disc', 'annulus' or 'ellipsoid'."
+            )
+        if self.contact not in CONTACTS:
+            raise ParameterError(
+                f"`contact` must be one of {', '.join(CONTACTS)}; got {self.contact!r}."
+            )
+        r = check_scalar("contact_radius", self.contact_radius, "m", gt=0.0)
+        ri = check_scalar("inner_radius", self.inner_radius, "m", ge=0.0)
+        if ri >= r:
+            raise ParameterError(
+                f"`inner_radius` must be < `contact_radius` ({r!r} m); got {ri!r} m."
+            )
+        g = np.asarray(self.gravity, dtype=float)
+        if g.shape != (2,) or not np.isfinite(g).all():
+            raise ParameterError(
+                f"`gravity` must be an (x, y) pair in m/s^2; got {self.gravity!r}."
+            )
+        if self.coupling not in ("relative", "grounded"):
+            raise ParameterError(
+                f"`coupling` must be 'relative' or 'grounded'; got {self.coupling!r}."
+            )
+        if self.stiffness_matrix is not None:
+            k = np.asarray(self.stiffness_matrix, dtype=float)
+            if k.shape != (3, 3) or not np.isfinite(k).all():
+                raise ParameterError("`stiffness_matrix` must be a finite 3x3 array.")
+            if not np.allclose(k, k.T, rtol=1e-9, atol=0.0):
+                raise ParameterError("`stiffness_matrix` must be symmetric.")
+            if np.linalg.eigvalsh(k).min() <= 0.0:
+                raise ParameterError("`stiffness_matrix` must be positive definite.")
+            object.__setattr__(self, "stiffness_matrix", k)
+        for name in ("pull_out_offset", "skip_angle"):
+            v = getattr(self, name)
+            if v is not None:
+                check_scalar(name, v, "m" if name == "pull_out_offset" else "rad", gt=0.0)
+
+    @property
+    def static_friction(self) -> float:
+        """Static friction force ``mu_s N`` in N."""
+        return (
+            self.friction_force
+            if self.static_friction_force is None
+            else float(self.static_friction_force)
+        )
+
+    @property
+    def k_matrix(self) -> NDArray[np.float64]:
+        """The 3x3 in-plane stiffness used by the simulator."""
+        if self.stiffness_matrix is not None:
+            return np.array(self.stiffness_matrix, dtype=float)
+        return np.diag([self.stiffness, self.stiffness, self.rotational_stiffness])
+
+    @property
+    def max_torque(self) -> float:
+        """Kinetic friction torque of pure spin, N m.
+
+        ``2/3 mu N R`` for a disc (and the ellipsoid, which takes the disc's),
+        ``2/3 mu N (R_o^3 - R_i^3)/(R_o^2 - R_i^2)`` for an annulus.
+        """
+        r, ri = self.contact_radius, self.inner_radius
+        return 2.0 / 3.0 * self.friction_force * (r**3 - ri**3) / (r**2 - ri**2)
+
+    @property
+    def dead_band(self) -> float:
+        """``mu_s N / K``: the offset static friction can hold against the magnets, m."""
+        return self.static_friction / self.stiffness
+
+    @classmethod
+    def from_clamp(
+        cls,
+        clamp: ClampParameters,
+        *,
+        inertia: float,
+        rotational_stiffness: float,
+        contact_radius: float,
+        rotational_damping: float | None = None,
+        **kw: object,
+    ) -> PlanarParameters:
+        """The planar slave of a 1-D clamp plus its geometry.
+
+        Without ``rotational_damping`` the rotational mode gets the translational damping
+        ratio: ``c_theta = 2 zeta sqrt(K_theta I)``.
+        """
+        if rotational_damping is None:
+            rotational_damping = 2.0 * clamp.zeta * math.sqrt(rotational_stiffness * inertia)
+        return cls(
+            mass=clamp.mass,
+            inertia=inertia,
+            stiffness=clamp.stiffness,
+            rotational_stiffness=rotational_stiffness,
+            damping=clamp.damping,
+            rotational_damping=rotational_damping,
+            friction_force=clamp.friction_force,
+            static_friction_force=clamp.static_friction_force,
+            contact_radius=contact_radius,
+            **kw,  # type: ignore[arg-type]
+        )

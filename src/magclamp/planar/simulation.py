@@ -1,0 +1,279 @@
+"""``simulate_planar``: the slave's in-plane motion under a sampled master pose."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..errors import InputError
+from . import _kernels
+from .parameters import PlanarParameters
+
+__all__ = ["PlanarEvents", "PlanarResult", "simulate_planar"]
+
+_KIND = {"disc": _kernels.DISC, "annulus": _kernels.ANNULUS, "ellipsoid": _kernels.ELLIPSOID}
+EVENT_NAMES = {
+    _kernels.STOP: "stop",
+    _kernels.RELEASE: "release",
+    _kernels.LOST: "lost coupling",
+    _kernels.SKIP: "rotational skip",
+}
+#: Limits that keep a call finite: steps per call and events stored.
+MAX_STEPS = 200_000_000
+MAX_EVENTS = 1_000_000
+
+
+@dataclass(frozen=True)
+class PlanarEvents:
+    """Stops, releases, loss of coupling and rotational skips, each with its time (s)."""
+
+    time: NDArray[np.float64]
+    kind: NDArray[np.int64]
+
+    def __len__(self) -> int:
+        return int(self.time.size)
+
+    def names(self) -> list[str]:
+        """Readable name of each event."""
+        return [EVENT_NAMES[int(k)] for k in self.kind]
+
+    def as_list(self) -> list[dict[str, Any]]:
+        """JSON-ready list of ``{"time", "kind"}``."""
+        return [
+            {"time": float(tk), "kind": nm} for tk, nm in zip(self.time, self.names(), strict=True)
+        ]
+
+
+@dataclass(frozen=True)
+class PlanarResult:
+    """The slave's motion in the plane, SI units.
+
+    Attributes
+    ----------
+    t : ndarray, shape (n,)
+        Sample times in s.
+    master : ndarray, shape (n, 3)
+        Master pose (x, y in m, theta in rad).
+    pose, velocity : ndarray, shape (n, 3)
+        Slave pose and twist (m, rad; m/s, rad/s).
+    stuck : ndarray of bool, shape (n,)
+        The whole slave at rest on the panel, held by static friction.
+    events : PlanarEvents
+    work_in, stored, friction_dissipation, damping_dissipation : ndarray, shape (n,)
+        Energy account in J from the start: work done by the master, stored energy change
+        (kinetic, magnetic, gravity) and what friction and damping dissipated.
+    lost_coupling : bool
+        The offset passed the pull-out offset or the rotation the skip angle.
+    converged : bool
+        The run reached the end within its step and event limits.
+    params : PlanarParameters
+    substeps : int
+        Time steps per sample interval.
+    """
+
+    t: NDArray[np.float64]
+    master: NDArray[np.float64]
+    pose: NDArray[np.float64]
+    velocity: NDArray[np.float64]
+    stuck: NDArray[np.bool_]
+    events: PlanarEvents
+    work_in: NDArray[np.float64]
+    stored: NDArray[np.float64]
+    friction_dissipation: NDArray[np.float64]
+    damping_dissipation: NDArray[np.float64]
+    lost_coupling: bool
+    converged: bool
+    params: PlanarParameters
+    substeps: int
+
+    @property
+    def error(self) -> NDArray[np.float64]:
+        """``pose - master`` (m, m, rad)."""
+        return self.pose - self.master
+
+    @property
+    def max_error(self) -> float:
+        """Largest in-plane distance between slave and master, m."""
+        e = self.error
+        return float(np.max(np.hypot(e[:, 0], e[:, 1])))
+
+    @property
+    def max_rotation(self) -> float:
+        """Largest rotation of the slave relative to the master, rad."""
+        return float(np.max(np.abs(self.error[:, 2])))
+
+    @property
+    def residual_offset(self) -> float:
+        """Distance between slave and master at the end, m."""
+        e = self.error[-1]
+        return float(math.hypot(e[0], e[1]))
+
+    @property
+    def stick_fraction(self) -> float:
+        """Fraction of the samples at which the slave is stuck."""
+        return float(np.mean(self.stuck))
+
+    @property
+    def energy_residual(self) -> float:
+        """``work_in - stored - dissipated`` at the end, J (the integration error)."""
+        return float(
+            self.work_in[-1]
+            - self.stored[-1]
+            - self.friction_dissipation[-1]
+            - self.damping_dissipation[-1]
+        )
+
+    def summary(self) -> dict[str, Any]:
+        """JSON-ready summary in SI (the keys of ``magclamp simulate --planar --json``)."""
+        return {
+            "max_error": self.max_error,
+            "max_rotation": self.max_rotation,
+            "stick_fraction": self.stick_fraction,
+            "lost_coupling": self.lost_coupling,
+            "residual_offset": self.residual_offset,
+            "converged": self.converged,
+            "events": self.events.as_list(),
+        }
+
+
+def _as_pose(name: str, a: ArrayLike | None, default: NDArray[np.float64]) -> NDArray[np.float64]:
+    if a is None:
+        return default.copy()
+    v = np.asarray(a, dtype=float).ravel()
+    if v.size == 2:
+        v = np.r_[v, 0.0]
+    if v.shape != (3,) or not np.isfinite(v).all():
+        raise InputError(f"`{name}` must be finite (x, y[, theta]); got {a!r}.")
+    return v
+
+
+def simulate_planar(
+    params: PlanarParameters,
+    t: ArrayLike,
+    master: ArrayLike,
+    initial_pose: ArrayLike | None = None,
+    initial_velocity: ArrayLike | None = None,
+    *,
+    substeps: int | None = None,
+) -> PlanarResult:
+    """Simulate the slave in the plane: translation, rotation, true stick.
+
+    Parameters
+    ----------
+    params : PlanarParameters
+    t : array_like, shape (n,)
+        Sample times in s, strictly increasing.
+    master : array_like, shape (n, 3) or (n, 2)
+        Master pose x, y (m) and theta (rad; 0 when only two columns), linear between
+        samples.
+    initial_pose, initial_velocity : array_like, optional
+        The slave's start; default at rest at ``master[0]``.
+    substeps : int, optional
+        Time steps per sample interval; default so that a step is at most 1e-4 s.
+
+    Returns
+    -------
+    PlanarResult
+
+    Notes
+    -----
+    ``M q'' = -K (q - P) - C (q' - P') + m g + W_fric`` with the friction wrench in the
+    contact's limit surface (planar notes, sections 1-3). Each step (Moreau's midpoint
+    scheme, damping implicit) solves the friction impulse exactly: when the wrench needed
+    to hold the slave lies in the static limit surface the slave does not move at all,
+    otherwise the twist after the step satisfies the maximum-dissipation condition of
+    the kinetic surface. The scheme is first order; the event times are those of the
+    steps.
+
+    Examples
+    --------
+    >>> p = PlanarParameters(mass=0.67, inertia=1.2e-3, stiffness=14967.0,
+    ...                      rotational_stiffness=30.0, damping=0.909, friction_force=11.3)
+    >>> t = np.arange(2001) / 1e4
+    >>> master = np.column_stack([0.02 * t, np.zeros_like(t)])  # 20 mm/s along x
+    >>> r = simulate_planar(p, t, master)
+    >>> r.events.names(), r.events.time  # held until K x = mu N: 0.02 t = 11.3 / 14967
+    (['release'], array([0.03775]))
+    >>> r.converged, float(np.abs(r.pose[:, 1:]).max())  # no sideways motion, no turn
+    (True, 0.0)
+    """
+    ta = np.asarray(t, dtype=float)
+    ma = np.asarray(master, dtype=float)
+    if ta.ndim != 1 or ta.size < 2:
+        raise InputError(f"`t` must be one-dimensional with >= 2 samples; got shape {ta.shape}.")
+    if ma.ndim != 2 or ma.shape[0] != ta.size or ma.shape[1] not in (2, 3):
+        raise InputError(
+            f"`master` must have shape (n, 2) or (n, 3) with n = {ta.size}; got {ma.shape}."
+        )
+    if ma.shape[1] == 2:
+        ma = np.column_stack([ma, np.zeros(ta.size)])
+    if not np.isfinite(ta).all():
+        raise InputError(f"`t` must be finite; sample {int(np.flatnonzero(~np.isfinite(ta))[0])}.")
+    bad = np.flatnonzero(~np.isfinite(ma).all(axis=1))
+    if bad.size:
+        raise InputError(f"`master` must be finite; row {int(bad[0])} is {ma[bad[0]].tolist()}.")
+    inc = np.flatnonzero(~(np.diff(ta) > 0))
+    if inc.size:
+        raise InputError(f"`t` must be strictly increasing; t[{inc[0] + 1}] <= t[{inc[0]}].")
+    dtmax = float(np.max(np.diff(ta)))
+    if substeps is None:
+        nsub = max(1, math.ceil(dtmax / 1e-4 - 1e-9))
+    else:
+        if int(substeps) != substeps or substeps < 1:
+            raise InputError(f"`substeps` must be a whole number >= 1; got {substeps!r}.")
+        nsub = int(substeps)
+    steps = (ta.size - 1) * nsub
+    if steps > MAX_STEPS:
+        raise InputError(
+            f"{steps:.3g} time steps exceed the limit of {MAX_STEPS:.3g}; shorten the run or "
+            "sample the master more coarsely."
+        )
+    p = params
+    q0 = _as_pose("initial_pose", initial_pose, ma[0])
+    u0 = _as_pose("initial_velocity", initial_velocity, np.zeros(3))
+    r = p.contact_radius
+    ell_m = 2.0 / 3.0  # the ellipsoid takes the disc's M_max (planar notes, section 2)
+    pose, vel, stuck, energy, ev_t, ev_k, _, status = _kernels.planar_kernel(
+        ta,
+        np.ascontiguousarray(ma),
+        p.k_matrix,
+        np.array([p.damping, p.damping, p.rotational_damping]),
+        p.coupling == "relative",
+        float(p.mass),
+        float(p.inertia),
+        float(p.friction_force),
+        float(p.static_friction),
+        _KIND[p.contact],
+        float(r),
+        float(p.inner_radius / r),
+        ell_m,
+        np.asarray(p.gravity, dtype=float),
+        q0,
+        u0,
+        nsub,
+        float(p.pull_out_offset or 0.0),
+        float(p.skip_angle or 0.0),
+        MAX_EVENTS,
+        MAX_STEPS,
+    )
+    lost = bool(np.isin(ev_k, (_kernels.LOST, _kernels.SKIP)).any())
+    return PlanarResult(
+        ta,
+        ma,
+        pose,
+        vel,
+        stuck,
+        PlanarEvents(ev_t.copy(), ev_k.copy()),
+        energy[:, 0].copy(),
+        energy[:, 1] - energy[0, 1],
+        energy[:, 2].copy(),
+        energy[:, 3].copy(),
+        lost,
+        status == _kernels.OK,
+        p,
+        nsub,
+    )
