@@ -94,8 +94,8 @@ def _from_modal(
         vals["damping"],
         intervals=iv,
         info=info if isinstance(info, dict) else {},
-        **extra,
-    )  # type: ignore[arg-type]
+        **extra,  # type: ignore[arg-type]
+    )
 
 
 def _damped(
