@@ -227,7 +227,7 @@ def test_farkas_ratio_is_a_fixed_point():
 
 
 def test_energy_balance_and_dissipation_never_negative():
-    t, s, master = _sine_x(f=5.0, seconds=1.0)
+    t, _, master = _sine_x(f=5.0, seconds=1.0)
     master[:, 1] = 1e-3 * np.sin(2 * np.pi * 3.0 * t)
     master[:, 2] = 0.02 * np.sin(2 * np.pi * 4.0 * t)
     r = simulate_planar(clamp(gravity=(0.0, -9.81)), t, master)
@@ -237,7 +237,7 @@ def test_energy_balance_and_dissipation_never_negative():
 
 
 def test_mirrored_master_gives_mirrored_slave():
-    t, s, master = _sine_x(seconds=0.5, direction=0.3)
+    t, _, master = _sine_x(seconds=0.5, direction=0.3)
     master[:, 2] = 0.03 * np.sin(2 * np.pi * 5 * t)
     a = simulate_planar(clamp(), t, master)
     mirrored = master * [1.0, -1.0, -1.0]

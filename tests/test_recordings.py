@@ -97,7 +97,7 @@ def test_lvm_time_from_its_x_column(tmp_path):
 def test_lvm_not_lvm_is_refused_with_the_file_named(tmp_path):
     p = tmp_path / "bad.lvm"
     p.write_text("this is not\na measurement\n", encoding="utf-8")
-    with pytest.raises(RecordingError, match="bad.lvm"):
+    with pytest.raises(RecordingError, match=r"bad\.lvm"):
         read_recording(p)
 
 
