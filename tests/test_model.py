@@ -108,3 +108,12 @@ def test_bad_arguments(clamp):
         equivalent_transfer_function(clamp, 1.0, coupling="x")  # type: ignore[arg-type]
     with pytest.raises(InputError, match="frequency"):
         frequency_response(clamp, [-1.0])
+
+
+def test_amplitude_is_a_deprecated_alias_of_slave_amplitude():
+    # `amplitude` names the master in every argument list; the result's old name stays
+    # readable for scripts, with a warning
+    p = ClampParameters(mass=0.67, stiffness=14967.0, damping=0.909, friction_force=11.3)
+    lf = linearised_friction(p, 2e-3, 20.0)
+    with pytest.warns(DeprecationWarning, match="slave_amplitude"):
+        assert lf.amplitude == lf.slave_amplitude

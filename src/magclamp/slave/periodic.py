@@ -19,12 +19,13 @@ from ..errors import InputError
 from ..parameters import ClampParameters
 from ..sampling import parabolic_peak
 from .simulation import SimulationResult, simulate
+from .transfer import SlaveAmplitudeAlias
 
 __all__ = ["PeriodicOrbit", "periodic_orbit"]
 
 
 @dataclass(frozen=True)
-class PeriodicOrbit:
+class PeriodicOrbit(SlaveAmplitudeAlias):
     """One period of the steady motion under ``r1 = Y sin(2 pi f t)``.
 
     Attributes
@@ -46,14 +47,6 @@ class PeriodicOrbit:
     converged: bool
     residual: float
     iterations: int
-
-    @property
-    def amplitude(self) -> float:
-        """Deprecated alias of :attr:`slave_amplitude`."""
-        import warnings
-
-        warnings.warn("`amplitude` is now `slave_amplitude`", DeprecationWarning, stacklevel=2)
-        return self.slave_amplitude
 
     @property
     def stops_per_cycle(self) -> float:

@@ -142,8 +142,22 @@ def frequency_response(
     return num / (m * s**2 + ct * s + k)
 
 
+class SlaveAmplitudeAlias:
+    """Gives a result with ``slave_amplitude`` the deprecated name ``amplitude``."""
+
+    slave_amplitude: float
+
+    @property
+    def amplitude(self) -> float:
+        """Deprecated alias of :attr:`slave_amplitude`."""
+        import warnings
+
+        warnings.warn("`amplitude` is now `slave_amplitude`", DeprecationWarning, stacklevel=2)
+        return self.slave_amplitude
+
+
 @dataclass(frozen=True)
-class LinearisedFriction:
+class LinearisedFriction(SlaveAmplitudeAlias):
     """Result of the equivalent-viscous-damping linearisation (Eq. 4-6).
 
     Attributes
@@ -166,14 +180,6 @@ class LinearisedFriction:
     formula: str
     master_amplitude: float
     frequency: float
-
-    @property
-    def amplitude(self) -> float:
-        """Deprecated alias of :attr:`slave_amplitude`."""
-        import warnings
-
-        warnings.warn("`amplitude` is now `slave_amplitude`", DeprecationWarning, stacklevel=2)
-        return self.slave_amplitude
 
 
 def _amplitude_textbook(params: ClampParameters, y: float, omega: float) -> float | None:
