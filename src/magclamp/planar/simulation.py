@@ -10,6 +10,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import InputError
+from ..slave.grid import check_time
 from . import _kernels
 from .parameters import PlanarParameters
 
@@ -211,14 +212,8 @@ def simulate_planar(
         )
     if ma.shape[1] == 2:
         ma = np.column_stack([ma, np.zeros(ta.size)])
-    if not np.isfinite(ta).all():
-        raise InputError(f"`t` must be finite; sample {int(np.flatnonzero(~np.isfinite(ta))[0])}.")
-    bad = np.flatnonzero(~np.isfinite(ma).all(axis=1))
-    if bad.size:
-        raise InputError(f"`master` must be finite; row {int(bad[0])} is {ma[bad[0]].tolist()}.")
-    inc = np.flatnonzero(~(np.diff(ta) > 0))
-    if inc.size:
-        raise InputError(f"`t` must be strictly increasing; t[{inc[0] + 1}] <= t[{inc[0]}].")
+    for j, axis in enumerate(("x", "y", "theta")):  # the 1-D simulator's one-pass check
+        ta, _, _ = check_time(ta, ma[:, j], name=f"master {axis}")
     dtmax = float(np.max(np.diff(ta)))
     if substeps is None:
         nsub = max(1, math.ceil(dtmax / 1e-4 - 1e-9))

@@ -12,7 +12,7 @@ __all__ = ["check_time"]
 
 
 def check_time(
-    t: ArrayLike, r1: ArrayLike
+    t: ArrayLike, r1: ArrayLike, *, name: str = "r1"
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
     """Check a time vector and a signal sampled on it.
 
@@ -28,18 +28,20 @@ def check_time(
     """
     ta = np.array(t, dtype=np.float64)
     ra = np.array(r1, dtype=np.float64)
-    for name, a in (("t", ta), ("r1", ra)):
+    for nm, a in (("t", ta), (name, ra)):
         if a.ndim != 1:
-            raise InputError(f"`{name}` must be one-dimensional; got shape {a.shape}.")
+            raise InputError(f"`{nm}` must be one-dimensional; got shape {a.shape}.")
         if a.size < 2:
-            raise InputError(f"`{name}` needs at least 2 samples; got {a.size}.")
+            raise InputError(f"`{nm}` needs at least 2 samples; got {a.size}.")
     if ta.size != ra.size:
-        raise InputError(f"`t` and `r1` must have the same length; got {ta.size} and {ra.size}.")
+        raise InputError(
+            f"`t` and `{name}` must have the same length; got {ta.size} and {ra.size}."
+        )
     bad_t, bad_u, bad_inc, dev = scan_grid(ta, ra)
     if bad_t >= 0:
         raise InputError(f"`t` must be finite; sample {bad_t} is {ta[bad_t]!r}.")
     if bad_u >= 0:
-        raise InputError(f"`r1` must be finite; sample {bad_u} is {ra[bad_u]!r}.")
+        raise InputError(f"`{name}` must be finite; sample {bad_u} is {ra[bad_u]!r}.")
     if bad_inc >= 0:
         i = bad_inc
         raise InputError(
