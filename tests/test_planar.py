@@ -14,9 +14,10 @@ import pytest
 from scipy import integrate
 
 from magclamp import ClampParameters, simulate
-from magclamp.errors import MagclampError, ModelNotAvailableError, ParameterError
+from magclamp.errors import MagclampError, ParameterError
 from magclamp.planar import PlanarParameters, simulate_planar
 from magclamp.planar import _kernels as K
+from magclamp.planar import simulation as S
 from magclamp.slave._reference import simulate_reference
 
 # the paper's clamp at the 5 mm gap (physics notes, section 2) with a 40 mm pad
@@ -194,6 +195,8 @@ def _free_disc(eps0, n=600001, dt=1e-6):
         R,
         0.0,
         0.0,
+        *S._NO_PADS,
+        *S._NO_MAGNETS,
         np.zeros(2),
         np.zeros(3),
         np.array([eps0 * w0 * R, 0.0, w0]),
@@ -273,11 +276,6 @@ def test_lag_at_constant_feed_and_rest_within_the_dead_band():
 def test_bad_parameters_are_refused_by_name(kw, match):
     with pytest.raises(ParameterError, match=match):
         clamp(**kw)
-
-
-def test_pads_are_refused_until_they_exist():
-    with pytest.raises(ModelNotAvailableError, match="pads"):
-        clamp(contact="pads")
 
 
 @pytest.mark.parametrize(

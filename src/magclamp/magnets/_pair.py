@@ -11,7 +11,7 @@ import math
 import numpy as np
 from scipy import special
 
-__all__ = ["PAIR_INTEGRALS", "pair_integrals"]
+__all__ = ["PAIR_INTEGRALS", "pair_integrals", "pair_profiles"]
 
 #: Names of the integrals :func:`pair_integrals` returns, in order.
 PAIR_INTEGRALS = ("axial", "lateral", "lateral_over_s", "lateral_slope", "axial_slope")
@@ -84,3 +84,38 @@ def pair_integrals(
         eg @ (base * (j0 - j1x)).T,
         -eg @ (base * j0).T,
     )
+
+
+def pair_profiles(
+    a: float, b: float, h1: float, h2: float, s: np.ndarray, face: float, *, refine: float = 1.0
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """One pair's integrals along many axis distances ``s`` at one face gap.
+
+    The same integrals as :func:`pair_integrals` (without its factor), for one geometry:
+    the magnets' factor ``J1(ka) J1(kb) (1 - e^-kh1)(1 - e^-kh2) e^-kg`` is computed
+    once, so a table of thousands of distances costs two Bessel functions per node.
+
+    Returns
+    -------
+    axial, lateral, lateral_slope : ndarray, shape like ``s``
+        ``F_z(s)``, ``f(s)`` and ``f'(s)`` without the factor ``pi J1 J2 a b / mu0``.
+    """
+    kmax = 40.0 / face
+    width = 2 * math.pi / (a + b + float(np.max(s))) / refine
+    k, wk = _k_grid(kmax, width)
+    base = (
+        special.j1(k * a)
+        * special.j1(k * b)
+        * (1 - np.exp(-k * h1))
+        * (1 - np.exp(-k * h2))
+        * np.exp(-k * face)
+        * wk
+    )
+    out = np.empty((3, s.size))
+    for lo in range(0, s.size, 256):  # blocks keep the (s, k) arrays small
+        ks = np.outer(s[lo : lo + 256], k)
+        j0, j1 = special.j0(ks), special.j1(ks)
+        out[0, lo : lo + 256] = (j0 / k) @ base
+        out[1, lo : lo + 256] = (j1 / k) @ base
+        out[2, lo : lo + 256] = (j0 - _j1_over_x(ks)) @ base
+    return out[0], out[1], out[2]

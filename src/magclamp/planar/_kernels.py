@@ -22,6 +22,7 @@ import numpy as np
 DISC = 0
 ANNULUS = 1
 ELLIPSOID = 2
+PADS = -1
 
 #: Event kinds written by :func:`planar_kernel`.
 STOP = 0
@@ -33,6 +34,7 @@ SKIP = 3
 OK = 0
 EVENTS_FULL = 1
 STEP_LIMIT = 2
+NOT_CONVERGED = 3
 
 
 @numba.njit(cache=True)
@@ -188,6 +190,303 @@ def slip_twist(
 
 
 @numba.njit(cache=True)
+def _pads_phi(ux, uy, uw, ufx, ufy, ufw, mt, it, h, c, rx, ry, delta):
+    """The step's convex objective ``1/2 |u - u_f|_W^2 + h sum c_i |v_i(u)|_delta``.
+
+    ``|v|_delta = sqrt(|v|^2 + delta^2)``: the pads' speeds smoothed by ``delta`` (m/s).
+    """
+    val = 0.5 * (mt * ((ux - ufx) ** 2 + (uy - ufy) ** 2) + it * (uw - ufw) ** 2)
+    for i in range(c.size):
+        vx, vy = ux - uw * ry[i], uy + uw * rx[i]
+        val += h * c[i] * math.sqrt(vx * vx + vy * vy + delta * delta)
+    return val
+
+
+@numba.njit(cache=True)
+def _pads_newton(ux, uy, uw, ufx, ufy, ufw, mt, it, h, c, rx, ry, delta, tol, max_iter):
+    """Newton with backtracking on :func:`_pads_phi`; returns ``(u, converged, phi)``.
+
+    Converged when the gradient's ``W^-1`` norm squared is below ``tol``, or the Newton
+    decrement below the objective's rounding (within ``1e4 tol`` when rounding leaves no
+    descent).
+    """
+    n = c.size
+    phi = _pads_phi(ux, uy, uw, ufx, ufy, ufw, mt, it, h, c, rx, ry, delta)
+    for _ in range(max_iter):
+        g0 = mt * (ux - ufx)
+        g1 = mt * (uy - ufy)
+        g2 = it * (uw - ufw)
+        h00, h01, h02, h11, h12, h22 = mt, 0.0, 0.0, mt, 0.0, it
+        for i in range(n):
+            vx, vy = ux - uw * ry[i], uy + uw * rx[i]
+            s = math.sqrt(vx * vx + vy * vy + delta * delta)
+            if s == 0.0:
+                return ux, uy, uw, False, phi
+            hc = h * c[i]
+            nx, ny = vx / s, vy / s
+            g0 += hc * nx
+            g1 += hc * ny
+            g2 += hc * (-ry[i] * nx + rx[i] * ny)
+            # Hessian of |B u|_delta: B^T (I - n n^T) B / s, n = B u / s (|n| < 1)
+            q = hc / s
+            b2x, b2y = -ry[i], rx[i]
+            m00, m01, m11 = 1.0 - nx * nx, -nx * ny, 1.0 - ny * ny
+            h00 += q * m00
+            h01 += q * m01
+            h11 += q * m11
+            h02 += q * (m00 * b2x + m01 * b2y)
+            h12 += q * (m01 * b2x + m11 * b2y)
+            h22 += q * (b2x * (m00 * b2x + m01 * b2y) + b2y * (m01 * b2x + m11 * b2y))
+        gnorm = g0 * g0 / mt + g1 * g1 / mt + g2 * g2 / it
+        if gnorm <= tol:
+            return ux, uy, uw, True, phi
+        c00 = h11 * h22 - h12 * h12
+        c01 = h02 * h12 - h01 * h22
+        c02 = h01 * h12 - h02 * h11
+        det = h00 * c00 + h01 * c01 + h02 * c02
+        if not det > 0.0:  # a pad all but at rest: the Hessian's 1/|v| swamps the rest
+            return ux, uy, uw, False, phi
+        d0 = -(c00 * g0 + c01 * g1 + c02 * g2) / det
+        d1 = -(c01 * g0 + (h00 * h22 - h02 * h02) * g1 + (h01 * h02 - h00 * h12) * g2) / det
+        d2 = -(c02 * g0 + (h01 * h02 - h00 * h12) * g1 + (h00 * h11 - h01 * h01) * g2) / det
+        slope = g0 * d0 + g1 * d1 + g2 * d2
+        if -slope <= 1e-15 * phi:  # Newton decrement below phi's rounding: at precision
+            return ux + d0, uy + d1, uw + d2, True, phi
+        step = 1.0
+        cand = phi
+        for _ in range(60):
+            cand = _pads_phi(
+                ux + step * d0,
+                uy + step * d1,
+                uw + step * d2,
+                ufx,
+                ufy,
+                ufw,
+                mt,
+                it,
+                h,
+                c,
+                rx,
+                ry,
+                delta,
+            )
+            if cand <= phi + 1e-4 * step * slope:
+                break
+            step *= 0.5
+        else:
+            return ux, uy, uw, gnorm <= 1e4 * tol, phi  # no descent left: precision
+        ux += step * d0
+        uy += step * d1
+        uw += step * d2
+        phi = cand
+    return ux, uy, uw, False, phi
+
+
+@numba.njit(cache=True)
+def pads_step(ufx, ufy, ufw, mt, it, h, c, rx, ry, max_iter):
+    """Post-step twist of a slave on point pads: the exact friction impulse.
+
+    The twist ``u`` after the step minimises ``1/2 |u - u_f|_W^2 + h D(u)`` with
+    ``W = diag(m, m, I)`` (damping included), ``u_f`` the friction-free twist and
+    ``D(u) = sum c_i |v_i(u)|`` the dissipation of pads of friction force ``c_i`` at arms
+    ``(rx_i, ry_i)`` from the slave's centre (pad velocity
+    ``v_i = (u_x - omega ry_i, u_y + omega rx_i)``). Its limit surface is the Minkowski
+    sum of the pads' discs; the minimiser is unique and is one of: rest (the wrench
+    ``W u_f / h`` lies in the limit surface), a rotation about one pad (a facet), or all
+    pads sliding (smooth: Newton). Rest is proved by a load distribution within every
+    pad's disc, a pivot by the pivot pad's force within its disc, sliding by a vanishing
+    gradient.
+
+    Returns ``(u_x, u_y, omega, ok)``; ``ok`` is False when Newton did not converge in
+    ``max_iter`` iterations (the best iterate is returned).
+    """
+    n = c.size
+    # 1. rest: the load distribution of a rigid plate on springs of stiffness c_i,
+    # re-weighted a few times toward equal utilisation; within every disc proves rest
+    zx, zy, zw = mt * ufx / h, mt * ufy / h, it * ufw / h
+    wgt = c.copy()
+    fx = np.empty(n)
+    fy = np.empty(n)
+    for _ in range(8):
+        a00 = a01 = a02 = a11 = a12 = a22 = 0.0
+        for i in range(n):
+            a00 += wgt[i]
+            a11 += wgt[i]
+            a02 -= wgt[i] * ry[i]
+            a12 += wgt[i] * rx[i]
+            a22 += wgt[i] * (rx[i] ** 2 + ry[i] ** 2)
+        det = (
+            a00 * (a11 * a22 - a12 * a12)
+            - a01 * (a01 * a22 - a12 * a02)
+            + a02 * (a01 * a12 - a11 * a02)
+        )
+        if det <= 0.0:
+            break
+        # lam = A^-1 z (symmetric 3x3 by cofactors)
+        l0 = (
+            (a11 * a22 - a12 * a12) * zx
+            + (a02 * a12 - a01 * a22) * zy
+            + (a01 * a12 - a02 * a11) * zw
+        ) / det
+        l1 = (
+            (a02 * a12 - a01 * a22) * zx
+            + (a00 * a22 - a02 * a02) * zy
+            + (a01 * a02 - a00 * a12) * zw
+        ) / det
+        l2 = (
+            (a01 * a12 - a02 * a11) * zx
+            + (a01 * a02 - a00 * a12) * zy
+            + (a00 * a11 - a01 * a01) * zw
+        ) / det
+        held = True
+        worst = 0.0
+        for i in range(n):
+            fx[i] = wgt[i] * (l0 - ry[i] * l2)
+            fy[i] = wgt[i] * (l1 + rx[i] * l2)
+            ratio = math.hypot(fx[i], fy[i]) / c[i] if c[i] > 0.0 else math.inf
+            if ratio > 1.0:
+                held = False
+            worst = max(worst, ratio)
+        if held:
+            return 0.0, 0.0, 0.0, True
+        for i in range(n):  # shift load toward the pads with capacity to spare
+            r = math.hypot(fx[i], fy[i])
+            if r > 0.0:
+                wgt[i] *= c[i] / r
+    # 2. rotation about pad i: u = w (ry_i, -rx_i, 1)
+    for i in range(n):
+        gx, gy = ry[i], -rx[i]
+        a = mt * (gx * gx + gy * gy) + it
+        b = mt * (gx * ufx + gy * ufy) + it * ufw
+        cc = 0.0
+        for j in range(n):
+            if j != i:
+                cc += c[j] * math.hypot(gx - ry[j], gy + rx[j])
+        if abs(b) <= h * cc:
+            continue
+        w = (b - math.copysign(h * cc, b)) / a
+        ux, uy, uw = w * gx, w * gy, w
+        r0 = -mt * (ux - ufx)
+        r1 = -mt * (uy - ufy)
+        for j in range(n):
+            if j != i:
+                vx, vy = ux - uw * ry[j], uy + uw * rx[j]
+                s = math.hypot(vx, vy)
+                if s > 0.0:
+                    r0 -= h * c[j] * vx / s
+                    r1 -= h * c[j] * vy / s
+        if math.hypot(r0, r1) <= h * c[i] * (1.0 + 1e-12):
+            return ux, uy, uw, True
+    # 3. all pads sliding: the pads' speeds smoothed by delta, delta cut tenfold from
+    # the friction-free speeds down to 1e-10 of them (Newton, warm started), then Newton
+    # on the exact objective from there
+    phi0 = 0.5 * (mt * (ufx * ufx + ufy * ufy) + it * ufw * ufw)  # the value at rest
+    # gradients are sums of friction impulses: their scale sets the tolerance
+    gsc = 0.0
+    for i in range(n):
+        gsc += h * c[i] * (1.0 + math.hypot(rx[i], ry[i]) * math.sqrt(mt / it))
+    gsc = gsc * gsc / mt
+    vmax = 0.0
+    for i in range(n):
+        vmax = max(vmax, math.hypot(ufx - ufw * ry[i], ufy + ufw * rx[i]))
+    ux, uy, uw = ufx, ufy, ufw
+    delta = vmax
+    while delta > 1e-10 * vmax:
+        ux, uy, uw, _, _ = _pads_newton(
+            ux, uy, uw, ufx, ufy, ufw, mt, it, h, c, rx, ry, delta, 1e-12 * gsc, 30
+        )
+        delta *= 0.1
+    ux, uy, uw, ok, phi = _pads_newton(
+        ux, uy, uw, ufx, ufy, ufw, mt, it, h, c, rx, ry, 0.0, 1e-20 * gsc, max_iter
+    )
+    if ok:
+        return ux, uy, uw, True
+    # no smooth minimiser: rest if nothing found beats it, else the best iterate, flagged
+    if phi >= phi0 * (1.0 - 1e-12):  # rest is optimal to rounding (|u| < 1.5e-6 |u_f|)
+        return 0.0, 0.0, 0.0, True
+    return ux, uy, uw, False
+
+
+@numba.njit(cache=True)
+def _pair_table(tf, tdf, tfz, tu, ds, k, s):
+    """Lateral force, potential and attraction of pair type ``k`` at axis distance ``s``.
+
+    Cubic Hermite in the force (its slope tabulated too), the potential its exact
+    integral, so that work and stored energy agree; linear in the attraction. Zero force
+    beyond the table.
+    """
+    nt = tf.shape[1]
+    x = s / ds
+    i = int(x)
+    if i >= nt - 1:
+        return 0.0, tu[k, nt - 1], 0.0
+    t = x - i
+    f0, f1 = tf[k, i], tf[k, i + 1]
+    d0, d1 = tdf[k, i] * ds, tdf[k, i + 1] * ds
+    t2 = t * t
+    t3 = t2 * t
+    t4 = t3 * t
+    f = (2 * t3 - 3 * t2 + 1) * f0 + (t3 - 2 * t2 + t) * d0 + (3 * t2 - 2 * t3) * f1
+    f += (t3 - t2) * d1
+    u = tu[k, i] + ds * (
+        f0 * (0.5 * t4 - t3 + t)
+        + d0 * (0.25 * t4 - 2.0 * t3 / 3.0 + 0.5 * t2)
+        + f1 * (t3 - 0.5 * t4)
+        + d1 * (0.25 * t4 - t3 / 3.0)
+    )
+    fz = (1.0 - t) * tfz[k, i] + t * tfz[k, i + 1]
+    return f, u, fz
+
+
+@numba.njit(cache=True)
+def magnet_wrench(qx, qy, qt, px, py, pt, wm, ws, ptype, ds, tf, tdf, tfz, tu):
+    """The magnets' wrench at the actual offsets of every master-slave pair.
+
+    Slave at pose ``(qx, qy, qt)``, master at ``(px, py, pt)``; ``wm``, ``ws`` the magnet
+    positions in each module's frame, ``ptype`` the table of each pair. Returns the force
+    and torque (about the slave's centre) on the slave, the force and torque (about the
+    master's centre) on the master, the attraction (N) and the potential energy (J).
+    """
+    cq, sq = math.cos(qt), math.sin(qt)
+    cp, sp = math.cos(pt), math.sin(pt)
+    fx = fy = mz = gx = gy = gm = fz = u = 0.0
+    for j in range(ws.shape[0]):
+        ax = cq * ws[j, 0] - sq * ws[j, 1]
+        ay = sq * ws[j, 0] + cq * ws[j, 1]
+        for i in range(wm.shape[0]):
+            bx = cp * wm[i, 0] - sp * wm[i, 1]
+            by = sp * wm[i, 0] + cp * wm[i, 1]
+            dx = qx + ax - px - bx
+            dy = qy + ay - py - by
+            s = math.hypot(dx, dy)
+            f, up, fzp = _pair_table(tf, tdf, tfz, tu, ds, ptype[i, j], s)
+            u += up
+            fz += fzp
+            if s > 0.0:
+                ex, ey = -f * dx / s, -f * dy / s  # on the slave magnet
+                fx += ex
+                fy += ey
+                mz += ax * ey - ay * ex
+                gx -= ex
+                gy -= ey
+                gm -= bx * ey - by * ex
+    return fx, fy, mz, gx, gy, gm, fz, u
+
+
+@numba.njit(cache=True)
+def _wrench(qx, qy, qt, px, py, pt, kmat, wm, ws, ptype, ds, tf, tdf, tfz, tu):
+    """Magnetic force/torque on slave and master, attraction, potential: linear or not."""
+    if wm.shape[0] > 0:
+        return magnet_wrench(qx, qy, qt, px, py, pt, wm, ws, ptype, ds, tf, tdf, tfz, tu)
+    e0, e1, e2 = qx - px, qy - py, qt - pt
+    fx = -(kmat[0, 0] * e0 + kmat[0, 1] * e1 + kmat[0, 2] * e2)
+    fy = -(kmat[1, 0] * e0 + kmat[1, 1] * e1 + kmat[1, 2] * e2)
+    mz = -(kmat[2, 0] * e0 + kmat[2, 1] * e1 + kmat[2, 2] * e2)
+    u = -0.5 * (fx * e0 + fy * e1 + mz * e2)
+    return fx, fy, mz, -fx, -fy, -mz, 1.0, u
+
+
+@numba.njit(cache=True)
 def planar_kernel(
     t,
     master,
@@ -202,6 +501,16 @@ def planar_kernel(
     radius,
     ratio,
     ell_m,
+    pads,
+    shares,
+    wm,
+    ws,
+    ptype,
+    ds,
+    tf,
+    tdf,
+    tfz,
+    tu,
     grav,
     q0,
     u0,
@@ -216,11 +525,15 @@ def planar_kernel(
     Parameters (arrays float64 unless said)
     ----------
     t : (n,) sample times; master : (n, 3) master pose, linear between samples.
-    kmat : (3, 3) magnetic stiffness; cdiag : (3,) damping ``c, c, c_theta``;
-    relative : bool, damping relative to the master (Eq. 7) or grounded.
+    kmat : (3, 3) magnetic stiffness (the linear wrench); cdiag : (3,) damping
+    ``c, c, c_theta``; relative : bool, damping relative to the master (Eq. 7) or grounded.
     mass, inertia : slave mass (kg) and inertia about the cutter axis (kg m^2).
-    fk, fs : kinetic and static friction force ``mu N`` (N).
-    kind, radius, ratio, ell_m : the contact (see :func:`ls_point`).
+    fk, fs : kinetic and static friction force ``mu N`` (N) at the nominal attraction.
+    kind, radius, ratio, ell_m : an isotropic contact (see :func:`ls_point`); kind < 0
+    with ``pads`` (p, 2) positions in the slave's frame and ``shares`` (p,) of the load:
+    point pads.
+    wm, ws, ptype, ds, tf, tdf, tfz, tu : the nonlinear wrench (:func:`magnet_wrench`);
+    ``wm`` with no rows: the linear wrench. With it, friction follows the attraction.
     grav : (2,) in-plane acceleration of gravity (m/s^2).
     q0, u0 : (3,) initial pose and twist.
     nsub : substeps per sample interval. pull_out, skip_angle : offset (m) and rotation
@@ -233,127 +546,157 @@ def planar_kernel(
     damping dissipation (J); ev_t, ev_kind : event times and kinds; n_ev; status.
     """
     n = t.shape[0]
+    npad = pads.shape[0]
     pose = np.empty((n, 3))
     vel = np.empty((n, 3))
     stuck = np.zeros(n, dtype=np.bool_)
     energy = np.zeros((n, 4))
     ev_t = np.empty(max_events)
     ev_k = np.empty(max_events, dtype=np.int64)
+    cpad = np.empty(npad)
+    rx = np.empty(npad)
+    ry = np.empty(npad)
     n_ev = 0
     status = OK
-    q = q0.copy()
-    u = u0.copy()
-    is_stuck = u[0] == 0.0 and u[1] == 0.0 and u[2] == 0.0
+    qx, qy, qt = q0[0], q0[1], q0[2]
+    ux, uy, uw = u0[0], u0[1], u0[2]
+    is_stuck = ux == 0.0 and uy == 0.0 and uw == 0.0
     lost = False
     skipped = False
     w_in = 0.0
     d_f = 0.0
     d_c = 0.0
-    e0 = q - master[0]
-    pot0 = 0.5 * (e0 @ (kmat @ e0)) - mass * (grav[0] * q[0] + grav[1] * q[1])
-    kin0 = 0.5 * (mass * (u[0] ** 2 + u[1] ** 2) + inertia * u[2] ** 2)
-    pose[0] = q
-    vel[0] = u
+    gvx, gvy = mass * grav[0], mass * grav[1]
+    p0 = master[0]
+    # the attraction and potential at alignment: the reference of normal load and energy
+    ref = _wrench(
+        p0[0], p0[1], p0[2], p0[0], p0[1], p0[2], kmat, wm, ws, ptype, ds, tf, tdf, tfz, tu
+    )
+    fz_ref, u_ref = ref[6], ref[7]
+    w0 = _wrench(qx, qy, qt, p0[0], p0[1], p0[2], kmat, wm, ws, ptype, ds, tf, tdf, tfz, tu)
+    pose[0, 0], pose[0, 1], pose[0, 2] = qx, qy, qt
+    vel[0, 0], vel[0, 1], vel[0, 2] = ux, uy, uw
     stuck[0] = is_stuck
-    energy[0, 1] = pot0 + kin0
+    energy[0, 1] = (
+        w0[7]
+        - u_ref
+        - gvx * qx
+        - gvy * qy
+        + 0.5 * (mass * (ux * ux + uy * uy) + inertia * uw * uw)
+    )
     steps = 0
-    mvec = np.array([mass, mass, inertia])
+    cx, cy, cw = cdiag[0], cdiag[1], cdiag[2]
     for k in range(n - 1):
         dt = t[k + 1] - t[k]
         h = dt / nsub
-        vm = (master[k + 1] - master[k]) / dt
-        vrel = vm if relative else np.zeros(3)
+        vmx = (master[k + 1, 0] - master[k, 0]) / dt
+        vmy = (master[k + 1, 1] - master[k, 1]) / dt
+        vmw = (master[k + 1, 2] - master[k, 2]) / dt
+        vrx, vry, vrw = (vmx, vmy, vmw) if relative else (0.0, 0.0, 0.0)
         # implicit damping: (M + hC) u+ = M u- + h F + P
-        mt = mass + h * cdiag[0]
-        it = inertia + h * cdiag[2]
+        mt = mass + h * cx
+        it = inertia + h * cw
         for j in range(nsub):
             steps += 1
             if steps > max_steps:
                 status = STEP_LIMIT
                 break
-            tm = t[k] + (j + 0.5) * h
-            qm = q + 0.5 * h * u
-            pm = master[k] + (tm - t[k]) * vm
-            e = qm - pm
-            fsp = -(kmat @ e)
-            fx = fsp[0] + cdiag[0] * vrel[0] + mass * grav[0]
-            fy = fsp[1] + cdiag[1] * vrel[1] + mass * grav[1]
-            mz = fsp[2] + cdiag[2] * vrel[2]
-            ufx = (mass * u[0] + h * fx) / mt
-            ufy = (mass * u[1] + h * fy) / mt
-            ufw = (inertia * u[2] + h * mz) / it
-            vf = math.sqrt(ufx * ufx + ufy * ufy)
-            wf = abs(ufw)
-            fn = fs if is_stuck else fk
-            held = inside_ls(kind, mt * vf / h, it * wf / h, fn, radius, ratio, ell_m)
-            if held:
-                un = np.zeros(3)
+            tau = (j + 0.5) * h
+            qmx, qmy, qmt = qx + 0.5 * h * ux, qy + 0.5 * h * uy, qt + 0.5 * h * uw
+            pmx = master[k, 0] + tau * vmx
+            pmy = master[k, 1] + tau * vmy
+            pmt = master[k, 2] + tau * vmw
+            sx, sy, sm, gx, gy, gm, fz, _ = _wrench(
+                qmx, qmy, qmt, pmx, pmy, pmt, kmat, wm, ws, ptype, ds, tf, tdf, tfz, tu
+            )
+            scale = max(fz / fz_ref, 0.0)  # the normal load follows the attraction
+            fke, fse = fk * scale, fs * scale
+            ufx = (mass * ux + h * (sx + cx * vrx + gvx)) / mt
+            ufy = (mass * uy + h * (sy + cy * vry + gvy)) / mt
+            ufw = (inertia * uw + h * (sm + cw * vrw)) / it
+            if npad > 0:
+                cr, sr = math.cos(qmt), math.sin(qmt)
+                for i in range(npad):
+                    rx[i] = cr * pads[i, 0] - sr * pads[i, 1]
+                    ry[i] = sr * pads[i, 0] + cr * pads[i, 1]
+                    cpad[i] = shares[i] * fse
+                vx = vy = vw = 0.0
+                ok = True
+                if is_stuck:
+                    vx, vy, vw, ok = pads_step(ufx, ufy, ufw, mt, it, h, cpad, rx, ry, 100)
+                if not is_stuck or vx != 0.0 or vy != 0.0 or vw != 0.0:
+                    for i in range(npad):
+                        cpad[i] = shares[i] * fke
+                    vx, vy, vw, ok = pads_step(ufx, ufy, ufw, mt, it, h, cpad, rx, ry, 100)
+                if not ok and status == OK:
+                    status = NOT_CONVERGED
             else:
-                a, b = slip_twist(
-                    kind, vf, wf, h * fk / mt, h * fk * radius / it, radius, ratio, ell_m
-                )
-                un = np.empty(3)
-                if vf > 0.0:
-                    un[0] = a * ufx / vf
-                    un[1] = a * ufy / vf
+                vf = math.hypot(ufx, ufy)
+                wf = abs(ufw)
+                fn = fse if is_stuck else fke
+                if inside_ls(kind, mt * vf / h, it * wf / h, fn, radius, ratio, ell_m):
+                    vx = vy = vw = 0.0
                 else:
-                    un[0] = 0.0
-                    un[1] = 0.0
-                un[2] = b if ufw > 0.0 else -b
-            now_stuck = un[0] == 0.0 and un[1] == 0.0 and un[2] == 0.0
+                    a, b = slip_twist(
+                        kind, vf, wf, h * fke / mt, h * fke * radius / it, radius, ratio, ell_m
+                    )
+                    vx = a * ufx / vf if vf > 0.0 else 0.0
+                    vy = a * ufy / vf if vf > 0.0 else 0.0
+                    vw = b if ufw > 0.0 else -b
+            now_stuck = vx == 0.0 and vy == 0.0 and vw == 0.0
             # energy account over the step, dotting the update with ua = (u- + u+)/2:
-            # master work through spring and damper, friction -P.ua (P = Mt (u+ - u_f)),
-            # damper h c (vrel - u+)(vrel - ua); exact but for the spring's midpoint
-            ua0 = 0.5 * (u[0] + un[0])
-            ua1 = 0.5 * (u[1] + un[1])
-            ua2 = 0.5 * (u[2] + un[2])
-            d_f -= mt * (un[0] - ufx) * ua0 + mt * (un[1] - ufy) * ua1 + it * (un[2] - ufw) * ua2
-            w_in += h * (fsp[0] * vm[0] + fsp[1] * vm[1] + fsp[2] * vm[2])
+            # master work through the magnets and the damper, friction -P.ua
+            # (P = Mt (u+ - u_f)), damper h c (vrel - u+)(vrel - ua); exact but for the
+            # magnets' midpoint rule
+            ua0 = 0.5 * (ux + vx)
+            ua1 = 0.5 * (uy + vy)
+            ua2 = 0.5 * (uw + vw)
+            d_f -= mt * (vx - ufx) * ua0 + mt * (vy - ufy) * ua1 + it * (vw - ufw) * ua2
+            w_in -= h * (gx * vmx + gy * vmy + gm * vmw)
             d_c += h * (
-                cdiag[0] * (vrel[0] - un[0]) * (vrel[0] - ua0)
-                + cdiag[1] * (vrel[1] - un[1]) * (vrel[1] - ua1)
-                + cdiag[2] * (vrel[2] - un[2]) * (vrel[2] - ua2)
+                cx * (vrx - vx) * (vrx - ua0)
+                + cy * (vry - vy) * (vry - ua1)
+                + cw * (vrw - vw) * (vrw - ua2)
             )
             if relative:
-                w_in += h * (
-                    cdiag[0] * (vm[0] - un[0]) * vm[0]
-                    + cdiag[1] * (vm[1] - un[1]) * vm[1]
-                    + cdiag[2] * (vm[2] - un[2]) * vm[2]
-                )
-            if now_stuck != is_stuck and n_ev < max_events:
-                ev_t[n_ev] = tm
-                ev_k[n_ev] = STOP if now_stuck else RELEASE
-                n_ev += 1
-            elif now_stuck != is_stuck:
-                status = EVENTS_FULL
+                w_in += h * (cx * (vmx - vx) * vmx + cy * (vmy - vy) * vmy + cw * (vmw - vw) * vmw)
+            if now_stuck != is_stuck:
+                if n_ev < max_events:
+                    ev_t[n_ev] = t[k] + tau
+                    ev_k[n_ev] = STOP if now_stuck else RELEASE
+                    n_ev += 1
+                else:
+                    status = EVENTS_FULL
             is_stuck = now_stuck
-            u = un
-            q = qm + 0.5 * h * u
-            e = q - (master[k] + (t[k] + (j + 1) * h - t[k]) * vm)
-            if pull_out > 0.0 and not lost and math.hypot(e[0], e[1]) > pull_out:
+            ux, uy, uw = vx, vy, vw
+            qx, qy, qt = qmx + 0.5 * h * ux, qmy + 0.5 * h * uy, qmt + 0.5 * h * uw
+            ex = qx - (master[k, 0] + (j + 1) * h * vmx)
+            ey = qy - (master[k, 1] + (j + 1) * h * vmy)
+            et = qt - (master[k, 2] + (j + 1) * h * vmw)
+            if pull_out > 0.0 and not lost and math.hypot(ex, ey) > pull_out:
                 lost = True
                 if n_ev < max_events:
-                    ev_t[n_ev] = tm
+                    ev_t[n_ev] = t[k] + tau
                     ev_k[n_ev] = LOST
                     n_ev += 1
-            if skip_angle > 0.0 and not skipped and abs(e[2]) > skip_angle:
+            if skip_angle > 0.0 and not skipped and abs(et) > skip_angle:
                 skipped = True
                 if n_ev < max_events:
-                    ev_t[n_ev] = tm
+                    ev_t[n_ev] = t[k] + tau
                     ev_k[n_ev] = SKIP
                     n_ev += 1
         if status == STEP_LIMIT:
             pose[k + 1 :] = np.nan
             vel[k + 1 :] = np.nan
             break
-        pose[k + 1] = q
-        vel[k + 1] = u
+        pose[k + 1, 0], pose[k + 1, 1], pose[k + 1, 2] = qx, qy, qt
+        vel[k + 1, 0], vel[k + 1, 1], vel[k + 1, 2] = ux, uy, uw
         stuck[k + 1] = is_stuck
-        e = q - master[k + 1]
-        pot = 0.5 * (e @ (kmat @ e)) - mass * (grav[0] * q[0] + grav[1] * q[1])
-        kin = 0.5 * (mvec[0] * (u[0] ** 2 + u[1] ** 2) + mvec[2] * u[2] ** 2)
+        pk = master[k + 1]
+        wk = _wrench(qx, qy, qt, pk[0], pk[1], pk[2], kmat, wm, ws, ptype, ds, tf, tdf, tfz, tu)
+        kin = 0.5 * (mass * (ux * ux + uy * uy) + inertia * uw * uw)
         energy[k + 1, 0] = w_in
-        energy[k + 1, 1] = pot + kin
+        energy[k + 1, 1] = wk[7] - u_ref - gvx * qx - gvy * qy + kin
         energy[k + 1, 2] = d_f
         energy[k + 1, 3] = d_c
     return pose, vel, stuck, energy, ev_t[:n_ev], ev_k[:n_ev], n_ev, status

@@ -4,20 +4,25 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
+from .. import paper
 from .._validation import check_scalar
-from ..errors import ModelNotAvailableError, ParameterError
+from ..errors import ParameterError
 from ..parameters import ClampParameters
+
+if TYPE_CHECKING:
+    from ..magnets import MagnetLayout
+    from .wrench import MagnetWrench
 
 __all__ = ["CONTACTS", "PlanarParameters"]
 
 Contact = Literal["disc", "annulus", "pads", "ellipsoid"]
 #: Contact models the planar simulator solves.
-CONTACTS: tuple[str, ...] = ("disc", "annulus", "ellipsoid")
+CONTACTS: tuple[str, ...] = ("disc", "annulus", "pads", "ellipsoid")
 
 
 @dataclass(frozen=True)
@@ -42,15 +47,21 @@ class PlanarParameters:
         Kinetic friction ``mu_k N`` in N, >= 0.
     static_friction_force : float, optional
         Static friction ``mu_s N`` in N, >= the kinetic one (default: equal).
-    contact : {"disc", "annulus", "ellipsoid"}
+    contact : {"disc", "annulus", "pads", "ellipsoid"}
         The pad's limit surface: a uniform disc of ``contact_radius`` (exact closed form),
-        an annulus between ``inner_radius`` and ``contact_radius`` (exact, two discs), or
+        an annulus between ``inner_radius`` and ``contact_radius`` (exact, two discs),
+        point ``pads`` (exact: the Minkowski sum of the pads' discs, solved per step), or
         the ellipsoid ``(F/(mu N))^2 + (M/M_max)^2 <= 1`` with the disc's ``M_max``
         (a labelled approximation: it overstates a disc's combined capacity by up to 7 %).
     contact_radius : float
-        Outer radius of the pad in m, > 0.
+        Outer radius of the pad in m, > 0 (for pads: their largest distance from the
+        centre, filled in).
     inner_radius : float
         Inner radius of an annulus in m, ``0 <= inner < contact_radius``.
+    pads : sequence of (float, float), optional
+        Positions of point pads in m in the slave's frame (``contact="pads"``).
+    pad_shares : sequence of float, optional
+        Each pad's share of the normal load (> 0, normalised to sum 1; default equal).
     gravity : (float, float)
         In-plane part of gravity in m/s^2 (a vertical panel: ``(0, -9.81)``).
     coupling : {"relative", "grounded"}
@@ -63,6 +74,11 @@ class PlanarParameters:
         force): a run that exceeds it is flagged ``lost_coupling``.
     skip_angle : float, optional
         Rotation in rad past which the restoring torque falls (the slave skips).
+    magnets : MagnetWrench, optional
+        The nonlinear wrench of a magnet layout at its gap (:meth:`from_magnets`): the
+        simulator then sums the pair forces at their actual offsets, and the friction
+        forces (given at alignment) follow the attraction. The stiffness fields then hold
+        the linearisation at alignment.
 
     Examples
     --------
@@ -89,6 +105,9 @@ class PlanarParameters:
     stiffness_matrix: NDArray[np.float64] | None = field(default=None, repr=False)
     pull_out_offset: float | None = None
     skip_angle: float | None = None
+    pads: tuple[tuple[float, float], ...] | None = None
+    pad_shares: tuple[float, ...] | None = None
+    magnets: MagnetWrench | None = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
         check_scalar("mass", self.mass, "kg", gt=0.0)
@@ -105,15 +124,11 @@ class PlanarParameters:
                     f"`static_friction_force` must be >= `friction_force` ({fk!r} N); "
                     f"got {fs!r} N."
                 )
-        if self.contact == "pads":
-            raise ModelNotAvailableError(
-                "contact='pads' (point pads, a faceted limit surface) is not implemented yet; "
-                "use 'disc', 'annulus' or 'ellipsoid'."
-            )
         if self.contact not in CONTACTS:
             raise ParameterError(
                 f"`contact` must be one of {', '.join(CONTACTS)}; got {self.contact!r}."
             )
+        self._check_pads()
         r = check_scalar("contact_radius", self.contact_radius, "m", gt=0.0)
         ri = check_scalar("inner_radius", self.inner_radius, "m", ge=0.0)
         if ri >= r:
@@ -143,6 +158,36 @@ class PlanarParameters:
             if v is not None:
                 check_scalar(name, v, "m" if name == "pull_out_offset" else "rad", gt=0.0)
 
+    def _check_pads(self) -> None:
+        if self.contact != "pads":
+            if self.pads is not None or self.pad_shares is not None:
+                raise ParameterError("`pads` and `pad_shares` need contact='pads'.")
+            return
+        if self.pads is None:
+            raise ParameterError("contact='pads' needs `pads`: their (x, y) positions in m.")
+        pads = np.asarray(self.pads, dtype=float)
+        if pads.ndim != 2 or pads.shape[1] != 2 or pads.shape[0] < 1:
+            raise ParameterError(f"`pads` must be (x, y) positions in m; got {self.pads!r}.")
+        if not np.isfinite(pads).all():
+            raise ParameterError("`pads` must be finite.")
+        d = np.hypot(*(pads[:, None, :] - pads[None, :, :]).transpose(2, 0, 1))
+        if pads.shape[0] > 1 and np.min(d[np.triu_indices(pads.shape[0], 1)]) <= 0.0:
+            raise ParameterError("`pads` must be at distinct positions.")
+        if self.pad_shares is None:
+            shares = np.full(pads.shape[0], 1.0 / pads.shape[0])
+        else:
+            shares = np.asarray(self.pad_shares, dtype=float)
+            if shares.shape != (pads.shape[0],) or not np.isfinite(shares).all():
+                raise ParameterError("`pad_shares` must give one finite share per pad.")
+            if (shares <= 0.0).any():
+                raise ParameterError("`pad_shares` must be > 0.")
+            shares = shares / shares.sum()
+        object.__setattr__(self, "pads", tuple((float(x), float(y)) for x, y in pads))
+        object.__setattr__(self, "pad_shares", tuple(float(v) for v in shares))
+        reach = float(np.max(np.hypot(pads[:, 0], pads[:, 1])))
+        object.__setattr__(self, "contact_radius", reach if reach > 0.0 else 1e-3)
+        object.__setattr__(self, "inner_radius", 0.0)
+
     @property
     def static_friction(self) -> float:
         """Static friction force ``mu_s N`` in N."""
@@ -164,8 +209,13 @@ class PlanarParameters:
         """Kinetic friction torque of pure spin, N m.
 
         ``2/3 mu N R`` for a disc (and the ellipsoid, which takes the disc's),
-        ``2/3 mu N (R_o^3 - R_i^3)/(R_o^2 - R_i^2)`` for an annulus.
+        ``2/3 mu N (R_o^3 - R_i^3)/(R_o^2 - R_i^2)`` for an annulus,
+        ``sum mu N_i |p_i|`` for point pads.
         """
+        if self.contact == "pads":
+            assert self.pads is not None and self.pad_shares is not None
+            arms = np.hypot(*np.asarray(self.pads).T)
+            return float(self.friction_force * np.dot(self.pad_shares, arms))
         r, ri = self.contact_radius, self.inner_radius
         return 2.0 / 3.0 * self.friction_force * (r**3 - ri**3) / (r**2 - ri**2)
 
@@ -202,5 +252,99 @@ class PlanarParameters:
             friction_force=clamp.friction_force,
             static_friction_force=clamp.static_friction_force,
             contact_radius=contact_radius,
+            **kw,  # type: ignore[arg-type]
+        )
+
+    @classmethod
+    def from_magnets(
+        cls,
+        layout: MagnetLayout,
+        gap: float,
+        *,
+        inertia: float,
+        mass: float = paper.MASS,
+        friction_coefficient: float = paper.FRICTION_COEFFICIENT,
+        static_friction_coefficient: float | None = None,
+        damping: float | None = None,
+        rotational_damping: float | None = None,
+        wrench: Literal["nonlinear", "linear"] = "nonlinear",
+        **kw: object,
+    ) -> PlanarParameters:
+        """The planar clamp of a magnet layout at a gap (panel plus pads), in one call.
+
+        Parameters
+        ----------
+        layout : MagnetLayout
+            Master and slave magnets (e.g. ``MagnetLayout.clamp()`` or the calibrated
+            ``magnets.calibrate_magnets().layout``).
+        gap : float
+            Module-to-module gap in m.
+        inertia : float
+            Slave inertia about the cutter axis, kg m^2.
+        mass : float
+            Slave mass, kg (default the paper's 0.67 kg).
+        friction_coefficient, static_friction_coefficient : float
+            ``mu_k`` (default the paper's 0.17) and ``mu_s`` (default ``mu_k``); the
+            friction forces are ``mu`` times the attraction at alignment.
+        damping : float, optional
+            Translational damping, N s/m; default Table 1 interpolated in gap.
+        rotational_damping : float, optional
+            Default: the translational damping ratio, ``2 zeta sqrt(K_theta I)``.
+        wrench : {"nonlinear", "linear"}
+            ``"nonlinear"``: the pair forces at their actual offsets
+            (:class:`~magclamp.planar.wrench.MagnetWrench`), friction following the
+            attraction. ``"linear"``: the 3x3 stiffness at alignment. Either way the
+            pull-out offset and skip angle come from the magnets, and a run past them is
+            flagged ``lost_coupling``.
+        **kw
+            Further fields (``contact``, ``contact_radius``, ``pads``, ``gravity``, ...).
+
+        Returns
+        -------
+        PlanarParameters
+        """
+        from ..magnets import gap_parameters, magnet_forces
+        from .wrench import MagnetWrench
+
+        if wrench not in ("nonlinear", "linear"):
+            raise ParameterError(f"`wrench` must be 'nonlinear' or 'linear'; got {wrench!r}.")
+        g = check_scalar("gap", gap, "m", gt=0.0)
+        mu = check_scalar("friction_coefficient", friction_coefficient, "", ge=0.0)
+        mus = (
+            mu
+            if static_friction_coefficient is None
+            else check_scalar(
+                "static_friction_coefficient", static_friction_coefficient, "", ge=0.0
+            )
+        )
+        k3 = magnet_forces(layout, [g]).stiffness[0]
+        if k3[2, 2] <= 0.0:
+            raise ParameterError(
+                f"layout '{layout.name}' has no stiffness against rotation (magnets on the "
+                "axis only): the planar model needs magnets off the cutter axis."
+            )
+        gp = gap_parameters(
+            g, 0.0, source="magnets", mass=mass, friction_coefficient=mu, layout=layout
+        )
+        table = MagnetWrench.tabulate(layout, g)
+        if damping is None:
+            damping = gp.params.damping
+        if rotational_damping is None:
+            zeta = damping / (2.0 * math.sqrt(k3[0, 0] * mass))
+            rotational_damping = 2.0 * zeta * math.sqrt(k3[2, 2] * inertia)
+        fk = gp.params.friction_force
+        return cls(
+            mass=mass,
+            inertia=inertia,
+            stiffness=float(k3[0, 0]),
+            rotational_stiffness=float(k3[2, 2]),
+            damping=damping,
+            rotational_damping=rotational_damping,
+            friction_force=fk,
+            static_friction_force=mus * max(gp.axial_force, 0.0),
+            stiffness_matrix=k3,
+            pull_out_offset=table.pull_out_offset(),
+            skip_angle=table.skip_angle(),
+            magnets=table if wrench == "nonlinear" else None,
             **kw,  # type: ignore[arg-type]
         )

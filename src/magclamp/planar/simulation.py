@@ -16,7 +16,23 @@ from .parameters import PlanarParameters
 
 __all__ = ["PlanarEvents", "PlanarResult", "simulate_planar"]
 
-_KIND = {"disc": _kernels.DISC, "annulus": _kernels.ANNULUS, "ellipsoid": _kernels.ELLIPSOID}
+_KIND = {
+    "disc": _kernels.DISC,
+    "annulus": _kernels.ANNULUS,
+    "ellipsoid": _kernels.ELLIPSOID,
+    "pads": _kernels.PADS,
+}
+_NO_PADS = (np.zeros((0, 2)), np.zeros(0))
+_NO_MAGNETS = (
+    np.zeros((0, 2)),
+    np.zeros((0, 2)),
+    np.zeros((0, 0), dtype=np.int64),
+    1.0,
+    np.zeros((1, 2)),
+    np.zeros((1, 2)),
+    np.zeros((1, 2)),
+    np.zeros((1, 2)),
+)
 EVENT_NAMES = {
     _kernels.STOP: "stop",
     _kernels.RELEASE: "release",
@@ -70,7 +86,8 @@ class PlanarResult:
     lost_coupling : bool
         The offset passed the pull-out offset or the rotation the skip angle.
     converged : bool
-        The run reached the end within its step and event limits.
+        The run reached the end within its step and event limits, and every step's
+        friction problem was solved (point pads: Newton converged).
     params : PlanarParameters
     substeps : int
         Time steps per sample interval.
@@ -182,8 +199,10 @@ def simulate_planar(
 
     Notes
     -----
-    ``M q'' = -K (q - P) - C (q' - P') + m g + W_fric`` with the friction wrench in the
-    contact's limit surface (planar notes, sections 1-3). Each step (Moreau's midpoint
+    ``M q'' = W_mag - C (q' - P') + m g + W_fric`` with the friction wrench in the
+    contact's limit surface (planar notes, sections 1-3); ``W_mag = -K (q - P)`` or, with
+    ``params.magnets``, the sum of the pair forces at their actual offsets, the friction
+    limit then scaled by the attraction. Each step (Moreau's midpoint
     scheme, damping implicit) solves the friction impulse exactly: when the wrench needed
     to hold the slave lies in the static limit surface the slave does not move at all,
     otherwise the twist after the step satisfies the maximum-dissipation condition of
@@ -232,7 +251,13 @@ def simulate_planar(
     u0 = _as_pose("initial_velocity", initial_velocity, np.zeros(3))
     r = p.contact_radius
     ell_m = 2.0 / 3.0  # the ellipsoid takes the disc's M_max (planar notes, section 2)
-    pose, vel, stuck, energy, ev_t, ev_k, _, status = _kernels.planar_kernel(
+    pads = (
+        (np.array(p.pads, dtype=float), np.array(p.pad_shares, dtype=float))
+        if p.contact == "pads"
+        else _NO_PADS
+    )
+    magnets = _NO_MAGNETS if p.magnets is None else p.magnets.kernel_args()
+    pose, vel, stuck, energy, ev_t, ev_k, _, status = _kernels.planar_kernel(  # type: ignore[call-arg]
         ta,
         np.ascontiguousarray(ma),
         p.k_matrix,
@@ -246,6 +271,8 @@ def simulate_planar(
         float(r),
         float(p.inner_radius / r),
         ell_m,
+        *pads,
+        *magnets,
         np.asarray(p.gravity, dtype=float),
         q0,
         u0,
