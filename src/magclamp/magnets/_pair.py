@@ -88,7 +88,7 @@ def pair_integrals(
 
 def pair_profiles(
     a: float, b: float, h1: float, h2: float, s: np.ndarray, face: float, *, refine: float = 1.0
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """One pair's integrals along many axis distances ``s`` at one face gap.
 
     The same integrals as :func:`pair_integrals` (without its factor), for one geometry:
@@ -97,8 +97,9 @@ def pair_profiles(
 
     Returns
     -------
-    axial, lateral, lateral_slope : ndarray, shape like ``s``
-        ``F_z(s)``, ``f(s)`` and ``f'(s)`` without the factor ``pi J1 J2 a b / mu0``.
+    axial, axial_slope, lateral, lateral_slope : ndarray, shape like ``s``
+        ``F_z(s)``, ``dF_z/ds = -Int J1 J1 J1(ks) E dk``, ``f(s)`` and ``f'(s)``, without
+        the factor ``pi J1 J2 a b / mu0``.
     """
     kmax = 40.0 / face
     width = 2 * math.pi / (a + b + float(np.max(s))) / refine
@@ -111,11 +112,12 @@ def pair_profiles(
         * np.exp(-k * face)
         * wk
     )
-    out = np.empty((3, s.size))
+    out = np.empty((4, s.size))
     for lo in range(0, s.size, 256):  # blocks keep the (s, k) arrays small
         ks = np.outer(s[lo : lo + 256], k)
         j0, j1 = special.j0(ks), special.j1(ks)
         out[0, lo : lo + 256] = (j0 / k) @ base
-        out[1, lo : lo + 256] = (j1 / k) @ base
-        out[2, lo : lo + 256] = (j0 - _j1_over_x(ks)) @ base
-    return out[0], out[1], out[2]
+        out[1, lo : lo + 256] = -j1 @ base
+        out[2, lo : lo + 256] = (j1 / k) @ base
+        out[3, lo : lo + 256] = (j0 - _j1_over_x(ks)) @ base
+    return out[0], out[1], out[2], out[3]

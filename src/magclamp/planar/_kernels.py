@@ -408,12 +408,12 @@ def pads_step(ufx, ufy, ufw, mt, it, h, c, rx, ry, max_iter):
 
 
 @numba.njit(cache=True)
-def _pair_table(tf, tdf, tfz, tu, ds, k, s):
+def _pair_table(tf, tdf, tfz, tdz, tu, ds, k, s):
     """Lateral force, potential and attraction of pair type ``k`` at axis distance ``s``.
 
-    Cubic Hermite in the force (its slope tabulated too), the potential its exact
-    integral, so that work and stored energy agree; linear in the attraction. Zero force
-    beyond the table.
+    Cubic Hermite in the force and the attraction (their slopes tabulated too), the
+    potential the force's exact integral, so that work and stored energy agree. Zero
+    force beyond the table.
     """
     nt = tf.shape[1]
     x = s / ds
@@ -434,12 +434,13 @@ def _pair_table(tf, tdf, tfz, tu, ds, k, s):
         + f1 * (t3 - 0.5 * t4)
         + d1 * (0.25 * t4 - t3 / 3.0)
     )
-    fz = (1.0 - t) * tfz[k, i] + t * tfz[k, i + 1]
+    a00, a10, a01, a11 = 2 * t3 - 3 * t2 + 1, t3 - 2 * t2 + t, 3 * t2 - 2 * t3, t3 - t2
+    fz = a00 * tfz[k, i] + a10 * ds * tdz[k, i] + a01 * tfz[k, i + 1] + a11 * ds * tdz[k, i + 1]
     return f, u, fz
 
 
 @numba.njit(cache=True)
-def magnet_wrench(qx, qy, qt, px, py, pt, wm, ws, ptype, ds, tf, tdf, tfz, tu):
+def magnet_wrench(qx, qy, qt, px, py, pt, wm, ws, ptype, ds, tf, tdf, tfz, tdz, tu):
     """The magnets' wrench at the actual offsets of every master-slave pair.
 
     Slave at pose ``(qx, qy, qt)``, master at ``(px, py, pt)``; ``wm``, ``ws`` the magnet
@@ -459,7 +460,7 @@ def magnet_wrench(qx, qy, qt, px, py, pt, wm, ws, ptype, ds, tf, tdf, tfz, tu):
             dx = qx + ax - px - bx
             dy = qy + ay - py - by
             s = math.hypot(dx, dy)
-            f, up, fzp = _pair_table(tf, tdf, tfz, tu, ds, ptype[i, j], s)
+            f, up, fzp = _pair_table(tf, tdf, tfz, tdz, tu, ds, ptype[i, j], s)
             u += up
             fz += fzp
             if s > 0.0:
@@ -474,10 +475,10 @@ def magnet_wrench(qx, qy, qt, px, py, pt, wm, ws, ptype, ds, tf, tdf, tfz, tu):
 
 
 @numba.njit(cache=True)
-def _wrench(qx, qy, qt, px, py, pt, kmat, wm, ws, ptype, ds, tf, tdf, tfz, tu):
+def _wrench(qx, qy, qt, px, py, pt, kmat, wm, ws, ptype, ds, tf, tdf, tfz, tdz, tu):
     """Magnetic force/torque on slave and master, attraction, potential: linear or not."""
     if wm.shape[0] > 0:
-        return magnet_wrench(qx, qy, qt, px, py, pt, wm, ws, ptype, ds, tf, tdf, tfz, tu)
+        return magnet_wrench(qx, qy, qt, px, py, pt, wm, ws, ptype, ds, tf, tdf, tfz, tdz, tu)
     e0, e1, e2 = qx - px, qy - py, qt - pt
     fx = -(kmat[0, 0] * e0 + kmat[0, 1] * e1 + kmat[0, 2] * e2)
     fy = -(kmat[1, 0] * e0 + kmat[1, 1] * e1 + kmat[1, 2] * e2)
@@ -510,6 +511,7 @@ def planar_kernel(
     tf,
     tdf,
     tfz,
+    tdz,
     tu,
     grav,
     q0,
@@ -532,7 +534,7 @@ def planar_kernel(
     kind, radius, ratio, ell_m : an isotropic contact (see :func:`ls_point`); kind < 0
     with ``pads`` (p, 2) positions in the slave's frame and ``shares`` (p,) of the load:
     point pads.
-    wm, ws, ptype, ds, tf, tdf, tfz, tu : the nonlinear wrench (:func:`magnet_wrench`);
+    wm, ws, ptype, ds, tf, tdf, tfz, tdz, tu : the nonlinear wrench (:func:`magnet_wrench`);
     ``wm`` with no rows: the linear wrench. With it, friction follows the attraction.
     grav : (2,) in-plane acceleration of gravity (m/s^2).
     q0, u0 : (3,) initial pose and twist.
@@ -570,10 +572,10 @@ def planar_kernel(
     p0 = master[0]
     # the attraction and potential at alignment: the reference of normal load and energy
     ref = _wrench(
-        p0[0], p0[1], p0[2], p0[0], p0[1], p0[2], kmat, wm, ws, ptype, ds, tf, tdf, tfz, tu
+        p0[0], p0[1], p0[2], p0[0], p0[1], p0[2], kmat, wm, ws, ptype, ds, tf, tdf, tfz, tdz, tu
     )
     fz_ref, u_ref = ref[6], ref[7]
-    w0 = _wrench(qx, qy, qt, p0[0], p0[1], p0[2], kmat, wm, ws, ptype, ds, tf, tdf, tfz, tu)
+    w0 = _wrench(qx, qy, qt, p0[0], p0[1], p0[2], kmat, wm, ws, ptype, ds, tf, tdf, tfz, tdz, tu)
     pose[0, 0], pose[0, 1], pose[0, 2] = qx, qy, qt
     vel[0, 0], vel[0, 1], vel[0, 2] = ux, uy, uw
     stuck[0] = is_stuck
@@ -607,7 +609,7 @@ def planar_kernel(
             pmy = master[k, 1] + tau * vmy
             pmt = master[k, 2] + tau * vmw
             sx, sy, sm, gx, gy, gm, fz, _ = _wrench(
-                qmx, qmy, qmt, pmx, pmy, pmt, kmat, wm, ws, ptype, ds, tf, tdf, tfz, tu
+                qmx, qmy, qmt, pmx, pmy, pmt, kmat, wm, ws, ptype, ds, tf, tdf, tfz, tdz, tu
             )
             scale = max(fz / fz_ref, 0.0)  # the normal load follows the attraction
             fke, fse = fk * scale, fs * scale
@@ -693,7 +695,9 @@ def planar_kernel(
         vel[k + 1, 0], vel[k + 1, 1], vel[k + 1, 2] = ux, uy, uw
         stuck[k + 1] = is_stuck
         pk = master[k + 1]
-        wk = _wrench(qx, qy, qt, pk[0], pk[1], pk[2], kmat, wm, ws, ptype, ds, tf, tdf, tfz, tu)
+        wk = _wrench(
+            qx, qy, qt, pk[0], pk[1], pk[2], kmat, wm, ws, ptype, ds, tf, tdf, tfz, tdz, tu
+        )
         kin = 0.5 * (mass * (ux * ux + uy * uy) + inertia * uw * uw)
         energy[k + 1, 0] = w_in
         energy[k + 1, 1] = wk[7] - u_ref - gvx * qx - gvy * qy + kin

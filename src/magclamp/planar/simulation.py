@@ -32,6 +32,7 @@ _NO_MAGNETS = (
     np.zeros((1, 2)),
     np.zeros((1, 2)),
     np.zeros((1, 2)),
+    np.zeros((1, 2)),
 )
 EVENT_NAMES = {
     _kernels.STOP: "stop",

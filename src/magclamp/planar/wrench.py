@@ -5,7 +5,8 @@ Each master-slave pair of axially magnetised cylinders pulls laterally with the 
 attracts with ``F_z(s)``. The planar kernel sums every pair at its actual offset, so the
 wrench saturates and falls as the slave lags and the attraction (and with it the friction
 limit) shrinks. The pair profiles are tabulated once per layout and gap on a uniform grid
-in ``s`` (force and slope, cubic Hermite; the potential its exact integral).
+in ``s`` (force, attraction and their slopes, cubic Hermite; the potential the
+force's exact integral).
 """
 
 from __future__ import annotations
@@ -66,9 +67,9 @@ class MagnetWrench:
         Module-to-module gap in m (the faces are ``gap + recess`` apart).
     spacing : float
         Table step in ``s``, m.
-    force, slope, attraction, potential : ndarray, shape (types, points)
+    force, slope, attraction, attraction_slope, potential : ndarray, shape (types, points)
         Per pair type: lateral restoring force ``f(s)`` (N), ``f'(s)`` (N/m), ``F_z(s)``
-        (N) and ``int_0^s f`` (J), at ``s = i * spacing``.
+        (N), ``dF_z/ds`` (N/m) and ``int_0^s f`` (J), at ``s = i * spacing``.
     pair_type : ndarray of int, shape (master, slave)
         The table row of each pair.
     """
@@ -79,6 +80,7 @@ class MagnetWrench:
     force: NDArray[np.float64] = field(repr=False)
     slope: NDArray[np.float64] = field(repr=False)
     attraction: NDArray[np.float64] = field(repr=False)
+    attraction_slope: NDArray[np.float64] = field(repr=False)
     potential: NDArray[np.float64] = field(repr=False)
     pair_type: NDArray[np.int64] = field(repr=False)
 
@@ -140,17 +142,17 @@ class MagnetWrench:
                 )
                 key = (mm.diameter / 2, ms.diameter / 2, mm.height, ms.height, c)
                 ptype[i, j] = keys.setdefault(key, len(keys))
-        tabs = np.empty((4, len(keys), npt))
+        tabs = np.empty((5, len(keys), npt))
         for (a, b, h1, h2, c), row in keys.items():
-            fz, f, df = pair_profiles(a, b, h1, h2, s, face)
-            tabs[0, row], tabs[1, row], tabs[2, row] = c * f, c * df, c * fz
+            fz, dfz, f, df = pair_profiles(a, b, h1, h2, s, face)
+            tabs[0, row], tabs[1, row], tabs[2, row], tabs[4, row] = c * f, c * df, c * fz, c * dfz
             cell = ds * (0.5 * (tabs[0, row, :-1] + tabs[0, row, 1:]))
             cell += ds * ds * (tabs[1, row, :-1] - tabs[1, row, 1:]) / 12
             tabs[3, row] = np.r_[0.0, np.cumsum(cell)]
-        return cls(layout, g, ds, tabs[0], tabs[1], tabs[2], tabs[3], ptype)
+        return cls(layout, g, ds, tabs[0], tabs[1], tabs[2], tabs[4], tabs[3], ptype)
 
     def kernel_args(self) -> tuple[object, ...]:
-        """``(wm, ws, ptype, ds, tf, tdf, tfz, tu)`` for the planar kernel."""
+        """``(wm, ws, ptype, ds, tf, tdf, tfz, tdz, tu)`` for the planar kernel."""
         return (
             np.array([m.position for m in self.layout.master], dtype=float),
             np.array([m.position for m in self.layout.slave], dtype=float),
@@ -159,6 +161,7 @@ class MagnetWrench:
             self.force,
             self.slope,
             self.attraction,
+            self.attraction_slope,
             self.potential,
         )
 
@@ -169,11 +172,9 @@ class MagnetWrench:
             q = np.r_[q, 0.0]
         if q.shape != (3,) or not np.isfinite(q).all():
             raise InputError(f"`offset` must be finite (x, y[, theta]); got {offset!r}.")
-        wm, ws, pt, ds, tf, tdf, tfz, tu = self.kernel_args()
-        r = _kernels.magnet_wrench(
-            q[0], q[1], q[2], 0.0, 0.0, 0.0, wm, ws, pt, ds, tf, tdf, tfz, tu
-        )
-        r0 = _kernels.magnet_wrench(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, wm, ws, pt, ds, tf, tdf, tfz, tu)
+        args = self.kernel_args()
+        r = _kernels.magnet_wrench(q[0], q[1], q[2], 0.0, 0.0, 0.0, *args)
+        r0 = _kernels.magnet_wrench(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, *args)
         return WrenchValue(np.array([r[0], r[1]]), float(r[2]), float(r[6]), float(r[7] - r0[7]))
 
     def restoring_force(self, offsets: ArrayLike, direction: float = 0.0) -> NDArray[np.float64]:
