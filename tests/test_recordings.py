@@ -128,3 +128,21 @@ def test_registry_is_the_one_list_of_suffixes(tmp_path):
     p.write_bytes(b"RIFF")
     with pytest.raises(RecordingError, match=r"\.lvm"):  # the message lists the registry
         read_recording(p)
+
+
+@pytest.mark.parametrize(
+    ("unit", "factor"), [("ms", 1e-3), ("us", 1e-6), ("s", 1.0), ("min", 60.0)]
+)
+def test_time_column_unit_in_the_header_is_converted(tmp_path, unit, factor):
+    # issue 10: `time [ms]` was read as seconds
+    f = tmp_path / "r.csv"
+    f.write_text(f"time [{unit}],a [m/s^2]\n0,1\n2,3\n5,4\n")
+    rec = read_recording(f)
+    np.testing.assert_allclose(rec.t, np.array([0.0, 2.0, 5.0]) * factor, rtol=1e-15)
+
+
+def test_time_column_in_a_unit_that_is_not_time_is_refused(tmp_path):
+    f = tmp_path / "r.csv"
+    f.write_text("time [mm],a\n0,1\n2,3\n")
+    with pytest.raises(RecordingError, match="not a unit of time"):
+        read_recording(f)

@@ -21,6 +21,12 @@ SI_UNITS = {
     "damping": "N*s/m",
     "velocity": "m/s",
     "flux_density": "T",
+    "angle": "rad",
+    "inertia": "kg*m**2",
+    "rotational_stiffness": "N*m/rad",
+    "rotational_damping": "N*m*s/rad",
+    "acceleration": "m/s**2",
+    "ratio": "dimensionless",
 }
 
 

@@ -26,10 +26,15 @@ class Parser(argparse.ArgumentParser):
         raise UsageError(f"{self.prog}: {message}")
 
 
-def params_args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--mass", required=True, help="slave mass (kg, or e.g. 670g)")
-    p.add_argument("--stiffness", required=True, help="lateral magnetic stiffness (N/m)")
-    p.add_argument("--damping", required=True, help="viscous damping (N s/m)")
+def params_args(p: argparse.ArgumentParser, *, required: bool = True) -> None:
+    """``--mass --stiffness --damping --friction --static-friction``.
+
+    With ``required=False`` the first three may be left out; :func:`params_from` then
+    names the missing ones.
+    """
+    p.add_argument("--mass", required=required, help="slave mass (kg, or e.g. 670g)")
+    p.add_argument("--stiffness", required=required, help="lateral magnetic stiffness (N/m)")
+    p.add_argument("--damping", required=required, help="viscous damping (N s/m)")
     p.add_argument("--friction", default="0", help="kinetic friction force F_k (N)")
     p.add_argument("--static-friction", default=None, help="static friction F_s >= F_k (N)")
 
@@ -37,6 +42,9 @@ def params_args(p: argparse.ArgumentParser) -> None:
 def params_from(a: argparse.Namespace) -> Any:
     from ..parameters import ClampParameters
 
+    missing = [o for o in ("mass", "stiffness", "damping") if getattr(a, o) is None]
+    if missing:
+        raise InputError("the 1-D model needs " + ", ".join(f"--{m}" for m in missing) + ".")
     fs = (
         None
         if a.static_friction is None

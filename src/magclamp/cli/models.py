@@ -18,6 +18,7 @@ from ._util import (
     quantity_list,
     table,
 )
+from .planar import cmd_simulate_planar, planar_args
 
 
 def cmd_steady_state(a: argparse.Namespace) -> str:
@@ -111,10 +112,14 @@ def _master(a: argparse.Namespace) -> Any:
 
 
 def cmd_simulate(a: argparse.Namespace) -> str:
-    """Run ``magclamp simulate``."""
+    """Run ``magclamp simulate`` (``--planar``: :func:`.planar.cmd_simulate_planar`)."""
     from ..atomic import write_atomic
     from ..slave import simulate
 
+    if a.planar:
+        return cmd_simulate_planar(a)
+    if a.panel is not None:
+        raise InputError("--panel goes with --planar (the 1-D clamp: `magclamp parameters`).")
     params = params_from(a)
     mm = _master(a)
     eq: dict[str, float] = {}
@@ -319,7 +324,7 @@ def register(sub: Any) -> None:
     s.set_defaults(func=cmd_steady_state)
 
     s = sub.add_parser("simulate", help="simulate the slave for a master motion")
-    params_args(s)
+    params_args(s, required=False)
     s.add_argument(
         "--master",
         required=True,
@@ -340,8 +345,13 @@ def register(sub: Any) -> None:
         default=None,
         help="master frequency for C_eq (default: the dominant component's)",
     )
-    s.add_argument("--out", default=None, help="CSV of time, r1, r2, v2, stuck")
+    s.add_argument(
+        "--out",
+        default=None,
+        help="CSV of time, r1, r2, v2, stuck (planar: time, x, y, theta, stuck)",
+    )
     s.add_argument("--plot", default=None, help="PNG of master, slave and stick intervals")
+    planar_args(s)
     common(s)
     s.set_defaults(func=cmd_simulate)
 

@@ -219,6 +219,35 @@ class PlanarParameters:
         r, ri = self.contact_radius, self.inner_radius
         return 2.0 / 3.0 * self.friction_force * (r**3 - ri**3) / (r**2 - ri**2)
 
+    def as_dict(self) -> dict[str, object]:
+        """JSON-ready parameters in SI (the nonlinear wrench as its layout and gap)."""
+        d: dict[str, object] = {
+            "mass": self.mass,
+            "inertia": self.inertia,
+            "stiffness_matrix": self.k_matrix.tolist(),
+            "damping": self.damping,
+            "rotational_damping": self.rotational_damping,
+            "friction_force": self.friction_force,
+            "static_friction_force": self.static_friction,
+            "contact": self.contact,
+            "contact_radius": self.contact_radius,
+            "max_torque": self.max_torque,
+            "gravity": list(self.gravity),
+            "coupling": self.coupling,
+            "dead_band": self.dead_band,
+            "pull_out_offset": self.pull_out_offset,
+            "skip_angle": self.skip_angle,
+            "wrench": "linear" if self.magnets is None else "nonlinear",
+        }
+        if self.contact == "annulus":
+            d["inner_radius"] = self.inner_radius
+        if self.contact == "pads":
+            d["pads"] = [list(p) for p in self.pads or ()]
+            d["pad_shares"] = list(self.pad_shares or ())
+        if self.magnets is not None:
+            d["magnets"] = {"layout": self.magnets.layout.name, "gap": self.magnets.gap}
+        return d
+
     @property
     def dead_band(self) -> float:
         """``mu_s N / K``: the offset static friction can hold against the magnets, m."""

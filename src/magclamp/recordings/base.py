@@ -23,9 +23,16 @@ __all__ = [
     "parse_sensitivity",
     "refuse_clipped",
     "time_base",
+    "time_factor",
 ]
 
-SI_OF_KIND = {"acceleration": "m/s^2", "force": "N", "displacement": "m", "velocity": "m/s"}
+SI_OF_KIND = {
+    "acceleration": "m/s^2",
+    "force": "N",
+    "displacement": "m",
+    "velocity": "m/s",
+    "angle": "rad",
+}
 STANDARD_GRAVITY = 9.80665
 
 
@@ -114,6 +121,22 @@ def checked(
                 f"{src}: channel {name!r}, sample {int(nf[0])}: {x[nf[0]]!r} is not finite."
             )
     return Recording(t, chans, units, src)
+
+
+def time_factor(src: str, unit: str) -> float:
+    """Seconds per unit of a time column's header unit (``ms``, ``us``, ``min``; none: s)."""
+    if not unit or unit.lower() in ("s", "sec", "seconds"):
+        return 1.0
+    import pint
+
+    from ..units import _registry
+
+    try:
+        return float(_registry().Quantity(1.0, _pint_unit(unit)).to("s").magnitude)
+    except (pint.UndefinedUnitError, pint.DimensionalityError, ValueError, TypeError):
+        raise RecordingError(
+            f"{src}: the time column is in {unit!r}, not a unit of time."
+        ) from None
 
 
 def time_base(src: str, n: int, fs: float | None, what: str) -> NDArray[np.float64]:

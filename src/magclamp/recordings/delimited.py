@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import RecordingError
-from .base import Recording, checked, time_base
+from .base import Recording, checked, time_base, time_factor
 
 __all__ = ["read_csv", "write_csv"]
 
@@ -61,7 +61,7 @@ def read_csv(path: Path, *, fs: float | None = None) -> Recording:
         raise RecordingError(f"{src}: needs at least 2 samples; got {data.shape[0]}.")
     cols = {h: data[:, j].copy() for j, h in enumerate(names)}
     if "time" in cols:
-        t = cols.pop("time")
+        t = cols.pop("time") * time_factor(src, units.get("time", ""))
         bad = np.flatnonzero(~(np.diff(t) > 0))
         if bad.size:
             raise RecordingError(f"{src}: time not strictly increasing at row {int(bad[0]) + 3}.")

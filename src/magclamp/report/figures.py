@@ -16,6 +16,7 @@ from ..curves import CurveFit
 from ..identification import DecayCurves
 from ..magnets import MagnetCalibration, MagnetForces
 from ..parameters import ClampParameters
+from ..planar import PlanarResult
 from ..slave import AmplitudeSweep, RegimeMap, SimulationResult, frequency_response
 
 __all__ = [
@@ -24,6 +25,7 @@ __all__ = [
     "decay_figure",
     "gap_figure",
     "magnets_figure",
+    "planar_figure",
     "png_bytes",
     "regime_figure",
     "save_figure",
@@ -73,6 +75,50 @@ def simulation_figure(res: SimulationResult, *, title: str = "") -> Figure:
     ax2.set_xlabel("time (s)")
     ax2.legend(loc="upper right", fontsize=8)
     fig.align_ylabels()
+    return fig
+
+
+def planar_figure(res: PlanarResult, *, title: str = "") -> Figure:
+    """The master's and the slave's paths, and the error and rotation against time."""
+    fig = Figure(figsize=(10, 5), layout="constrained")
+    grid = fig.add_gridspec(2, 2, width_ratios=[1, 1.4])
+    ax_p = fig.add_subplot(grid[:, 0])
+    ax_e = fig.add_subplot(grid[0, 1])
+    ax_r = fig.add_subplot(grid[1, 1], sharex=ax_e)
+    mm = 1e3
+    ax_p.plot(res.master[:, 0] * mm, res.master[:, 1] * mm, color="C0", lw=1.0, label="master")
+    ax_p.plot(res.pose[:, 0] * mm, res.pose[:, 1] * mm, color="C3", lw=1.0, label="slave")
+    ax_p.plot(*(res.pose[-1, :2] * mm), "o", color="C3", ms=4)
+    band = res.params.dead_band * mm
+    phi = np.linspace(0, 2 * np.pi, 181)
+    end = res.master[-1, :2] * mm
+    ax_p.plot(
+        end[0] + band * np.cos(phi),
+        end[1] + band * np.sin(phi),
+        color="C2",
+        ls="--",
+        lw=0.8,
+        label="dead band $\\mu_s N/K$ at the end",
+    )
+    ax_p.set_aspect("equal", adjustable="datalim")
+    ax_p.set_xlabel("x (mm)")
+    ax_p.set_ylabel("y (mm)")
+    ax_p.legend(loc="best", fontsize=8)
+    ax_p.set_title(title or "Master and slave in the plane", fontsize=10)
+    err = np.hypot(res.error[:, 0], res.error[:, 1]) * mm
+    _shade_stuck(ax_e, res.t, res.stuck)
+    ax_e.plot(res.t, err, color="k", lw=0.8)
+    ax_e.axhline(band, color="C2", ls="--", lw=0.8, label="dead band")
+    if res.params.pull_out_offset:
+        ax_e.axhline(res.params.pull_out_offset * mm, color="C3", ls=":", lw=0.8, label="pull-out")
+    for tk in res.events.time[np.isin(res.events.names(), ["lost coupling", "rotational skip"])]:
+        ax_e.axvline(tk, color="C3", lw=1.2)
+    ax_e.set_ylabel("|slave - master| (mm)")
+    ax_e.legend(loc="upper right", fontsize=8)
+    _shade_stuck(ax_r, res.t, res.stuck)
+    ax_r.plot(res.t, np.degrees(res.error[:, 2]), color="C4", lw=0.8)
+    ax_r.set_ylabel("rotation error (deg)")
+    ax_r.set_xlabel("time (s)")
     return fig
 
 

@@ -1,0 +1,260 @@
+"""``magclamp simulate --planar``: the slave in the plane, from options to a result."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+from ..errors import InputError
+from ..units import parse_quantity
+from ._util import table
+
+MOTIONS = (
+    "line:LENGTH@SPEED[,ANGLE], circle:RADIUS@FREQ, sine:AMP@FREQ[,ANGLE], rotation:ANGLE@FREQ"
+)
+
+
+def planar_args(s: argparse.ArgumentParser) -> None:
+    """The options ``simulate --planar`` adds."""
+    g = s.add_argument_group("planar model (--planar)")
+    g.add_argument(
+        "--planar",
+        action="store_true",
+        help=f"x, y and rotation: --master FILE (time, x, y[, theta]) or {MOTIONS}",
+    )
+    g.add_argument(
+        "--panel",
+        default=None,
+        help="panel thickness: the clamp from its magnets at this gap (instead of --stiffness)",
+    )
+    g.add_argument("--pad", default="2.5mm", help="with --panel: both slide pads together")
+    g.add_argument(
+        "--wrench",
+        default="nonlinear",
+        choices=["nonlinear", "linear"],
+        help="with --panel: pair forces at the actual offsets, or the 3x3 stiffness",
+    )
+    g.add_argument(
+        "--friction-coefficient", default="0.17", help="with --panel: mu_k of pad on panel"
+    )
+    g.add_argument("--inertia", default=None, help="about the cutter axis (default 1/2 m R^2)")
+    g.add_argument("--rotational-stiffness", default=None, help="K_theta (N m/rad)")
+    g.add_argument("--rotational-damping", default=None, help="default: the same damping ratio")
+    g.add_argument("--contact", default="disc", choices=["disc", "annulus", "pads", "ellipsoid"])
+    g.add_argument("--contact-radius", default="40mm", help="pad radius R (m)")
+    g.add_argument("--inner-radius", default="0", help="annulus: inner radius (m)")
+    g.add_argument("--pads", default=None, help="pad positions X,Y;X,Y;... (m, e.g. 0,40mm;...)")
+    g.add_argument("--gravity", default=None, help="in-plane gravity GX,GY (m/s^2), e.g. 0,-9.81")
+
+
+def _pair_list(text: str, kind: str, name: str) -> tuple[float, float]:
+    parts = [p for p in text.split(",")]
+    if len(parts) != 2:
+        raise InputError(f"{name}: expected X,Y; got {text!r}.")
+    return parse_quantity(parts[0], kind, name), parse_quantity(parts[1], kind, name)
+
+
+def planar_params(a: argparse.Namespace) -> Any:
+    """PlanarParameters from the options: the magnets at --panel, or the given stiffness."""
+    from ..planar import PlanarParameters
+
+    r = parse_quantity(a.contact_radius, "length", "--contact-radius")
+    kw: dict[str, Any] = {"contact": a.contact, "contact_radius": r}
+    if a.contact == "annulus":
+        kw["inner_radius"] = parse_quantity(a.inner_radius, "length", "--inner-radius")
+    if a.pads is not None:
+        if a.contact != "pads":
+            raise InputError("--pads goes with --contact pads.")
+        kw["pads"] = tuple(_pair_list(p, "length", "--pads") for p in a.pads.split(";") if p)
+    elif a.contact == "pads":
+        raise InputError("--contact pads needs --pads X,Y;X,Y;...")
+    if a.gravity is not None:
+        kw["gravity"] = _pair_list(a.gravity, "acceleration", "--gravity")
+    mass = parse_quantity(a.mass or "0.67kg", "mass", "--mass")
+    inertia = (
+        parse_quantity(a.inertia, "inertia", "--inertia") if a.inertia else 0.5 * mass * r * r
+    )
+    rot_c = (
+        parse_quantity(a.rotational_damping, "rotational_damping", "--rotational-damping")
+        if a.rotational_damping
+        else None
+    )
+    fs = (
+        None
+        if a.static_friction is None
+        else parse_quantity(a.static_friction, "force", "--static-friction")
+    )
+    if a.panel is not None:
+        from ..magnets import calibrate_magnets
+
+        for opt in ("stiffness", "rotational_stiffness", "friction"):
+            if getattr(a, opt) not in (None, "0"):
+                flag = "--" + opt.replace("_", "-")
+                raise InputError(f"--panel takes {flag} from the magnets; drop {flag}.")
+        gap = parse_quantity(a.panel, "length", "--panel") + parse_quantity(
+            a.pad, "length", "--pad"
+        )
+        mu = parse_quantity(a.friction_coefficient, "ratio", "--friction-coefficient")
+        return PlanarParameters.from_magnets(
+            calibrate_magnets().layout,
+            gap,
+            inertia=inertia,
+            mass=mass,
+            friction_coefficient=mu,
+            damping=parse_quantity(a.damping, "damping", "--damping") if a.damping else None,
+            rotational_damping=rot_c,
+            wrench=a.wrench,
+            **kw,
+        )
+    missing = [
+        o for o in ("stiffness", "damping", "rotational_stiffness") if getattr(a, o) is None
+    ]
+    if missing:
+        raise InputError(
+            "simulate --planar needs --panel, or "
+            + ", ".join("--" + m.replace("_", "-") for m in missing)
+            + "."
+        )
+    k = parse_quantity(a.stiffness, "stiffness", "--stiffness")
+    kt = parse_quantity(a.rotational_stiffness, "rotational_stiffness", "--rotational-stiffness")
+    c = parse_quantity(a.damping, "damping", "--damping")
+    if rot_c is None:  # the translational damping ratio, as PlanarParameters.from_clamp
+        rot_c = (
+            c / (2 * math.sqrt(k * mass)) * 2 * math.sqrt(kt * inertia)
+            if k > 0 and mass > 0
+            else 0.0
+        )
+    return PlanarParameters(
+        mass=mass,
+        inertia=inertia,
+        stiffness=k,
+        rotational_stiffness=kt,
+        damping=c,
+        rotational_damping=rot_c,
+        friction_force=parse_quantity(a.friction, "force", "--friction"),
+        static_friction_force=fs,
+        **kw,
+    )
+
+
+def planar_master(a: argparse.Namespace) -> Any:
+    """The master pose: a file with x, y[, theta], or a built-in motion."""
+    from ..planar import motions
+
+    spec = a.master
+    kind, _, rest = spec.partition(":")
+    if kind not in ("line", "circle", "sine", "rotation"):
+        return motions.read_planar_motion(
+            Path(spec), fs=parse_quantity(a.fs, "frequency", "--fs") if a.fs else None
+        )
+    if not a.duration or not a.fs:
+        raise InputError(f"--master {kind}:... needs --duration and --fs.")
+    dur = parse_quantity(a.duration, "time", "--duration")
+    fs = parse_quantity(a.fs, "frequency", "--fs")
+    head, sep, tail = rest.partition("@")
+    second, _, angle = tail.partition(",")
+    if not sep or not head or not second:
+        raise InputError(f"--master {spec!r}: expected one of {MOTIONS}.")
+    direction = parse_quantity(angle, "angle", "--master angle") if angle else 0.0
+    if kind == "line":
+        return motions.line(
+            parse_quantity(head, "length", "--master length"),
+            parse_quantity(second, "velocity", "--master speed"),
+            dur,
+            fs,
+            direction=direction,
+        )
+    if angle and kind in ("circle", "rotation"):
+        raise InputError(f"--master {kind}: takes no direction; got {spec!r}.")
+    if kind == "circle":
+        return motions.circle(
+            parse_quantity(head, "length", "--master radius"),
+            parse_quantity(second, "frequency", "--master frequency"),
+            dur,
+            fs,
+        )
+    if kind == "sine":
+        return motions.sine(
+            parse_quantity(head, "length", "--master amplitude"),
+            parse_quantity(second, "frequency", "--master frequency"),
+            dur,
+            fs,
+            direction=direction,
+        )
+    return motions.rotation(
+        parse_quantity(head, "angle", "--master angle"),
+        parse_quantity(second, "frequency", "--master frequency"),
+        dur,
+        fs,
+    )
+
+
+def cmd_simulate_planar(a: argparse.Namespace) -> str:
+    """Run ``magclamp simulate --planar``."""
+    import io
+
+    import numpy as np
+
+    from ..atomic import write_atomic
+    from ..planar import simulate_planar
+
+    if a.model != "coulomb" or a.equivalent_amplitude or a.equivalent_frequency or a.channel:
+        raise InputError("--planar takes no --model, --equivalent-* or --channel.")
+    params = planar_params(a)
+    motion = planar_master(a)
+    res = simulate_planar(params, motion.t, motion.pose)
+    outputs = [Path(p) for p in (a.out, a.plot) if p]
+    payloads: list[tuple[Path, bytes]] = []
+    if a.out:
+        buf = io.StringIO()
+        np.savetxt(
+            buf,
+            np.column_stack([res.t, res.pose, res.stuck]),
+            delimiter=",",
+            header="time,x,y,theta,stuck",
+            comments="",
+            fmt="%.10g",
+        )
+        payloads.append((Path(a.out), buf.getvalue().encode()))
+    if a.plot:
+        from ..report.figures import planar_figure, png_bytes
+
+        payloads.append((Path(a.plot), png_bytes(planar_figure(res, title=motion.description))))
+    if len(set(outputs)) < len(outputs):
+        raise InputError("--out and --plot name the same file.")
+    for path in outputs:  # refuse before writing anything: no file without the other
+        if not (path.parent if str(path.parent) else Path(".")).is_dir():
+            raise InputError(f"{path}: folder {path.parent} does not exist.")
+    for path, data in payloads:
+        write_atomic(path, data)
+    summ = res.summary()
+    summ["master"] = motion.description
+    summ["parameters"] = params.as_dict()
+    summ["out"] = a.out
+    if a.json:
+        return json.dumps(summ)
+    mm = 1e3
+    rows = [
+        ("master", motion.description, ""),
+        ("max error", summ["max_error"] * mm, "mm"),
+        ("max rotation", math.degrees(summ["max_rotation"]), "deg"),
+        ("residual offset", summ["residual_offset"] * mm, "mm"),
+        ("stick fraction", summ["stick_fraction"], ""),
+        ("lost coupling", summ["lost_coupling"], ""),
+        ("dead band mu_s N/K", params.dead_band * mm, "mm"),
+        (
+            "pull-out offset",
+            None if params.pull_out_offset is None else params.pull_out_offset * mm,
+            "mm",
+        ),
+        ("events", len(res.events), ""),
+        ("converged", summ["converged"], ""),
+    ]
+    if not res.converged:
+        rows.append(
+            ("warning", "the run hit a step or event limit, or a friction solve failed", "")
+        )
+    return table(rows)
