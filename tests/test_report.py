@@ -23,6 +23,7 @@ def test_demo_writes_a_self_contained_report(tmp_path, capsys):
         "Transfer functions",
         "Stiffness versus gap",
         "Steady state",
+        "The slave in the plane",
         "Identification from impact-hammer recordings",
         "Validation against master/slave recordings",
         "Errata",

@@ -204,6 +204,11 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
         ],
     )
 
+    _progress(quiet, "the slave in the plane")
+    from .planar import add_planar
+
+    add_planar(rep, cal.layout, 5.04e-3)
+
     _progress(quiet, "steady state and regime map")
     rep.heading("Steady state under harmonic master motion")
     rows = []
