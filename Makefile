@@ -37,6 +37,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_identify.py
 	$(BIN)/python benchmarks/bench_validate.py
 	$(BIN)/python benchmarks/bench_planar.py
+	$(BIN)/python benchmarks/bench_planar_mujoco.py
 
 clean:
 	rm -rf $(VENV) magclamp-demo .pytest_cache .mypy_cache
