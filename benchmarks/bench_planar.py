@@ -11,7 +11,7 @@ import time
 import numpy as np
 
 from magclamp import ClampParameters, simulate
-from magclamp.planar import PlanarParameters, simulate_planar
+from magclamp.planar import PlanarParameters, simulate_planar, simulate_planar_batch
 
 
 def best(fn, repeat=5):
@@ -42,6 +42,28 @@ def main() -> None:
     print(
         f"  magclamp.planar.simulate_planar      {t2 * 1e3:9.2f} ms   ratio {t2 / t1:6.1f}x"
         f" (goal <= 40x)   max |x diff| {diff * 1e6:.3f} um"
+    )
+    # a batch of 8 cases (10 s each, friction scattered) in threads against one by one
+    n = 100_001
+    plist = [
+        PlanarParameters.from_clamp(
+            ClampParameters(0.67, 14967.0, 0.909, fk),
+            inertia=1.2e-3,
+            rotational_stiffness=30.0,
+            contact_radius=0.04,
+        )
+        for fk in np.linspace(6.0, 14.0, 8)
+    ]
+    sub = master[:n]
+    t_one, _ = best(lambda: [simulate_planar(q, t[:n], sub) for q in plist], repeat=3)
+    t_b1, _ = best(lambda: simulate_planar_batch(plist, t[:n], sub, workers=1), repeat=3)
+    t_bn, _ = best(lambda: simulate_planar_batch(plist, t[:n], sub), repeat=3)
+    print("planar batch, 8 cases of 10 s at 10 kHz, best of 3")
+    print(f"  one by one                           {t_one * 1e3:9.2f} ms")
+    print(f"  simulate_planar_batch, 1 thread      {t_b1 * 1e3:9.2f} ms")
+    print(
+        f"  simulate_planar_batch, all threads   {t_bn * 1e3:9.2f} ms   "
+        f"{t_one / t_bn:4.2f}x over one by one"
     )
 
 

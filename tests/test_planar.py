@@ -290,3 +290,22 @@ def test_bad_parameters_are_refused_by_name(kw, match):
 def test_bad_master_is_refused(t, master, match):
     with pytest.raises(MagclampError, match=match):
         simulate_planar(clamp(), t, master)
+
+
+def test_batch_is_bitwise_the_single_runs():
+    t, _, master = _sine_x(seconds=0.3)
+    masters = np.stack([master, master[:, [1, 0, 2]], 0.5 * master])
+    plist = [clamp(), clamp(contact="annulus", inner_radius=0.02), clamp(contact="ellipsoid")]
+    batch = S.simulate_planar_batch(plist, t, masters, workers=2)
+    assert len(batch) == 3
+    for p, m, r in zip(plist, masters, batch.results, strict=True):
+        one = simulate_planar(p, t, m)
+        assert np.array_equal(r.pose, one.pose) and np.array_equal(r.stuck, one.stuck)
+    np.testing.assert_array_equal(batch.max_error, [r.max_error for r in batch.results])
+    assert batch.converged.all()
+
+
+def test_batch_refuses_mismatched_counts():
+    t, _, master = _sine_x(seconds=0.01)
+    with pytest.raises(MagclampError, match="equally many"):
+        S.simulate_planar_batch([clamp(), clamp()], t, np.stack([master] * 3))

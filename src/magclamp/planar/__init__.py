@@ -2,12 +2,29 @@
 
 The paper's future work: the complete in-plane motion of the slave (x, y, theta) under a
 master moving along a pocket path, with dry friction by the limit surface of the pad
-(exact for a uniform disc and an annulus) and exact stick (Moreau-Jean projection).
+(exact for a uniform disc, an annulus and point pads) and exact stick (Moreau-Jean
+projection); the magnets' wrench linear or summed over the pairs at their actual offsets.
 """
 
 from __future__ import annotations
 
 from .parameters import CONTACTS, PlanarParameters
-from .simulation import PlanarEvents, PlanarResult, simulate_planar
+from .simulation import (
+    PlanarBatchResult,
+    PlanarEvents,
+    PlanarResult,
+    simulate_planar,
+    simulate_planar_batch,
+)
+from .wrench import MagnetWrench
 
-__all__ = ["CONTACTS", "PlanarEvents", "PlanarParameters", "PlanarResult", "simulate_planar"]
+__all__ = [
+    "CONTACTS",
+    "MagnetWrench",
+    "PlanarBatchResult",
+    "PlanarEvents",
+    "PlanarParameters",
+    "PlanarResult",
+    "simulate_planar",
+    "simulate_planar_batch",
+]

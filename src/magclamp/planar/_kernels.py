@@ -487,7 +487,7 @@ def _wrench(qx, qy, qt, px, py, pt, kmat, wm, ws, ptype, ds, tf, tdf, tfz, tdz, 
     return fx, fy, mz, -fx, -fy, -mz, 1.0, u
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def planar_kernel(
     t,
     master,

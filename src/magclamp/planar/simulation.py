@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -14,7 +15,13 @@ from ..slave.grid import check_time
 from . import _kernels
 from .parameters import PlanarParameters
 
-__all__ = ["PlanarEvents", "PlanarResult", "simulate_planar"]
+__all__ = [
+    "PlanarBatchResult",
+    "PlanarEvents",
+    "PlanarResult",
+    "simulate_planar",
+    "simulate_planar_batch",
+]
 
 _KIND = {
     "disc": _kernels.DISC,
@@ -222,6 +229,30 @@ def simulate_planar(
     >>> r.converged, float(np.abs(r.pose[:, 1:]).max())  # no sideways motion, no turn
     (True, 0.0)
     """
+    case = _prepare(params, t, master, initial_pose, initial_velocity, substeps)
+    return _finish(case, _run(case))
+
+
+@dataclass(frozen=True)
+class _Case:
+    """A validated run: the kernel's arguments and what the result needs."""
+
+    t: NDArray[np.float64]
+    master: NDArray[np.float64]
+    params: PlanarParameters
+    substeps: int
+    args: tuple[Any, ...]
+
+
+def _prepare(
+    params: PlanarParameters,
+    t: ArrayLike,
+    master: ArrayLike,
+    initial_pose: ArrayLike | None,
+    initial_velocity: ArrayLike | None,
+    substeps: int | None,
+) -> _Case:
+    """Check the inputs and assemble the kernel's arguments."""
     ta = np.asarray(t, dtype=float)
     ma = np.asarray(master, dtype=float)
     if ta.ndim != 1 or ta.size < 2:
@@ -258,7 +289,7 @@ def simulate_planar(
         else _NO_PADS
     )
     magnets = _NO_MAGNETS if p.magnets is None else p.magnets.kernel_args()
-    pose, vel, stuck, energy, ev_t, ev_k, _, status = _kernels.planar_kernel(  # type: ignore[call-arg]
+    args = (
         ta,
         np.ascontiguousarray(ma),
         p.k_matrix,
@@ -283,6 +314,17 @@ def simulate_planar(
         MAX_EVENTS,
         MAX_STEPS,
     )
+    return _Case(ta, ma, p, nsub, args)
+
+
+def _run(case: _Case) -> tuple[Any, ...]:
+    """The compiled kernel on one case (releases the GIL: threads run side by side)."""
+    return tuple(_kernels.planar_kernel(*case.args))
+
+
+def _finish(case: _Case, out: tuple[Any, ...]) -> PlanarResult:
+    pose, vel, stuck, energy, ev_t, ev_k, _, status = out
+    ta, ma, p, nsub = case.t, case.master, case.params, case.substeps
     lost = bool(np.isin(ev_k, (_kernels.LOST, _kernels.SKIP)).any())
     return PlanarResult(
         ta,
@@ -300,3 +342,107 @@ def simulate_planar(
         p,
         nsub,
     )
+
+
+@dataclass(frozen=True)
+class PlanarBatchResult:
+    """Many planar runs: each case's :class:`PlanarResult` and their metrics as arrays."""
+
+    results: tuple[PlanarResult, ...]
+
+    def __len__(self) -> int:
+        return len(self.results)
+
+    def _metric(self, name: str) -> NDArray[Any]:
+        return np.array([getattr(r, name) for r in self.results])
+
+    @property
+    def max_error(self) -> NDArray[np.float64]:
+        """Largest in-plane distance of each case, m."""
+        return self._metric("max_error")
+
+    @property
+    def max_rotation(self) -> NDArray[np.float64]:
+        """Largest relative rotation of each case, rad."""
+        return self._metric("max_rotation")
+
+    @property
+    def residual_offset(self) -> NDArray[np.float64]:
+        """Offset at the end of each case, m."""
+        return self._metric("residual_offset")
+
+    @property
+    def stick_fraction(self) -> NDArray[np.float64]:
+        """Fraction of samples stuck, per case."""
+        return self._metric("stick_fraction")
+
+    @property
+    def lost_coupling(self) -> NDArray[np.bool_]:
+        """Whether each case lost coupling."""
+        return self._metric("lost_coupling")
+
+    @property
+    def converged(self) -> NDArray[np.bool_]:
+        """Whether each case ran to the end with every friction step solved."""
+        return self._metric("converged")
+
+
+def simulate_planar_batch(
+    params: PlanarParameters | Sequence[PlanarParameters],
+    t: ArrayLike,
+    master: ArrayLike,
+    *,
+    substeps: int | None = None,
+    workers: int | None = None,
+) -> PlanarBatchResult:
+    """:func:`simulate_planar` for many parameter sets and/or master poses, in threads.
+
+    Parameters
+    ----------
+    params : PlanarParameters or sequence of PlanarParameters
+        One set for every master, or one per case.
+    t : array_like, shape (n,)
+        Shared sample times in s.
+    master : array_like, shape (n, 2|3) or (cases, n, 2|3)
+        One master pose for every parameter set, or one per case.
+    substeps : int, optional
+        As :func:`simulate_planar`.
+    workers : int, optional
+        Threads; default numba's thread count (the machine's cores).
+
+    Returns
+    -------
+    PlanarBatchResult
+
+    Notes
+    -----
+    Every case is checked before any runs; the compiled kernel releases the GIL, so the
+    cases run side by side in a thread pool, each exactly as :func:`simulate_planar` would
+    run it (bitwise the same result). Each slave starts at rest at its master's first pose.
+    """
+    import numba
+
+    plist = [params] if isinstance(params, PlanarParameters) else list(params)
+    ma = np.asarray(master, dtype=float)
+    masters = [ma] if ma.ndim == 2 else list(ma)
+    n = max(len(plist), len(masters))
+    if not plist or not masters or len(plist) not in (1, n) or len(masters) not in (1, n):
+        raise InputError(
+            f"got {len(plist)} parameter sets and {len(masters)} master poses; "
+            "give one of either, or equally many."
+        )
+    cases = [
+        _prepare(plist[i % len(plist)], t, masters[i % len(masters)], None, None, substeps)
+        for i in range(n)
+    ]
+    nw = numba.get_num_threads() if workers is None else int(workers)
+    if nw < 1:
+        raise InputError(f"`workers` must be >= 1; got {workers!r}.")
+    if nw == 1 or n == 1:
+        outs = [_run(c) for c in cases]
+    else:
+        from concurrent.futures import ThreadPoolExecutor
+
+        with ThreadPoolExecutor(max_workers=min(nw, n)) as pool:
+            outs = list(pool.map(_run, cases))
+    return PlanarBatchResult(tuple(_finish(c, o) for c, o in zip(cases, outs, strict=True)))
