@@ -141,3 +141,14 @@ def test_plot_failure_leaves_no_csv(tmp_path, capsys):
     )  # fmt: skip
     assert code == 2, err
     assert not out.exists()
+
+
+@pytest.mark.parametrize("planar", [[], ["--planar", "--rotational-stiffness", "30"]])
+def test_a_run_too_long_to_hold_is_refused_up_front(planar, capsys):
+    # issue 10: `--duration 1e7s` was a MemoryError (exit 1)
+    code, stdout, err = run(
+        ["simulate", *CLAMP[:8], *planar, "--master", "sine:1mm@2Hz", "--duration", "1e7s",
+         "--fs", "10kHz"],
+        capsys,
+    )  # fmt: skip
+    assert code == 2 and stdout == "" and "more than" in err, err

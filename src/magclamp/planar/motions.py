@@ -11,6 +11,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._validation import check_scalar
 from ..errors import InputError, RecordingError
+from ..slave.motions import sample_grid
 
 __all__ = [
     "PlanarMotion",
@@ -21,9 +22,6 @@ __all__ = [
     "rotation",
     "sine",
 ]
-
-#: Samples a generated motion may have (a 60 s run at 10 kHz is 600 001).
-MAX_SAMPLES = 50_000_000
 
 
 @dataclass(frozen=True)
@@ -48,20 +46,6 @@ class PlanarMotion:
     frequency: float | None = None
 
 
-def _grid(duration: float, fs: float) -> NDArray[np.float64]:
-    d = check_scalar("duration", duration, "s", gt=0.0)
-    f = check_scalar("fs", fs, "Hz", gt=0.0)
-    n = round(d * f) + 1
-    if n < 2:
-        raise InputError(f"`duration` x `fs` gives {n} sample; need at least 2.")
-    if n > MAX_SAMPLES:
-        raise InputError(
-            f"`duration` x `fs` gives {n:.3g} samples, more than {MAX_SAMPLES:.3g}; "
-            "shorten the run or lower the sample rate."
-        )
-    return np.arange(n) / f
-
-
 def _pose(t: NDArray[np.float64], x: ArrayLike, y: ArrayLike, th: ArrayLike = 0.0) -> NDArray:
     return np.column_stack([np.broadcast_to(v, t.shape) for v in (x, y, th)]).astype(float)
 
@@ -77,7 +61,7 @@ def line(
     s = check_scalar("length", length, "m", gt=0.0)
     v = check_scalar("speed", speed, "m/s", gt=0.0)
     a = check_scalar("direction", direction, "rad")
-    t = _grid(duration, fs)
+    t = sample_grid(duration, fs)
     d = np.minimum(v * t, s)
     return PlanarMotion(
         t,
@@ -90,7 +74,7 @@ def circle(radius: float, frequency: float, duration: float, fs: float) -> Plana
     """A circle of ``radius`` m about the origin, ``frequency`` turns per second, from (R, 0)."""
     r = check_scalar("radius", radius, "m", gt=0.0)
     f = check_scalar("frequency", frequency, "Hz", gt=0.0)
-    t = _grid(duration, fs)
+    t = sample_grid(duration, fs)
     w = 2.0 * math.pi * f * t
     return PlanarMotion(
         t,
@@ -107,7 +91,7 @@ def sine(
     y = check_scalar("amplitude", amplitude, "m", ge=0.0)
     f = check_scalar("frequency", frequency, "Hz", gt=0.0)
     a = check_scalar("direction", direction, "rad")
-    t = _grid(duration, fs)
+    t = sample_grid(duration, fs)
     s = y * np.sin(2.0 * math.pi * f * t)
     return PlanarMotion(
         t,
@@ -121,7 +105,7 @@ def rotation(amplitude: float, frequency: float, duration: float, fs: float) -> 
     """``theta = A sin(2 pi f t)`` about the cutter axis (amplitude in rad)."""
     y = check_scalar("amplitude", amplitude, "rad", ge=0.0)
     f = check_scalar("frequency", frequency, "Hz", gt=0.0)
-    t = _grid(duration, fs)
+    t = sample_grid(duration, fs)
     return PlanarMotion(
         t,
         _pose(t, 0.0, 0.0, y * np.sin(2.0 * math.pi * f * t)),
@@ -144,7 +128,7 @@ def polyline(points: ArrayLike, speed: float, fs: float, *, hold: float = 0.0) -
     if (seg == 0).any():
         raise InputError("`points` repeats a point: every segment needs a length.")
     arc = np.r_[0.0, np.cumsum(seg)]
-    t = _grid(arc[-1] / v + w, fs)
+    t = sample_grid(arc[-1] / v + w, fs)
     s = np.minimum(v * t, arc[-1])
     return PlanarMotion(
         t,

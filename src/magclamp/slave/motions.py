@@ -12,7 +12,15 @@ from numpy.typing import NDArray
 from .._validation import check_scalar
 from ..errors import InputError
 
-__all__ = ["MasterMotion", "chirp", "hand_motion", "ramp", "read_motion_channel", "sine"]
+__all__ = [
+    "MasterMotion",
+    "chirp",
+    "hand_motion",
+    "ramp",
+    "read_motion_channel",
+    "sample_grid",
+    "sine",
+]
 
 
 @dataclass(frozen=True)
@@ -37,12 +45,22 @@ class MasterMotion:
     frequency: float | None = None
 
 
-def _grid(duration: float, fs: float) -> NDArray[np.float64]:
+#: Samples a generated motion may have (a 60 s run at 10 kHz is 600 001).
+MAX_SAMPLES = 50_000_000
+
+
+def sample_grid(duration: float, fs: float) -> NDArray[np.float64]:
+    """Sample times ``0, 1/fs, ...`` over ``duration`` s; refused past :data:`MAX_SAMPLES`."""
     d = check_scalar("duration", duration, "s", gt=0.0)
     f = check_scalar("fs", fs, "Hz", gt=0.0)
     n = round(d * f) + 1
     if n < 2:
         raise InputError(f"`duration` x `fs` gives {n} sample; need at least 2.")
+    if n > MAX_SAMPLES:
+        raise InputError(
+            f"`duration` x `fs` gives {n:.3g} samples, more than {MAX_SAMPLES:.3g}; "
+            "shorten the run or lower the sample rate."
+        )
     return np.arange(n) / f
 
 
@@ -50,7 +68,7 @@ def sine(amplitude: float, frequency: float, duration: float, fs: float) -> Mast
     """``r1 = Y sin(2 pi f t)``: amplitude in m, frequency in Hz, duration in s, fs in Hz."""
     y = check_scalar("amplitude", amplitude, "m", ge=0.0)
     f = check_scalar("frequency", frequency, "Hz", gt=0.0)
-    t = _grid(duration, fs)
+    t = sample_grid(duration, fs)
     return MasterMotion(t, y * np.sin(2.0 * math.pi * f * t), f"sine {y:g} m at {f:g} Hz", f)
 
 
@@ -59,7 +77,7 @@ def chirp(amplitude: float, f0: float, f1: float, duration: float, fs: float) ->
     y = check_scalar("amplitude", amplitude, "m", ge=0.0)
     a = check_scalar("f0", f0, "Hz", gt=0.0)
     b = check_scalar("f1", f1, "Hz", gt=0.0)
-    t = _grid(duration, fs)
+    t = sample_grid(duration, fs)
     from scipy import signal
 
     r1 = y * signal.chirp(t, f0=a, t1=t[-1], f1=b, method="linear", phi=-90.0)
@@ -69,7 +87,7 @@ def chirp(amplitude: float, f0: float, f1: float, duration: float, fs: float) ->
 def ramp(rate: float, duration: float, fs: float) -> MasterMotion:
     """Constant-velocity feed ``r1 = rate t`` (rate in m/s), starting from rest at t = 0."""
     v = check_scalar("rate", rate, "m/s")
-    t = _grid(duration, fs)
+    t = sample_grid(duration, fs)
     return MasterMotion(t, v * t, f"ramp at {v:g} m/s")
 
 
@@ -83,7 +101,7 @@ def hand_motion(
     """
     y = check_scalar("amplitude", amplitude, "m", ge=0.0)
     bw = check_scalar("bandwidth", bandwidth, "Hz", gt=0.0)
-    t = _grid(duration, fs)
+    t = sample_grid(duration, fs)
     f = check_scalar("fs", fs, "Hz", gt=2.0 * bw)
     rng = np.random.default_rng(seed)
     from scipy import signal
