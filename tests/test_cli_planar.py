@@ -76,7 +76,8 @@ def test_master_file_with_units_in_the_header(tmp_path, capsys):
 
 def test_panel_gives_the_magnet_clamp_and_flags_loss(capsys):
     code, stdout, err = run(
-        ["simulate", "--planar", "--panel", "2.54mm", "--master", "line:60mm@3m/s",
+        ["simulate", "--planar", "--panel", "2.54mm", "--source", "magnets", "--master",
+         "line:60mm@3m/s",
          "--duration", "0.2s", "--fs", "10kHz", "--json"],
         capsys,
     )  # fmt: skip
@@ -85,6 +86,20 @@ def test_panel_gives_the_magnet_clamp_and_flags_loss(capsys):
     assert d["lost_coupling"] is True
     assert "lost coupling" in [e["kind"] for e in d["events"]]
     assert d["parameters"]["wrench"] == "nonlinear"
+
+
+def test_panel_from_the_measured_tables_has_their_dead_band(capsys):
+    code, stdout, err = run(
+        ["simulate", "--planar", "--panel", "2.54mm", "--master", "circle:3mm@2Hz",
+         "--duration", "0.2s", "--fs", "10kHz", "--json"],
+        capsys,
+    )  # fmt: skip
+    assert code == 0, err
+    p = json.loads(stdout)["parameters"]
+    # Table 1 fit K = 14789 N/m, F = 0.17 x 67.84 N (gap_parameters at 2.54 + 2.5 mm)
+    assert p["stiffness_matrix"][0][0] == pytest.approx(14788.5, rel=1e-4)
+    assert p["dead_band"] == pytest.approx(0.17 * 67.84 / 14788.5, rel=1e-3)
+    assert p["wrench"] == "linear" and p["pull_out_offset"] > 0
 
 
 @pytest.mark.parametrize(

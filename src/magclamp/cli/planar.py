@@ -25,22 +25,38 @@ def planar_args(s: argparse.ArgumentParser) -> None:
         action="store_true",
         help=f"x, y and rotation: --master FILE (time, x, y[, theta]) or {MOTIONS}",
     )
+    panel_args(g)
+    geometry_args(g)
+
+
+def panel_args(g: Any) -> None:
+    """``--panel --pad --source --wrench --friction-coefficient``."""
     g.add_argument(
         "--panel",
         default=None,
-        help="panel thickness: the clamp from its magnets at this gap (instead of --stiffness)",
+        help="panel thickness: the clamp for it from the paper's tables or its magnets",
     )
     g.add_argument("--pad", default="2.5mm", help="with --panel: both slide pads together")
+    g.add_argument(
+        "--source",
+        default="measured",
+        choices=["measured", "magnets"],
+        help="with --panel: the paper's tables (linear wrench) or the magnet model",
+    )
     g.add_argument(
         "--wrench",
         default="nonlinear",
         choices=["nonlinear", "linear"],
-        help="with --panel: pair forces at the actual offsets, or the 3x3 stiffness",
+        help="with --source magnets: pair forces at the actual offsets, or the 3x3 stiffness",
     )
     g.add_argument(
         "--friction-coefficient", default="0.17", help="with --panel: mu_k of pad on panel"
     )
-    g.add_argument("--inertia", default=None, help="about the cutter axis (default 1/2 m R^2)")
+
+
+def geometry_args(g: Any) -> None:
+    """The planar slave's geometry: inertia, rotational stiffness, contact, gravity."""
+    g.add_argument("--inertia", default=None, help="about the cutter axis (default m R^2 / 2)")
     g.add_argument("--rotational-stiffness", default=None, help="K_theta (N m/rad)")
     g.add_argument("--rotational-damping", default=None, help="default: the same damping ratio")
     g.add_argument("--contact", default="disc", choices=["disc", "annulus", "pads", "ellipsoid"])
@@ -57,12 +73,8 @@ def _pair_list(text: str, kind: str, name: str) -> tuple[float, float]:
     return parse_quantity(parts[0], kind, name), parse_quantity(parts[1], kind, name)
 
 
-def planar_params(a: argparse.Namespace) -> Any:
-    """PlanarParameters from the options: the magnets at --panel, or the given stiffness."""
-    from ..planar import PlanarParameters
-
-    r = parse_quantity(a.contact_radius, "length", "--contact-radius")
-    kw: dict[str, Any] = {"contact": a.contact, "contact_radius": r}
+def _contact(a: argparse.Namespace) -> dict[str, Any]:
+    kw: dict[str, Any] = {"contact": a.contact}
     if a.contact == "annulus":
         kw["inner_radius"] = parse_quantity(a.inner_radius, "length", "--inner-radius")
     if a.pads is not None:
@@ -73,71 +85,79 @@ def planar_params(a: argparse.Namespace) -> Any:
         raise InputError("--contact pads needs --pads X,Y;X,Y;...")
     if a.gravity is not None:
         kw["gravity"] = _pair_list(a.gravity, "acceleration", "--gravity")
+    return kw
+
+
+def planar_params(a: argparse.Namespace, clamp: Any = None) -> tuple[Any, dict[str, str]]:
+    """PlanarParameters and their sources.
+
+    From --panel, from ``clamp`` (a 1-D clamp read from a file) plus the geometry, or from
+    the stiffness given on the command line.
+    """
+    from ..parameters import ClampParameters
+    from ..planar import PlanarParameters
+
+    r = parse_quantity(a.contact_radius, "length", "--contact-radius")
+    kw = _contact(a)
     mass = parse_quantity(a.mass or "0.67kg", "mass", "--mass")
-    inertia = (
-        parse_quantity(a.inertia, "inertia", "--inertia") if a.inertia else 0.5 * mass * r * r
-    )
+    inertia = parse_quantity(a.inertia, "inertia", "--inertia") if a.inertia else None
     rot_c = (
         parse_quantity(a.rotational_damping, "rotational_damping", "--rotational-damping")
         if a.rotational_damping
         else None
     )
-    fs = (
-        None
-        if a.static_friction is None
-        else parse_quantity(a.static_friction, "force", "--static-friction")
-    )
     if a.panel is not None:
-        from ..magnets import calibrate_magnets
-
-        for opt in ("stiffness", "rotational_stiffness", "friction"):
-            if getattr(a, opt) not in (None, "0"):
+        for opt in ("stiffness", "rotational_stiffness", "friction", "damping", "static_friction"):
+            if getattr(a, opt, None) not in (None, "0"):
                 flag = "--" + opt.replace("_", "-")
-                raise InputError(f"--panel takes {flag} from the magnets; drop {flag}.")
-        gap = parse_quantity(a.panel, "length", "--panel") + parse_quantity(
-            a.pad, "length", "--pad"
-        )
-        mu = parse_quantity(a.friction_coefficient, "ratio", "--friction-coefficient")
-        return PlanarParameters.from_magnets(
-            calibrate_magnets().layout,
-            gap,
+                raise InputError(f"--panel takes {flag} from the tables or magnets; drop {flag}.")
+        return PlanarParameters.for_panel(
+            parse_quantity(a.panel, "length", "--panel"),
+            source=a.source,
+            pad_thickness=parse_quantity(a.pad, "length", "--pad"),
             inertia=inertia,
+            contact_radius=r,
             mass=mass,
-            friction_coefficient=mu,
-            damping=parse_quantity(a.damping, "damping", "--damping") if a.damping else None,
-            rotational_damping=rot_c,
+            friction_coefficient=parse_quantity(
+                a.friction_coefficient, "ratio", "--friction-coefficient"
+            ),
             wrench=a.wrench,
             **kw,
         )
-    missing = [
-        o for o in ("stiffness", "damping", "rotational_stiffness") if getattr(a, o) is None
-    ]
-    if missing:
-        raise InputError(
-            "simulate --planar needs --panel, or "
-            + ", ".join("--" + m.replace("_", "-") for m in missing)
-            + "."
+    if clamp is None:
+        missing = [o for o in ("stiffness", "damping") if getattr(a, o) is None]
+        if missing:
+            raise InputError(
+                "the planar model needs --panel, or "
+                + ", ".join("--" + m.replace("_", "-") for m in missing)
+                + "."
+            )
+        fs = (
+            None
+            if a.static_friction is None
+            else parse_quantity(a.static_friction, "force", "--static-friction")
         )
-    k = parse_quantity(a.stiffness, "stiffness", "--stiffness")
+        clamp = ClampParameters(
+            mass=mass,
+            stiffness=parse_quantity(a.stiffness, "stiffness", "--stiffness"),
+            damping=parse_quantity(a.damping, "damping", "--damping"),
+            friction_force=parse_quantity(a.friction, "force", "--friction"),
+            static_friction_force=fs,
+        )
+    if a.rotational_stiffness is None:
+        raise InputError("the planar model needs --rotational-stiffness (or --panel).")
     kt = parse_quantity(a.rotational_stiffness, "rotational_stiffness", "--rotational-stiffness")
-    c = parse_quantity(a.damping, "damping", "--damping")
-    if rot_c is None:  # the translational damping ratio, as PlanarParameters.from_clamp
-        rot_c = (
-            c / (2 * math.sqrt(k * mass)) * 2 * math.sqrt(kt * inertia)
-            if k > 0 and mass > 0
-            else 0.0
-        )
-    return PlanarParameters(
-        mass=mass,
+    if inertia is None:
+        inertia = 0.5 * clamp.mass * r * r
+    p = PlanarParameters.from_clamp(
+        clamp,
         inertia=inertia,
-        stiffness=k,
         rotational_stiffness=kt,
-        damping=c,
+        contact_radius=r,
         rotational_damping=rot_c,
-        friction_force=parse_quantity(a.friction, "force", "--friction"),
-        static_friction_force=fs,
         **kw,
     )
+    return p, {"parameters": "given on the command line or in the parameter file"}
 
 
 def planar_master(a: argparse.Namespace) -> Any:
@@ -203,7 +223,7 @@ def cmd_simulate_planar(a: argparse.Namespace) -> str:
 
     if a.model != "coulomb" or a.equivalent_amplitude or a.equivalent_frequency or a.channel:
         raise InputError("--planar takes no --model, --equivalent-* or --channel.")
-    params = planar_params(a)
+    params, _ = planar_params(a)
     motion = planar_master(a)
     res = simulate_planar(params, motion.t, motion.pose)
     outputs = [Path(p) for p in (a.out, a.plot) if p]

@@ -377,3 +377,106 @@ class PlanarParameters:
             magnets=table if wrench == "nonlinear" else None,
             **kw,  # type: ignore[arg-type]
         )
+
+    @classmethod
+    def for_panel(
+        cls,
+        panel_thickness: float,
+        *,
+        source: Literal["measured", "magnets"] = "measured",
+        pad_thickness: float = 2.5e-3,
+        inertia: float | None = None,
+        contact_radius: float = 0.04,
+        mass: float = paper.MASS,
+        friction_coefficient: float = paper.FRICTION_COEFFICIENT,
+        wrench: Literal["nonlinear", "linear"] = "nonlinear",
+        layout: MagnetLayout | None = None,
+        **kw: object,
+    ) -> tuple[PlanarParameters, dict[str, str]]:
+        """The paper's clamp in the plane for a panel thickness, and where each number came from.
+
+        Parameters
+        ----------
+        panel_thickness : float
+            m.
+        source : {"measured", "magnets"}
+            ``"measured"``: stiffness, damping and friction from the paper's tables
+            (:func:`magclamp.magnets.gap_parameters`), the rotational stiffness the magnet
+            model's scaled by the same ratio as the lateral one, the linear wrench, the
+            pull-out offset and skip angle from the magnets' geometry. ``"magnets"``:
+            everything from the magnet model (:meth:`from_magnets`, ``wrench`` as given).
+        pad_thickness : float
+            Both slide pads together, m.
+        inertia : float, optional
+            kg m^2; default a uniform disc of ``contact_radius``, ``m R^2 / 2`` (the paper
+            gives none).
+        contact_radius : float
+            The pad's radius, m.
+        mass, friction_coefficient : float
+            As :func:`magclamp.magnets.gap_parameters`.
+        wrench : {"nonlinear", "linear"}
+            With ``source="magnets"``.
+        layout : MagnetLayout, optional
+            Default: the clamp calibrated to Table 2.
+        **kw
+            Further fields (``contact``, ``pads``, ``gravity`` ...).
+
+        Returns
+        -------
+        PlanarParameters, dict
+        """
+        from ..magnets import calibrate_magnets, gap_parameters, magnet_forces
+        from .wrench import MagnetWrench
+
+        t = check_scalar("panel_thickness", panel_thickness, "m", ge=0.0)
+        pad = check_scalar("pad_thickness", pad_thickness, "m", ge=0.0)
+        r = check_scalar("contact_radius", contact_radius, "m", gt=0.0)
+        inert = 0.5 * mass * r * r if inertia is None else inertia
+        lay = layout if layout is not None else calibrate_magnets().layout
+        gap = t + pad
+        sources = {
+            "inertia": "given" if inertia is not None else "uniform disc of the pad, m R^2 / 2",
+            "pull_out_offset": f"peak of the magnets' lateral force, layout '{lay.name}'",
+            "skip_angle": f"peak of the magnets' torque, layout '{lay.name}'",
+        }
+        if source == "magnets":
+            p = cls.from_magnets(
+                lay,
+                gap,
+                inertia=inert,
+                mass=mass,
+                friction_coefficient=friction_coefficient,
+                wrench=wrench,
+                contact_radius=r,
+                **kw,  # type: ignore[arg-type]
+            )
+            sources.update(
+                stiffness=f"magnet model, layout '{lay.name}' ({wrench} wrench)",
+                friction_force="mu_k x the magnet model's attraction",
+                damping="Table 1, interpolated linearly in gap",
+            )
+            return p, sources
+        if source != "measured":
+            raise ParameterError(f"`source` must be 'measured' or 'magnets'; got {source!r}.")
+        gp = gap_parameters(
+            t, pad, source="measured", mass=mass, friction_coefficient=friction_coefficient
+        )
+        mf = magnet_forces(lay, [gap])
+        ratio = gp.params.stiffness / float(mf.lateral_stiffness[0])
+        table = MagnetWrench.tabulate(lay, gap)
+        p = cls.from_clamp(
+            gp.params,
+            inertia=inert,
+            rotational_stiffness=ratio * float(mf.rotational_stiffness[0]),
+            contact_radius=r,
+            pull_out_offset=table.pull_out_offset(),
+            skip_angle=table.skip_angle(),
+            **kw,  # type: ignore[arg-type]
+        )
+        sources.update(gp.sources)
+        sources["rotational_stiffness"] = (
+            f"magnet model x {ratio:.3g} (the ratio of the measured to the modelled lateral "
+            "stiffness)"
+        )
+        sources["wrench"] = "linear (the tables give no offsets beyond the stiffness)"
+        return p, sources

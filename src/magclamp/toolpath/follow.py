@@ -1,0 +1,368 @@
+"""Will the slave follow this program? The path through the time law, the slave simulated.
+
+:func:`follow` answers for one feed; with a tolerance it also finds the largest feed that
+keeps the error within it (a scan, then bisection: the error need not grow monotonically
+with feed). The friction dead band ``mu_s N / K`` is a floor no feed gets under.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .._validation import check_scalar
+from ..errors import InputError
+from ..parameters import ClampParameters
+from ..planar import PlanarParameters, PlanarResult, simulate_planar
+from ..slave import SimulationResult, simulate
+from .geometry import Arc, Dwell, Toolpath
+from .timelaw import Trajectory, plan
+
+__all__ = ["FollowResult", "follow"]
+
+VERDICTS = ("follows", "exceeds tolerance", "loses coupling")
+#: The feed scan of ``max_feed``: this many feeds, geometric, from 1/16 to 8 x the feed.
+SCAN = 13
+SCAN_LOW, SCAN_HIGH = 1 / 16, 8.0
+#: Shortest rest of the master that counts as a stop for ``residual_offset``, s.
+STOP_MIN = 0.05
+#: Bisection stops when the bracket is this narrow (relative).
+BISECT_REL = 2e-3
+
+
+@dataclass(frozen=True)
+class FollowResult:
+    """The slave along a program, and the verdict. SI units.
+
+    Attributes
+    ----------
+    trajectory : Trajectory
+        The master's sampled pose.
+    model : {"planar", "1d"}
+    simulation : PlanarResult or SimulationResult
+    error : ndarray, shape (n,)
+        In-plane distance from slave to master, m.
+    tolerance : float or None
+    max_feed : float or None
+        The largest feed (m/s) keeping ``max_error`` within ``tolerance`` (None without a
+        tolerance, or when none does).
+    max_feed_note : str
+        How ``max_feed`` was found, or why there is none.
+    dead_band : float
+        ``mu_s N / K``, m.
+    feed : float or None
+        The feed the program ran at (None: its own F words).
+    """
+
+    trajectory: Trajectory
+    model: str
+    simulation: PlanarResult | SimulationResult
+    error: NDArray[np.float64]
+    tolerance: float | None
+    max_feed: float | None
+    max_feed_note: str
+    dead_band: float
+    feed: float | None
+
+    @property
+    def max_error(self) -> float:
+        """Largest slave-to-master distance, m."""
+        return float(self.error.max())
+
+    @property
+    def max_error_at(self) -> dict[str, float | int]:
+        """Time (s) and source line of the largest error."""
+        i = int(np.argmax(self.error))
+        return {"time": float(self.trajectory.t[i]), "line": int(self.trajectory.line[i])}
+
+    @property
+    def rms_error(self) -> float:
+        """RMS of the distance over the run, m."""
+        return float(np.sqrt(np.mean(self.error**2)))
+
+    @property
+    def residual_offset(self) -> float:
+        """Largest distance at the end of each stop of the master, m.
+
+        A stop is a rest of at least :data:`STOP_MIN` s (a dwell, a Z move, the end), not
+        the instant of an exact-stop corner.
+        """
+        st = self.trajectory.stopped
+        edges = np.flatnonzero(np.diff(np.r_[0, st.astype(np.int8), 0]))
+        t = self.trajectory.t
+        ends = [
+            b - 1
+            for a, b in zip(edges[::2], edges[1::2], strict=True)
+            if t[b - 1] - t[a] >= STOP_MIN or b == t.size
+        ]
+        return float(self.error[ends].max()) if ends else float(self.error[-1])
+
+    @property
+    def max_rotation(self) -> float:
+        """Largest rotation of the slave relative to the master, rad (0 in 1-D)."""
+        sim = self.simulation
+        return sim.max_rotation if isinstance(sim, PlanarResult) else 0.0
+
+    @property
+    def stick_fraction(self) -> float:
+        """Fraction of the samples the slave is stuck."""
+        return float(np.mean(self.simulation.stuck))
+
+    @property
+    def lost_coupling(self) -> bool:
+        """The slave passed the pull-out offset or the skip angle."""
+        sim = self.simulation
+        return bool(sim.lost_coupling) if isinstance(sim, PlanarResult) else False
+
+    @property
+    def verdict(self) -> str:
+        """``"follows"``, ``"exceeds tolerance"`` or ``"loses coupling"``."""
+        if self.lost_coupling:
+            return "loses coupling"
+        if self.tolerance is not None and self.max_error > self.tolerance:
+            return "exceeds tolerance"
+        return "follows"
+
+    @property
+    def verdict_reason(self) -> str:
+        """The verdict in a sentence."""
+        mm = 1e3
+        if self.lost_coupling:
+            return "the slave's offset passed the magnets' pull-out (or its rotation the skip)."
+        if self.tolerance is None:
+            return f"no tolerance given; the largest error is {self.max_error * mm:.3g} mm."
+        if self.tolerance < self.dead_band:
+            return (
+                f"the tolerance {self.tolerance * mm:.3g} mm is below the friction dead band "
+                f"mu_s N/K = {self.dead_band * mm:.3g} mm: the slave may rest anywhere within "
+                "it, and no feed gets under it."
+            )
+        word = "within" if self.max_error <= self.tolerance else "beyond"
+        return (
+            f"the largest error {self.max_error * mm:.3g} mm is {word} the tolerance "
+            f"{self.tolerance * mm:.3g} mm."
+        )
+
+    def summary(self) -> dict[str, Any]:
+        """JSON-ready summary in SI (the keys of ``magclamp follow --json``)."""
+        d: dict[str, Any] = {
+            "path_length": self.trajectory.path_length,
+            "duration": self.trajectory.duration,
+            "max_error": self.max_error,
+            "max_error_at": self.max_error_at,
+            "rms_error": self.rms_error,
+            "residual_offset": self.residual_offset,
+            "max_rotation": self.max_rotation,
+            "stick_fraction": self.stick_fraction,
+            "lost_coupling": self.lost_coupling,
+            "verdict": self.verdict,
+            "verdict_reason": self.verdict_reason,
+            "model": self.model,
+            "feed": self.feed,
+            "dead_band": self.dead_band,
+            "converged": bool(getattr(self.simulation, "converged", True)),
+        }
+        if self.tolerance is not None:
+            d["tolerance"] = self.tolerance
+            d["max_feed"] = self.max_feed
+            d["max_feed_note"] = self.max_feed_note
+        if self.trajectory.notes:
+            d["notes"] = list(self.trajectory.notes)
+        return d
+
+
+def _direction_1d(path: Toolpath) -> NDArray[np.float64]:
+    """The one direction of a straight path; refused for anything else."""
+    pts = np.array(
+        [p for m in path if not isinstance(m, Dwell) for p in (m.start, m.end)], dtype=float
+    )
+    if any(isinstance(m, Arc) for m in path):
+        raise InputError(
+            f"{path.source}: the 1-D model follows straight paths only (this one has "
+            "arcs); use the planar model."
+        )
+    d = pts - pts[0]
+    far = d[np.argmax(np.hypot(d[:, 0], d[:, 1]))]
+    u = far / math.hypot(*far)
+    off = np.abs(d[:, 0] * u[1] - d[:, 1] * u[0])
+    if off.max() > 1e-9:
+        raise InputError(
+            f"{path.source}: the 1-D model follows moves along one line only (this path "
+            f"leaves it by {off.max() * 1e3:.3g} mm); use the planar model."
+        )
+    return u
+
+
+def _simulate(
+    params: ClampParameters | PlanarParameters, tr: Trajectory, u: NDArray[np.float64] | None
+) -> tuple[PlanarResult | SimulationResult, NDArray[np.float64]]:
+    if isinstance(params, PlanarParameters):
+        r = simulate_planar(params, tr.t, tr.pose)
+        e = r.error
+        return r, np.hypot(e[:, 0], e[:, 1])
+    assert u is not None
+    r1 = (tr.pose[:, :2] - tr.pose[0, :2]) @ u
+    s = simulate(params, tr.t, r1, model="coulomb")
+    return s, np.abs(s.r2 - s.r1)
+
+
+def follow(
+    path: Toolpath | Trajectory,
+    params: ClampParameters | PlanarParameters,
+    *,
+    acceleration: float = 2.0,
+    feed: float | None = None,
+    rapid: float | None = None,
+    corner: Literal["exact", "junction", "blend"] = "junction",
+    junction_deviation: float = 0.01e-3,
+    blend_radius: float = 1e-3,
+    tolerance: float | None = None,
+    fs: float = 1e4,
+    settle: float = 0.5,
+) -> FollowResult:
+    """Run the slave along a program and judge whether it follows.
+
+    Parameters
+    ----------
+    path : Toolpath or Trajectory
+        A program (through the time law), or a time-stamped trajectory (used as it is).
+    params : ClampParameters or PlanarParameters
+        The 1-D clamp (straight paths only) or the planar slave.
+    acceleration, feed, rapid, corner, junction_deviation, blend_radius, fs, settle
+        The time law (:func:`magclamp.toolpath.plan`); ``feed`` in m/s replaces the
+        program's feeds.
+    tolerance : float, optional
+        Largest acceptable slave-to-master distance, m: sets the verdict and the search
+        for ``max_feed``.
+
+    Returns
+    -------
+    FollowResult
+    """
+    model = "planar" if isinstance(params, PlanarParameters) else "1d"
+    if not isinstance(params, PlanarParameters | ClampParameters):
+        raise InputError("`params` must be ClampParameters (1-D) or PlanarParameters.")
+    if tolerance is not None:
+        check_scalar("tolerance", tolerance, "m", gt=0.0)
+    law = dict(
+        acceleration=acceleration,
+        rapid=rapid,
+        corner=corner,
+        junction_deviation=junction_deviation,
+        blend_radius=blend_radius,
+        fs=fs,
+        settle=settle,
+    )
+    if isinstance(path, Trajectory):
+        if feed is not None:
+            raise InputError(
+                f"{path.source}: a time-stamped trajectory keeps its own timing; drop the feed."
+            )
+        tr = path
+        u = None if model == "planar" else _trajectory_direction(tr)
+    else:
+        tr = plan(path, feed=feed, **law)  # type: ignore[arg-type]
+        u = None if model == "planar" else _direction_1d(path)
+    sim, err = _simulate(params, tr, u)
+    dead = params.dead_band if isinstance(params, PlanarParameters) else _dead_1d(params)
+    max_feed, note = None, ""
+    if tolerance is not None:
+        if isinstance(path, Trajectory):
+            note = "a time-stamped trajectory has no feed to change."
+        elif tolerance < dead:
+            note = (
+                f"none: the tolerance is below the friction dead band mu_s N/K = "
+                f"{dead * 1e3:.3g} mm, a floor no feed gets under."
+            )
+        else:
+            max_feed, note = _max_feed(path, params, u, law, tolerance, feed)
+            max_feed = None if max_feed is None else float(max_feed)
+    return FollowResult(tr, model, sim, err, tolerance, max_feed, note, dead, feed)
+
+
+def _dead_1d(p: ClampParameters) -> float:
+    return p.static_friction / p.stiffness
+
+
+def _trajectory_direction(tr: Trajectory) -> NDArray[np.float64]:
+    d = tr.pose[:, :2] - tr.pose[0, :2]
+    far = d[np.argmax(np.hypot(d[:, 0], d[:, 1]))]
+    n = math.hypot(*far)
+    if n == 0:
+        raise InputError(f"{tr.source}: the trajectory does not move.")
+    u = far / n
+    if np.abs(d[:, 0] * u[1] - d[:, 1] * u[0]).max() > 1e-9:
+        raise InputError(
+            f"{tr.source}: the 1-D model follows motion along one line only; use the planar model."
+        )
+    return u
+
+
+def _errors_at(
+    path: Toolpath,
+    params: ClampParameters | PlanarParameters,
+    u: NDArray[np.float64] | None,
+    law: dict[str, Any],
+    feeds: list[float],
+) -> list[tuple[float, bool]]:
+    """``(max_error, lost)`` at each feed, the feeds in threads (the kernels free the GIL)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    import numba
+
+    def one(f: float) -> tuple[float, bool]:
+        sim, err = _simulate(params, plan(path, feed=f, **law), u)
+        return float(err.max()), bool(getattr(sim, "lost_coupling", False))
+
+    if len(feeds) == 1:
+        return [one(feeds[0])]
+    with ThreadPoolExecutor(max_workers=numba.get_num_threads()) as pool:
+        return list(pool.map(one, feeds))
+
+
+def _max_feed(
+    path: Toolpath,
+    params: ClampParameters | PlanarParameters,
+    u: NDArray[np.float64] | None,
+    law: dict[str, Any],
+    tol: float,
+    feed: float | None,
+) -> tuple[float | None, str]:
+    ref = (
+        feed
+        if feed is not None
+        else max(m.feed for m in path if not isinstance(m, Dwell) and m.feed)
+    )
+    scan = [ref * x for x in np.geomspace(SCAN_LOW, SCAN_HIGH, SCAN)]
+    # a run is capped by the samples it may have: drop feeds too slow to hold
+    ok_len = [f for f in scan if path.length / f * law["fs"] < 2e7]
+    scan = ok_len or scan[-1:]
+    res = _errors_at(path, params, u, law, scan)
+    good = [i for i, (e, lost) in enumerate(res) if e <= tol and not lost]
+    if not good:
+        return None, (
+            f"none: every feed scanned ({scan[0] * 60e3:.4g}-{scan[-1] * 60e3:.4g} mm/min) "
+            "exceeds the tolerance."
+        )
+    k = good[-1]
+    if k == len(scan) - 1:
+        return scan[k], (
+            f"the largest feed scanned ({SCAN_HIGH:g} x the feed): the tolerance does not "
+            "limit it below that."
+        )
+    lo, hi = scan[k], scan[k + 1]
+    while hi / lo - 1 > BISECT_REL:
+        mid = math.sqrt(lo * hi)
+        ((e, lost),) = _errors_at(path, params, u, law, [mid])
+        if e <= tol and not lost:
+            lo = mid
+        else:
+            hi = mid
+    return lo, (
+        f"scan of {len(scan)} feeds, then bisection to {BISECT_REL * 100:g} % "
+        f"(a feed of {hi * 60e3:.5g} mm/min exceeds the tolerance)."
+    )

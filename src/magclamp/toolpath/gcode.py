@@ -1,0 +1,283 @@
+"""A small G-code interpreter for the 2.5-D subset CAM systems emit (RS274/NGC).
+
+Written here because no Python parser fits (planar notes, section 5: gcodeparser drops
+modal continuation lines, pygcode is GPL and unmaintained). Understood: G0/G1/G2/G3
+(I, J or R; G17 only), G20/G21, G90/G91, G90.1/G91.1, modal F (units per minute), G4
+dwell (P seconds), modal continuation lines (``X10 Y5`` alone), N words, ``( )`` and
+``;`` comments, ``%`` tape markers, several words per line. Z-only moves become time in
+place; M, S, T words, tool length and work offsets are ignored with a note. Everything
+else is refused with the file and the line.
+
+Arcs are checked as grbl checks them: the radius to the end point may differ from the
+radius to the start by at most 0.005 mm or 0.1 % of the radius, whichever is larger.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+from ..errors import InputError
+from .geometry import Arc, Dwell, Line, Move, Toolpath
+
+__all__ = ["parse_gcode", "read_gcode"]
+
+_WORD = re.compile(r"([A-Za-z])\s*([-+]?(?:\d+\.?\d*|\.\d+))")
+_COMMENT = re.compile(r"\([^)]*\)")
+#: G codes that change nothing for the slave's in-plane motion (noted, then ignored).
+_IGNORED_G = {
+    "G40": "cutter compensation off",
+    "G43": "tool length offset",
+    "G49": "tool length offset cancelled",
+    "G54": "work offset",
+    "G55": "work offset",
+    "G56": "work offset",
+    "G57": "work offset",
+    "G58": "work offset",
+    "G59": "work offset",
+    "G61": "exact-stop mode (corners follow the time law's --corner)",
+    "G64": "path blending (corners follow the time law's --corner)",
+    "G80": "canned cycle cancelled",
+    "G94": "feed per minute",
+    "G98": "canned-cycle return level",
+    "G99": "canned-cycle return level",
+}
+_REFUSED_G = {
+    "G18": "arcs in the XZ plane (G18) are not supported: G17 only",
+    "G19": "arcs in the YZ plane (G19) are not supported: G17 only",
+    "G41": "cutter compensation (G41) is not supported: post-process the path with it",
+    "G42": "cutter compensation (G42) is not supported: post-process the path with it",
+    "G93": "inverse-time feed (G93) is not supported",
+    "G95": "feed per revolution (G95) is not supported",
+    "G28": "a return to home (G28) has no position in the program",
+    "G81": "canned cycles (G81-G89) are not supported",
+}
+#: grbl's arc end-point tolerance: 0.005 mm, or 0.1 % of the radius.
+ARC_TOL_ABS = 0.005e-3
+ARC_TOL_REL = 1e-3
+
+
+def read_gcode(path: Path | str) -> Toolpath:
+    """Read a G-code file into a :class:`Toolpath` (SI); errors name the file and line."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8", errors="strict")
+    except FileNotFoundError:
+        raise InputError(f"{p}: no such file.") from None
+    except IsADirectoryError:
+        raise InputError(f"{p}: is a folder, not a program.") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"{p}: cannot read as G-code text ({exc}).") from None
+    return parse_gcode(text, source=str(p))
+
+
+def _fmt(code: str, value: float) -> str:
+    return f"{code}{value:g}" if value != int(value) else f"{code}{int(value)}"
+
+
+def parse_gcode(text: str, *, source: str = "<string>") -> Toolpath:
+    r"""Interpret G-code text into a :class:`Toolpath`.
+
+    Parameters
+    ----------
+    text : str
+        The program.
+    source : str
+        Name used in messages.
+
+    Returns
+    -------
+    Toolpath
+        Moves in m and m/s, each with its line number; ``notes`` lists what was ignored.
+
+    Raises
+    ------
+    InputError
+        ``source:line: what`` for words it cannot read, unsupported codes, arcs that do not
+        close, moves before a feed is set, a feed of zero, or a program with no move.
+
+    Examples
+    --------
+    >>> tp = parse_gcode("G21 G90 G17\nG1 X10 Y0 F600\nG3 X10 Y10 I0 J5\nG1 X0\nY0")
+    >>> [type(m).__name__ for m in tp], round(tp.length * 1e3, 4)  # 10 + 5 pi + 10 + 10
+    (['Line', 'Arc', 'Line', 'Line'], 45.708)
+    """
+    scale = 1e-3  # G21 (mm) by default
+    absolute = True
+    arc_absolute = False
+    motion: int | None = None
+    feed: float | None = None  # m/s
+    x = y = z = 0.0
+    moves: list[Move] = []
+    notes: list[str] = []
+    noted: set[str] = set()
+
+    def fail(n: int, what: str) -> InputError:
+        return InputError(f"{source}:{n}: {what}")
+
+    def note(n: int, key: str, what: str) -> None:
+        if key not in noted:
+            noted.add(key)
+            notes.append(f"line {n}: {key} ignored ({what})")
+
+    for n, raw in enumerate(text.splitlines(), start=1):
+        line = _COMMENT.sub(" ", raw).split(";", 1)[0].strip()
+        if "(" in line or ")" in line:
+            raise fail(n, "unbalanced parenthesis in a comment")
+        if not line or line == "%":
+            continue
+        words: list[tuple[str, float]] = []
+        pos = 0
+        for m in _WORD.finditer(line):
+            if line[pos : m.start()].strip():
+                raise fail(n, f"cannot read {line[pos : m.start()].strip()!r}")
+            words.append((m.group(1).upper(), float(m.group(2))))
+            pos = m.end()
+        if line[pos:].strip():
+            raise fail(n, f"cannot read {line[pos:].strip()!r}")
+        values: dict[str, float] = {}
+        new_motion: int | None = None
+        dwell = False
+        for letter, v in words:
+            if letter == "G":
+                code = _fmt("G", v)
+                if code in ("G0", "G1", "G2", "G3"):
+                    if new_motion is not None:
+                        raise fail(n, "two motion codes on one line")
+                    new_motion = int(v)
+                elif code == "G4":
+                    dwell = True
+                elif code == "G17":
+                    pass
+                elif code == "G20":
+                    scale = 25.4e-3
+                elif code == "G21":
+                    scale = 1e-3
+                elif code == "G90":
+                    absolute = True
+                elif code == "G91":
+                    absolute = False
+                elif code == "G90.1":
+                    arc_absolute = True
+                elif code == "G91.1":
+                    arc_absolute = False
+                elif code in _IGNORED_G:
+                    note(n, code, _IGNORED_G[code])
+                elif code in _REFUSED_G or (81 <= v <= 89):
+                    raise fail(n, _REFUSED_G.get(code, _REFUSED_G["G81"]))
+                else:
+                    raise fail(n, f"{code} is not supported")
+            elif letter == "M":
+                note(n, _fmt("M", v), "machine function")
+            elif letter in ("S", "T", "H", "D"):
+                note(n, letter, "spindle, tool and offset words")
+            elif letter == "N":
+                continue
+            elif letter in "XYZIJRFP":
+                if letter in values:
+                    raise fail(n, f"{letter} given twice")
+                values[letter] = v
+            else:
+                raise fail(n, f"word {letter}{v:g} is not supported")
+        if "F" in values:
+            if not values["F"] > 0:
+                raise fail(n, f"a feed of {values['F']:g} is not > 0")
+            feed = values["F"] * scale / 60.0
+        if dwell:
+            if "P" not in values or values["P"] < 0:
+                raise fail(n, "G4 needs P, the dwell in seconds (>= 0)")
+            moves.append(Dwell((x, y), values["P"], n))
+            continue
+        if "P" in values:
+            raise fail(n, "P outside a G4 dwell is not supported")
+        if new_motion is not None:
+            motion = new_motion
+        axes = [k for k in "XYZ" if k in values]
+        has_arc_words = any(k in values for k in "IJR")
+        if not axes and not has_arc_words:
+            continue  # modal settings only
+        if motion is None:
+            raise fail(n, "a move before any G0/G1/G2/G3")
+
+        nx, ny, nz = (
+            _target(values, k, c, scale, absolute) for k, c in zip("XYZ", (x, y, z), strict=True)
+        )
+        if motion in (0, 1):
+            if has_arc_words:
+                raise fail(n, "I, J or R on a straight move")
+            f = None if motion == 0 else feed
+            if motion == 1 and f is None:
+                raise fail(n, "G1 before any feed F")
+            if (nx, ny) == (x, y):
+                if nz != z:
+                    moves.append(Dwell((x, y), 0.0, n, nz - z, f))
+            else:
+                moves.append(Line((x, y), (nx, ny), f, n, nz - z))
+        else:
+            if feed is None:
+                raise fail(n, f"G{motion} before any feed F")
+            moves.append(
+                _arc(motion, (x, y), (nx, ny), values, scale, arc_absolute, feed, n, nz - z, fail)
+            )
+        x, y, z = nx, ny, nz
+    if not moves:
+        raise InputError(f"{source}: an empty program (no move).")
+    return Toolpath(tuple(moves), source, tuple(notes))
+
+
+def _target(values: dict[str, float], k: str, cur: float, scale: float, absolute: bool) -> float:
+    """The axis ``k`` after the move: programmed (absolute or incremental) or unchanged."""
+    if k not in values:
+        return cur
+    return values[k] * scale if absolute else cur + values[k] * scale
+
+
+def _arc(motion, start, end, values, scale, arc_absolute, feed, n, dz, fail):  # type: ignore[no-untyped-def]
+    ccw = motion == 3
+    sx, sy = start
+    ex, ey = end
+    if "R" in values:
+        if "I" in values or "J" in values:
+            raise fail(n, "an arc with both R and I/J")
+        r = values["R"] * scale
+        dx, dy = ex - sx, ey - sy
+        d = math.hypot(dx, dy)
+        if d == 0:
+            raise fail(n, "an R arc needs an end point other than its start")
+        if abs(r) < d / 2 * (1 - 1e-9):
+            raise fail(n, f"R{values['R']:g} is shorter than half the chord ({d / 2 / scale:g})")
+        h = math.sqrt(max(r * r - d * d / 4, 0.0))
+        # centre to the left of the chord for a CCW arc < 180 deg (negative R: > 180)
+        side = (1.0 if ccw else -1.0) * (1.0 if r > 0 else -1.0)
+        cx = sx + dx / 2 - side * h * dy / d
+        cy = sy + dy / 2 + side * h * dx / d
+    else:
+        if "I" not in values and "J" not in values:
+            raise fail(n, f"G{motion} needs I/J or R")
+        i, j = values.get("I", 0.0) * scale, values.get("J", 0.0) * scale
+        if arc_absolute:
+            cx = i if "I" in values else sx
+            cy = j if "J" in values else sy
+        else:
+            cx, cy = sx + i, sy + j
+    r0 = math.hypot(sx - cx, sy - cy)
+    r1 = math.hypot(ex - cx, ey - cy)
+    if r0 == 0:
+        raise fail(n, "an arc of zero radius")
+    if abs(r0 - r1) > max(ARC_TOL_ABS, ARC_TOL_REL * r0):
+        raise fail(
+            n,
+            f"the arc does not close: radius {r0 / scale:.6g} to the start, "
+            f"{r1 / scale:.6g} to the end",
+        )
+    a0 = math.atan2(sy - cy, sx - cx)
+    a1 = math.atan2(ey - cy, ex - cx)
+    sweep = a1 - a0
+    if ccw:
+        while sweep <= 1e-12:
+            sweep += 2 * math.pi
+    else:
+        while sweep >= -1e-12:
+            sweep -= 2 * math.pi
+    return Arc((sx, sy), (ex, ey), (cx, cy), sweep, feed, n, dz)
