@@ -12,7 +12,7 @@ import sys
 from collections.abc import Sequence
 
 from ..errors import InputError, MagclampError
-from . import data, models
+from . import data, follow, models
 from ._util import Parser, UsageError
 
 __all__ = ["build_parser", "main"]
@@ -29,6 +29,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True, parser_class=Parser)
     models.register(sub)
     data.register(sub)
+    follow.register(sub)
     return p
 
 

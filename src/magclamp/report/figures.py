@@ -18,11 +18,13 @@ from ..magnets import MagnetCalibration, MagnetForces
 from ..parameters import ClampParameters
 from ..planar import PlanarResult
 from ..slave import AmplitudeSweep, RegimeMap, SimulationResult, frequency_response
+from ..toolpath import FollowResult
 
 __all__ = [
     "amplitude_figure",
     "bode_figure",
     "decay_figure",
+    "follow_figure",
     "gap_figure",
     "magnets_figure",
     "planar_figure",
@@ -119,6 +121,49 @@ def planar_figure(res: PlanarResult, *, title: str = "") -> Figure:
     ax_r.plot(res.t, np.degrees(res.error[:, 2]), color="C4", lw=0.8)
     ax_r.set_ylabel("rotation error (deg)")
     ax_r.set_xlabel("time (s)")
+    return fig
+
+
+def follow_figure(res: FollowResult, *, title: str = "") -> Figure:
+    """The path coloured by the error, the slave's trace, the error and speed against time."""
+    from matplotlib.collections import LineCollection
+
+    fig = Figure(figsize=(11, 5), layout="constrained")
+    grid = fig.add_gridspec(2, 2, width_ratios=[1.1, 1.3])
+    ax_p = fig.add_subplot(grid[:, 0])
+    ax_e = fig.add_subplot(grid[0, 1])
+    ax_v = fig.add_subplot(grid[1, 1], sharex=ax_e)
+    mm = 1e3
+    tr = res.trajectory
+    xy = tr.pose[:, :2] * mm
+    err = res.error * mm
+    seg = np.stack([xy[:-1], xy[1:]], axis=1)
+    lc = LineCollection(list(seg), cmap="viridis", linewidths=2.5)
+    lc.set_array(0.5 * (err[:-1] + err[1:]))
+    ax_p.add_collection(lc)
+    fig.colorbar(lc, ax=ax_p, label="slave-to-master distance (mm)", shrink=0.8)
+    sim = res.simulation
+    if hasattr(sim, "pose"):
+        ax_p.plot(sim.pose[:, 0] * mm, sim.pose[:, 1] * mm, color="C3", lw=0.7, label="slave")
+    i = int(np.argmax(res.error))
+    ax_p.plot(*xy[i], "x", color="C3", ms=9, mew=2, label=f"max error, line {tr.line[i]}")
+    ax_p.autoscale()
+    ax_p.set_aspect("equal", adjustable="datalim")
+    ax_p.set_xlabel("x (mm)")
+    ax_p.set_ylabel("y (mm)")
+    ax_p.legend(loc="best", fontsize=8)
+    ax_p.set_title(title or "The path, coloured by the slave's error", fontsize=10)
+    _shade_stuck(ax_e, tr.t, np.asarray(sim.stuck))
+    ax_e.plot(tr.t, err, color="k", lw=0.8)
+    ax_e.axhline(res.dead_band * mm, color="C2", ls="--", lw=0.8, label="dead band $\\mu_s N/K$")
+    if res.tolerance is not None:
+        ax_e.axhline(res.tolerance * mm, color="C3", ls=":", lw=1.0, label="tolerance")
+    ax_e.set_ylabel("error (mm)")
+    ax_e.legend(loc="upper right", fontsize=8)
+    ax_e.set_title(f"verdict: {res.verdict}", fontsize=10)
+    ax_v.plot(tr.t, tr.speed * mm, color="C0", lw=0.8)
+    ax_v.set_ylabel("master speed (mm/s)")
+    ax_v.set_xlabel("time (s)")
     return fig
 
 

@@ -293,7 +293,7 @@ def _sample(pieces: list[_Piece], fs: float, settle: float, path: Toolpath) -> T
     durations = np.array([ta + tc + td for _, ta, tc, td in profiles])
     starts = np.r_[0.0, np.cumsum(durations)]
     total = float(starts[-1])
-    n = math.floor((total + settle) * fs + 1e-9) + 1
+    n = math.ceil((total + settle) * fs - 1e-9) + 1  # the last sample at or after the end
     if n > MAX_SAMPLES:
         raise InputError(
             f"{path.source}: {total:.4g} s of motion at {fs:g} Hz is {n:.3g} samples, more "

@@ -1,0 +1,181 @@
+"""``magclamp follow PATH``: does the slave follow this program at this panel thickness."""
+
+from __future__ import annotations
+
+import argparse
+import io
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+from ..errors import InputError
+from ..units import parse_quantity
+from ._util import common, table
+from .planar import geometry_args, panel_args, planar_params
+
+
+def _params(a: argparse.Namespace) -> tuple[Any, dict[str, str]]:
+    from ..magnets import gap_parameters
+    from ..parameters import ClampParameters
+
+    if (a.panel is None) == (a.params is None):
+        raise InputError("give the panel (--panel 3mm) or a parameter file (--params FILE).")
+    clamp = None
+    if a.params is not None:
+        try:
+            d = json.loads(Path(a.params).read_text(encoding="utf-8"))
+            p = d.get("parameters", d)
+            clamp = ClampParameters(
+                mass=float(p["mass"]),
+                stiffness=float(p["stiffness"]),
+                damping=float(p["damping"]),
+                friction_force=float(p["friction_force"]),
+                static_friction_force=p.get("static_friction_force"),
+            )
+        except FileNotFoundError:
+            raise InputError(f"{a.params}: no such file.") from None
+        except (OSError, ValueError, KeyError, TypeError, AttributeError) as exc:
+            raise InputError(
+                f"{a.params}: not the JSON of `magclamp parameters --json` ({exc})."
+            ) from None
+    if a.model == "1d":
+        if clamp is not None:
+            return clamp, {"parameters": str(a.params)}
+        gp = gap_parameters(
+            parse_quantity(a.panel, "length", "--panel"),
+            parse_quantity(a.pad, "length", "--pad"),
+            source=a.source,
+            friction_coefficient=parse_quantity(
+                a.friction_coefficient, "ratio", "--friction-coefficient"
+            ),
+        )
+        return gp.params, gp.sources
+    if clamp is not None and a.rotational_stiffness is None:
+        raise InputError("--params with the planar model needs --rotational-stiffness.")
+    return planar_params(a, clamp)
+
+
+def cmd_follow(a: argparse.Namespace) -> str:
+    """Run ``magclamp follow``."""
+    import numpy as np
+
+    from ..atomic import write_atomic
+    from ..toolpath import follow
+    from ..toolpath.sources import read_path
+
+    feed = parse_quantity(a.feed, "velocity", "--feed") if a.feed else None
+    path = read_path(Path(a.path), feed=feed)
+    params, sources = _params(a)
+    tol = parse_quantity(a.tolerance, "length", "--tolerance") if a.tolerance else None
+    outputs = [Path(p) for p in (a.out, a.plot) if p]
+    if len(set(outputs)) < len(outputs) or Path(a.path) in outputs:
+        raise InputError("--out, --plot and the path must be three different files.")
+    for o in outputs:
+        if not (o.parent if str(o.parent) else Path(".")).is_dir():
+            raise InputError(f"{o}: folder {o.parent} does not exist.")
+    res = follow(
+        path,
+        params,
+        acceleration=parse_quantity(a.accel, "acceleration", "--accel"),
+        feed=feed if not hasattr(path, "pose") else None,
+        rapid=parse_quantity(a.rapid, "velocity", "--rapid") if a.rapid else None,
+        corner=a.corner,
+        junction_deviation=parse_quantity(a.junction_deviation, "length", "--junction-deviation"),
+        blend_radius=parse_quantity(a.blend_radius, "length", "--blend-radius"),
+        tolerance=tol,
+        fs=parse_quantity(a.fs, "frequency", "--fs"),
+    )
+    payloads: list[tuple[Path, bytes]] = []
+    if a.out:
+        tr, sim = res.trajectory, res.simulation
+        slave = sim.pose if hasattr(sim, "pose") else _slave_1d(res)
+        buf = io.StringIO()
+        np.savetxt(
+            buf,
+            np.column_stack(
+                [tr.t, tr.pose[:, :2], slave[:, :2], slave[:, 2], res.error, sim.stuck, tr.line]
+            ),
+            delimiter=",",
+            header="time,master_x,master_y,x,y,theta,error,stuck,line",
+            comments="",
+            fmt="%.10g",
+        )
+        payloads.append((Path(a.out), buf.getvalue().encode()))
+    if a.plot:
+        from ..report.figures import follow_figure, png_bytes
+
+        payloads.append((Path(a.plot), png_bytes(follow_figure(res, title=Path(a.path).name))))
+    for o, data in payloads:
+        write_atomic(o, data)
+    d = res.summary()
+    d["sources"] = sources
+    if a.json:
+        return json.dumps(d)
+    mm = 1e3
+    at = d["max_error_at"]
+    rows = [
+        ("verdict", d["verdict"], ""),
+        ("why", d["verdict_reason"], ""),
+        ("model", d["model"], ""),
+        ("path length", d["path_length"] * mm, "mm"),
+        ("duration", d["duration"], "s"),
+        ("max error", d["max_error"] * mm, "mm"),
+        ("  at", f"t = {at['time']:.4g} s, line {at['line']}", ""),
+        ("rms error", d["rms_error"] * mm, "mm"),
+        ("residual offset at stops", d["residual_offset"] * mm, "mm"),
+        ("max rotation", math.degrees(d["max_rotation"]), "deg"),
+        ("stick fraction", d["stick_fraction"], ""),
+        ("lost coupling", d["lost_coupling"], ""),
+        ("dead band mu_s N/K", d["dead_band"] * mm, "mm"),
+    ]
+    if tol is not None:
+        mf = d["max_feed"]
+        rows.append(("max feed", None if mf is None else mf * 60e3, "mm/min"))
+        rows.append(("  how", d["max_feed_note"], ""))
+    if not d["converged"]:
+        rows.append(("warning", "the simulation hit a limit or a friction solve failed", ""))
+    return table(rows)
+
+
+def _slave_1d(res: Any) -> Any:
+    import numpy as np
+
+    tr, sim = res.trajectory, res.simulation
+    d = tr.pose[:, :2] - tr.pose[0, :2]
+    far = d[np.argmax(np.hypot(d[:, 0], d[:, 1]))]
+    u = far / np.hypot(*far)
+    xy = tr.pose[0, :2] + np.outer(sim.r2, u)
+    return np.column_stack([xy, np.zeros(tr.t.size)])
+
+
+def register(sub: Any) -> None:
+    """Add ``follow`` to the ``magclamp`` subparsers."""
+    s = sub.add_parser(
+        "follow", help="will the slave follow this program (G-code, polyline, trajectory)?"
+    )
+    s.add_argument(
+        "path", help="G-code (.nc .ngc .gcode .tap ...) or CSV (x,y[,feed] or time,x,y)"
+    )
+    s.add_argument("--params", default=None, help="JSON of `magclamp parameters --json`")
+    s.add_argument("--model", default="planar", choices=["planar", "1d"])
+    s.add_argument("--feed", default=None, help="feed for every cutting move, e.g. 3000mm/min")
+    s.add_argument("--rapid", default=None, help="speed of G0 moves (default: the feed)")
+    s.add_argument("--accel", default="2m/s^2", help="path acceleration limit")
+    s.add_argument("--corner", default="junction", choices=["exact", "junction", "blend"])
+    s.add_argument("--junction-deviation", default="0.01mm", help="grbl's junction deviation")
+    s.add_argument("--blend-radius", default="1mm", help="corner radius of --corner blend")
+    s.add_argument("--tolerance", default=None, help="largest acceptable error: also max_feed")
+    s.add_argument("--fs", default="10kHz", help="sample rate of the master")
+    s.add_argument("--mass", default=None, help="slave mass (default 0.67 kg)")
+    s.add_argument("--stiffness", default=None, help=argparse.SUPPRESS)
+    s.add_argument("--damping", default=None, help=argparse.SUPPRESS)
+    s.add_argument("--friction", default="0", help=argparse.SUPPRESS)
+    s.add_argument("--static-friction", default=None, help=argparse.SUPPRESS)
+    s.add_argument("--out", default=None, help="CSV: time, master and slave, error, stuck, line")
+    s.add_argument("--plot", default=None, help="PNG: path, error along it, error against time")
+    g = s.add_argument_group("the clamp")
+    panel_args(g)
+    geometry_args(g)
+    common(s)
+    s.set_defaults(func=cmd_follow)

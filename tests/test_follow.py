@@ -1,0 +1,153 @@
+"""``follow`` and ``magclamp follow``: the slave along programs, against closed forms.
+
+Straight line at constant feed: the steady lag is ``mu_k N / K`` with damping relative to
+the master (planar notes, section 4); after a stop the slave rests within ``mu_s N / K``;
+``max_feed`` is checked by running the feeds either side of it.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from magclamp import ClampParameters
+from magclamp.cli import main
+from magclamp.errors import InputError
+from magclamp.planar import PlanarParameters
+from magclamp.toolpath import follow, parse_gcode
+
+M, KR, FK = 0.67, 14967.0, 11.3
+DAMPED = ClampParameters(M, KR, 20.0, FK, static_friction_force=1.1 * FK)  # zeta 0.1
+LINE = "G21 G90\nG1 X40 F1200\nG4 P0.3\n"  # 20 mm/s for 40 mm
+
+
+def planar(c=DAMPED):
+    return PlanarParameters.from_clamp(
+        c, inertia=1.2e-3, rotational_stiffness=30.0, contact_radius=0.04
+    )
+
+
+@pytest.mark.parametrize("model", ["1d", "planar"])
+def test_lag_at_constant_feed_and_rest_within_the_dead_band(model):
+    p = DAMPED if model == "1d" else planar()
+    r = follow(parse_gcode(LINE), p, acceleration=2.0)
+    tr = r.trajectory
+    cruise = (tr.speed == tr.speed.max()) & (tr.t > 1.0)  # transient decayed (e^-15)
+    assert cruise.sum() > 1000
+    np.testing.assert_allclose(r.error[cruise], FK / KR, rtol=1e-4)
+    assert r.residual_offset <= 1.1 * FK / KR * (1 + 1e-12)
+    assert r.verdict == "follows" and r.summary()["model"] == model
+
+
+def test_planar_and_1d_agree_on_a_straight_program():
+    prog = parse_gcode("G21\nG1 X20 Y10 F3000\nG1 X0 Y0\n")
+    c = ClampParameters(M, KR, 0.909, FK)
+    a = follow(prog, c)
+    b = follow(prog, planar(c))
+    # the planar scheme is first order at stick-slip events: the stops land within a
+    # step, so the two differ by a fraction of one step's travel at the feed (50 mm/s)
+    step = 0.05 * 1e-4
+    assert np.abs(a.error - b.error).max() < 0.25 * step
+
+
+def test_max_feed_is_within_tolerance_and_two_percent_more_is_not():
+    prog = parse_gcode("G21\nG1 X30 F3000\nY20\nX0\nY0\n")
+    c = ClampParameters(M, KR, 0.909, FK)
+    r = follow(prog, planar(c), corner="exact", acceleration=20.0, tolerance=1.2e-3)
+    assert r.max_feed is not None
+    at = follow(prog, planar(c), corner="exact", acceleration=20.0, feed=r.max_feed)
+    above = follow(prog, planar(c), corner="exact", acceleration=20.0, feed=1.02 * r.max_feed)
+    assert at.max_error <= 1.2e-3 < above.max_error
+
+
+def test_a_tolerance_below_the_dead_band_has_no_max_feed():
+    r = follow(parse_gcode(LINE), planar(), tolerance=0.5e-3)
+    assert r.max_feed is None and "dead band" in r.max_feed_note
+    assert "dead band" in r.verdict_reason and r.verdict == "exceeds tolerance"
+
+
+def test_the_1d_model_refuses_paths_off_one_line():
+    with pytest.raises(InputError, match="planar model"):
+        follow(parse_gcode("G21\nG1 X10 F600\nY10\n"), DAMPED)
+    with pytest.raises(InputError, match="arcs"):
+        follow(parse_gcode("G21\nG1 X10 F600\nG3 X10 Y10 I0 J5\n"), DAMPED)
+
+
+def test_max_error_names_its_source_line():
+    prog = parse_gcode("G21\nG1 X20 F600\nG1 Y20 F6000\nG4 P0.2\n")
+    r = follow(prog, planar(ClampParameters(M, KR, 0.909, FK)), corner="exact", acceleration=50)
+    assert r.max_error_at["line"] in (2, 3)
+    i = int(np.argmax(r.error))
+    assert r.max_error_at["time"] == r.trajectory.t[i]
+
+
+def run(args, capsys):
+    code = main(args)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+KEYS = {
+    "path_length", "duration", "max_error", "max_error_at", "rms_error", "residual_offset",
+    "max_rotation", "stick_fraction", "lost_coupling", "verdict", "max_feed",
+}  # fmt: skip
+
+
+def test_cli_follow_json_keys_files_and_params(tmp_path, capsys):
+    prog = tmp_path / "pocket.nc"
+    prog.write_text("G21 G90\nG1 X20 F2000\nY10\nX0\nY0\nG4 P0.2\n")
+    code, out, err = run(["parameters", "--panel", "3mm", "--json"], capsys)
+    assert code == 0
+    pfile = tmp_path / "p.json"
+    pfile.write_text(out)
+    trace, fig = tmp_path / "trace.csv", tmp_path / "f.png"
+    code, out, err = run(
+        ["follow", str(prog), "--params", str(pfile), "--rotational-stiffness", "30",
+         "--tolerance", "1.5mm", "--out", str(trace), "--plot", str(fig), "--json"],
+        capsys,
+    )  # fmt: skip
+    assert code == 0, err
+    d = json.loads(out)
+    assert KEYS <= set(d) and set(d["max_error_at"]) == {"time", "line"}
+    assert d["path_length"] == pytest.approx(0.06, rel=1e-3)  # junction arcs shave corners
+    assert d["verdict"] in ("follows", "exceeds tolerance", "loses coupling")
+    head = trace.read_text().splitlines()[0]
+    assert head == "time,master_x,master_y,x,y,theta,error,stuck,line"
+    assert fig.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_cli_follow_panel_1d(tmp_path, capsys):
+    prog = tmp_path / "line.nc"
+    prog.write_text(LINE)
+    code, out, err = run(
+        ["follow", str(prog), "--panel", "2.54mm", "--model", "1d", "--json"], capsys
+    )
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["model"] == "1d" and d["dead_band"] == pytest.approx(0.78e-3, rel=0.02)
+
+
+@pytest.mark.parametrize(
+    ("program", "extra", "match"),
+    [
+        ("G21\nG1 X10 F600\nG2 X20 Y1 I5 J0\n", [], "p.nc:3: the arc does not close"),
+        ("G21\nG19\n", [], "p.nc:2:"),
+        ("G21\nG1 X10 F0\n", [], "p.nc:2:"),
+        ("G21\nG1 X10000000 F600\n", [], "beyond 100 m"),
+        ("%\n%\n", [], "empty program"),
+        ("G21\nG1 X10 F600\n", ["--accel=-2m/s^2"], "acceleration"),
+        ("G21\nG1 X10 F600\n", ["--feed", "0"], "feed"),
+        ("G21\nG1 X10 F600\n", ["--tolerance=-1mm"], "tolerance"),
+    ],
+)
+def test_cli_follow_bad_input_exit_2(program, extra, match, tmp_path, capsys):
+    prog = tmp_path / "p.nc"
+    prog.write_text(program)
+    out = tmp_path / "o.csv"
+    code, stdout, err = run(
+        ["follow", str(prog), "--panel", "3mm", "--out", str(out), *extra], capsys
+    )
+    assert code == 2 and stdout == "" and err.count("\n") == 1 and match in err, err
+    assert not out.exists() and prog.read_text() == program
