@@ -27,3 +27,17 @@ def test_will_it_follow(capsys):
         assert 0 < r["ratio"] < 1.0  # stick-slip at 3 Hz: the slave moves less than the master
     # thicker panels: softer magnetic spring, so a larger lag
     assert rows[-1]["max_lag"] > rows[0]["max_lag"]
+
+
+def test_will_it_follow_pocket(capsys):
+    rows = _load("will_it_follow_pocket").main()
+    assert "pocket.nc" in capsys.readouterr().out
+    for r in rows:
+        # sliding along the straight moves the slave trails by at least mu_k N / K
+        assert r["max_error"] >= r["kinetic_lag"]
+        assert (r["verdict"] == "follows") == (r["max_error"] <= 1e-3)
+        if r["max_feed"] is not None:
+            assert r["max_feed"] > 0
+    # thicker panels: weaker magnets, a wider dead band and a larger error
+    assert [r["dead_band"] for r in rows] == sorted(r["dead_band"] for r in rows)
+    assert rows[-1]["max_error"] > rows[0]["max_error"]

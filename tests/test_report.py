@@ -24,6 +24,7 @@ def test_demo_writes_a_self_contained_report(tmp_path, capsys):
         "Stiffness versus gap",
         "Steady state",
         "The slave in the plane",
+        "Following toolpaths",
         "Identification from impact-hammer recordings",
         "Validation against master/slave recordings",
         "Errata",
@@ -35,3 +36,15 @@ def test_demo_writes_a_self_contained_report(tmp_path, capsys):
     # 5 string-rig impacts, 1 with the plate in place, 2 hand-driven recordings
     assert len(list((out / "recordings").iterdir())) == 8
     assert "impact_plate_5.04mm.tdms" in text
+
+
+def test_report_follows_the_programs_in_a_folder(tmp_path, capsys):
+    folder = tmp_path / "in"
+    folder.mkdir()
+    (folder / "pocket_5.04mm.nc").write_text("G21 G90\nG1 X30 F3000\nY20\nX0\nY0\nG4 P0.2\n")
+    (folder / "broken.nc").write_text("G21\nG1 X10 F600\nG2 X20 Y1 I5 J0\n")
+    out = tmp_path / "r.html"
+    assert main(["report", str(folder), "--out", str(out), "--quiet"]) == 0
+    text = html_lib.unescape(out.read_text())
+    assert "Following toolpaths" in text and "pocket_5.04mm.nc" in text
+    assert "broken.nc:3: the arc does not close" in text  # named, not fatal

@@ -33,8 +33,9 @@ def build_report(
     ----------
     paths : list of Path
         Recordings or folders of them. Master/slave recordings (channels ``master`` and
-        ``slave``) are validated; the others are impact tests and are identified. A gap
-        in a file name (``impact_7mm.tdms``) files the result under that gap.
+        ``slave``) are validated; the others are impact tests and are identified; G-code
+        programs are followed by the planar slave. A gap in a file name
+        (``impact_7mm.tdms``, ``pocket_5.04mm.nc``) files the result under that gap.
     out : Path
         The HTML file (written atomically).
     mass : float
@@ -83,6 +84,12 @@ def build_report(
     if inp.validations:
         sections.add_validation(rep, inp, params_for_gap=params_for_gap, sensitivity=sensitivity)
     p = used[0] if used else params_for_gap(gap)
+    if inp.programs:
+        from .follow import add_follow
+
+        for f, prog, g in inp.programs:  # a gap in the name: the panel is it less the pads
+            panel = max((g if g is not None else (gap or 5.04e-3)) - 2.5e-3, 0.0)
+            add_follow(rep, [(f.name, prog)], [panel])
     rep.heading("Steady state under harmonic master motion")
     rm = regime_map(p, np.logspace(np.log10(0.3), 2, 60), np.logspace(-4, np.log10(2e-2), 50))
     rep.figure(

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import re
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +19,8 @@ from ..identification import IdentificationResult, decay_curves, identify
 from ..magnets import paper_gap_parameters
 from ..parameters import ClampParameters
 from ..recordings import SUFFIXES, Recording, read_recording
+from ..toolpath import Toolpath, read_gcode
+from ..toolpath.sources import GCODE_SUFFIXES
 from ..validation import ValidationResult, validate
 from . import figures
 from .html import Report
@@ -41,22 +43,31 @@ class Inputs:
     impacts: list[tuple[Path, Recording, float | None]]
     validations: list[tuple[Path, Recording, float | None]]
     problems: list[str]
+    programs: list[tuple[Path, Toolpath, float | None]] = field(default_factory=list)
 
 
 def classify(paths: list[Path], *, quiet: bool = True) -> Inputs:
     """Read recordings (files or folders) and sort them by kind.
 
     Master and slave channels make a validation recording, anything else an impact
-    recording; unreadable files become problems.
+    recording; G-code programs (``.nc``, ``.ngc``, ``.gcode``, ``.tap`` ...) are followed;
+    unreadable files become problems.
     """
     files: list[Path] = []
+    gcode = tuple(s for s in GCODE_SUFFIXES if s != ".txt")
     for p in paths:
         if p.is_dir():
-            files += sorted(q for q in p.iterdir() if q.suffix.lower() in SUFFIXES)
+            files += sorted(q for q in p.iterdir() if q.suffix.lower() in SUFFIXES + gcode)
         else:
             files.append(p)
     inp = Inputs([], [], [])
     for i, f in enumerate(files, 1):
+        if f.suffix.lower() in gcode:
+            try:
+                inp.programs.append((f, read_gcode(f), gap_from_name(f.name)))
+            except MagclampError as exc:
+                inp.problems.append(str(exc))
+            continue
         if not quiet:
             print(f"\rreading {i}/{len(files)} {f.name[:40]:<40}", end="", file=sys.stderr)
         try:

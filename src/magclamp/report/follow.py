@@ -1,0 +1,72 @@
+"""The follow section: the paper's clamp along toolpaths at panel thicknesses."""
+
+from __future__ import annotations
+
+import math
+
+from ..planar import PlanarParameters
+from ..toolpath import Toolpath, follow
+from . import figures
+from .html import Report
+
+__all__ = ["add_follow"]
+
+
+def add_follow(
+    rep: Report,
+    programs: list[tuple[str, Toolpath]],
+    panels: list[float],
+    *,
+    tolerance: float = 1e-3,
+    acceleration: float = 2.0,
+) -> None:
+    """For each program and panel: the verdict, where the error peaks, the maximum feed."""
+    rep.heading("Following toolpaths: will the slave stay under the cutter?")
+    rep.paragraph(
+        "Each program runs through a trapezoidal time law (acceleration "
+        f"{acceleration:g} m/s^2, corners by grbl's junction deviation of 0.01 mm, rapids at "
+        "the cutting feed) and the planar slave follows it: the paper's clamp from its "
+        "measured tables at each panel thickness, a 40 mm pad, the magnets' pull-out "
+        f"offset. Tolerance {tolerance * 1e3:g} mm; the maximum feed is found by a scan of "
+        "feeds and bisection. The dead band mu_s N/K is a floor no feed gets under."
+    )
+    rows = []
+    first = None
+    for name, prog in programs:
+        for panel in panels:
+            params, _ = PlanarParameters.for_panel(panel)
+            r = follow(prog, params, acceleration=acceleration, tolerance=tolerance)
+            d = r.summary()
+            mf = d["max_feed"]
+            rows.append(
+                [
+                    name,
+                    panel * 1e3,
+                    d["path_length"] * 1e3,
+                    d["duration"],
+                    d["max_error"] * 1e3,
+                    f"{d['max_error_at']['line']} ({d['max_error_at']['time']:.3g} s)",
+                    d["residual_offset"] * 1e3,
+                    math.degrees(d["max_rotation"]),
+                    d["dead_band"] * 1e3,
+                    "-" if mf is None else mf * 60e3,
+                    d["verdict"],
+                ]
+            )
+            if first is None:
+                first = (name, panel, r)
+    rep.table(
+        f"Programs at each panel thickness, tolerance {tolerance * 1e3:g} mm.",
+        ["program", "panel (mm)", "length (mm)", "duration (s)", "max error (mm)",
+         "at line (time)", "residual (mm)", "max rotation (deg)", "dead band (mm)",
+         "max feed (mm/min)", "verdict"],
+        rows,
+        left=1,
+    )  # fmt: skip
+    if first is not None:
+        name, panel, r = first
+        rep.figure(
+            figures.follow_figure(r, title=f"{name}, {panel * 1e3:g} mm panel"),
+            f"{name} at a {panel * 1e3:g} mm panel: the path coloured by the slave's error, "
+            "the error against time (stuck intervals shaded) and the master's speed.",
+        )
