@@ -38,6 +38,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_validate.py
 	$(BIN)/python benchmarks/bench_planar.py
 	$(BIN)/python benchmarks/bench_planar_mujoco.py
+	$(BIN)/python benchmarks/bench_follow.py
 
 clean:
 	rm -rf $(VENV) magclamp-demo .pytest_cache .mypy_cache

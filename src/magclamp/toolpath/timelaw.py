@@ -306,9 +306,10 @@ def _sample(pieces: list[_Piece], fs: float, settle: float, path: Toolpath) -> T
     cutting = np.zeros(n, dtype=np.bool_)
     last = np.asarray(path.start, dtype=float)
     pose[:, :2] = last
-    idx = np.searchsorted(starts, t, side="right") - 1
+    idx = np.searchsorted(starts, t, side="right") - 1  # sorted: each piece a slice
+    bounds = np.searchsorted(idx, np.arange(len(pieces) + 1))
     for i, (p, (vp, ta, tc, _)) in enumerate(zip(pieces, profiles, strict=True)):
-        sel = np.flatnonzero(idx == i)
+        sel = slice(int(bounds[i]), int(bounds[i + 1]))
         if p.geom is None:
             pose[sel, :2] = last
             line[sel] = p.line
