@@ -212,3 +212,33 @@ def test_dwell_is_time_in_place():
     one = 0.01 / v + v / a
     assert tr.duration == pytest.approx(2 * one + 0.3, rel=1e-12)
     assert isinstance(parse_gcode("G4 P1\nG1 X1 F60").moves[0], Dwell)
+
+
+@pytest.mark.parametrize(
+    ("length", "v", "jerk"), [(0.1, 0.1, 50.0), (0.002, 0.1, 50.0), (0.05, 0.05, 5.0)]
+)
+def test_jerk_limited_durations_agree_with_ruckig(length, v, jerk):
+    ruckig = pytest.importorskip("ruckig")
+    inp = ruckig.InputParameter(1)
+    inp.current_position, inp.current_velocity, inp.current_acceleration = [0.0], [0.0], [0.0]
+    inp.target_position, inp.target_velocity, inp.target_acceleration = [length], [0.0], [0.0]
+    inp.max_velocity, inp.max_acceleration, inp.max_jerk = [v], [A], [jerk]
+    traj = ruckig.Trajectory(1)
+    assert ruckig.Ruckig(1).calculate(inp, traj) == ruckig.Result.Working
+    prog = parse_gcode(f"G21\nG1 X{length * 1e3} F{v * 60e3}\n")
+    tr = plan(prog, acceleration=A, jerk=jerk, settle=0)
+    assert tr.duration == pytest.approx(traj.duration, rel=1e-9)
+
+
+def test_jerk_limited_master_stays_within_jerk_acceleration_and_feed():
+    prog = parse_gcode("G21\nG1 X30 F3000\nG1 X30.0001 Y20\nG1 X0 Y20 F6000\nG4 P0.1\n")
+    j = 40.0
+    tr = plan(prog, acceleration=A, jerk=j, corner="exact", fs=2e4)
+    h = tr.t[1] - tr.t[0]
+    d = np.diff(tr.pose[:, :2], axis=0) / h
+    acc = np.diff(tr.pose[:, :2], 2, axis=0) / h**2
+    jerk = np.diff(tr.pose[:, :2], 3, axis=0) / h**3
+    assert np.hypot(*d.T).max() <= 0.1 * (1 + 1e-9)
+    assert np.hypot(*acc.T).max() <= A * (1 + 1e-6)
+    # third differences of positions ~0.03 m at h = 5e-5 s carry ~1e-3 m/s^3 of rounding
+    assert np.hypot(*jerk.T).max() <= j * (1 + 1e-3)

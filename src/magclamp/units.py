@@ -26,6 +26,7 @@ SI_UNITS = {
     "rotational_stiffness": "N*m/rad",
     "rotational_damping": "N*m*s/rad",
     "acceleration": "m/s**2",
+    "jerk": "m/s**3",
     "ratio": "dimensionless",
 }
 

@@ -83,6 +83,7 @@ def cmd_follow(a: argparse.Namespace) -> str:
         corner=a.corner,
         junction_deviation=parse_quantity(a.junction_deviation, "length", "--junction-deviation"),
         blend_radius=parse_quantity(a.blend_radius, "length", "--blend-radius"),
+        jerk=parse_quantity(a.jerk, "jerk", "--jerk") if a.jerk else None,
         tolerance=tol,
         fs=parse_quantity(a.fs, "frequency", "--fs"),
     )
@@ -162,6 +163,7 @@ def register(sub: Any) -> None:
     s.add_argument("--feed", default=None, help="feed for every cutting move, e.g. 3000mm/min")
     s.add_argument("--rapid", default=None, help="speed of G0 moves (default: the feed)")
     s.add_argument("--accel", default="2m/s^2", help="path acceleration limit")
+    s.add_argument("--jerk", default=None, help="path jerk limit (S-curves), e.g. 50m/s^3")
     s.add_argument("--corner", default="junction", choices=["exact", "junction", "blend"])
     s.add_argument("--junction-deviation", default="0.01mm", help="grbl's junction deviation")
     s.add_argument("--blend-radius", default="1mm", help="corner radius of --corner blend")

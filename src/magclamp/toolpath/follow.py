@@ -220,6 +220,7 @@ def follow(
     corner: Literal["exact", "junction", "blend"] = "junction",
     junction_deviation: float = 0.01e-3,
     blend_radius: float = 1e-3,
+    jerk: float | None = None,
     tolerance: float | None = None,
     fs: float = 1e4,
     settle: float = 0.5,
@@ -232,7 +233,7 @@ def follow(
         A program (through the time law), or a time-stamped trajectory (used as it is).
     params : ClampParameters or PlanarParameters
         The 1-D clamp (straight paths only) or the planar slave.
-    acceleration, feed, rapid, corner, junction_deviation, blend_radius, fs, settle
+    acceleration, feed, rapid, corner, junction_deviation, blend_radius, jerk, fs, settle
         The time law (:func:`magclamp.toolpath.plan`); ``feed`` in m/s replaces the
         program's feeds.
     tolerance : float, optional
@@ -254,6 +255,7 @@ def follow(
         corner=corner,
         junction_deviation=junction_deviation,
         blend_radius=blend_radius,
+        jerk=jerk,
         fs=fs,
         settle=settle,
     )

@@ -1,8 +1,9 @@
 """The time law: a toolpath at its feeds under an acceleration limit, sampled into a pose.
 
-Per piece (a straight move or an arc) a trapezoidal speed profile along the path: accelerate
-at the limit, cruise at the feed, decelerate, with the junction speeds from a forward and a
-backward pass (the planners of grbl and LinuxCNC work so). Corners:
+Per piece (a straight move or an arc) a trapezoidal speed profile along the path (or, with
+a jerk limit, S-curves): accelerate at the limit, cruise at the feed, decelerate, with the
+junction speeds from a forward and a backward pass (the planners of grbl and LinuxCNC
+work so). Corners:
 
 - ``"exact"`` (G61): the master stops at every corner;
 - ``"junction"`` (grbl): the corner is rounded by the arc tangent to both moves that passes
@@ -115,6 +116,7 @@ def plan(
     corner: Literal["exact", "junction", "blend"] = "junction",
     junction_deviation: float = 0.01e-3,
     blend_radius: float = 1e-3,
+    jerk: float | None = None,
     fs: float = 1e4,
     settle: float = 0.5,
 ) -> Trajectory:
@@ -136,6 +138,10 @@ def plan(
         grbl's junction deviation, m (default 0.010 mm).
     blend_radius : float
         Corner radius of ``"blend"``, m.
+    jerk : float, optional
+        Jerk limit along the path, m/s^3: S-curve speed changes with zero acceleration at
+        their ends. The normal acceleration still jumps where the curvature does (a line
+        meeting an arc); without it, trapezoids.
     fs : float
         Sample rate, Hz (10 kHz default).
     settle : float
@@ -147,6 +153,8 @@ def plan(
     """
     a = check_scalar("acceleration", acceleration, "m/s^2", gt=0.0)
     f = check_scalar("fs", fs, "Hz", gt=0.0)
+    if jerk is not None:
+        check_scalar("jerk", jerk, "m/s^3", gt=0.0)
     hold_end = check_scalar("settle", settle, "s", ge=0.0)
     if corner not in CORNERS:
         raise InputError(f"`corner` must be one of {', '.join(CORNERS)}; got {corner!r}.")
@@ -162,8 +170,8 @@ def plan(
         raise InputError(f"{path.source}: no feed for the rapid moves; give `rapid`.")
     pieces = _pieces(path, a, rapid)
     pieces = _round_corners(pieces, corner, junction_deviation, blend_radius, a)
-    _junction_speeds(pieces, a)
-    return _sample(pieces, f, hold_end, path)
+    _junction_speeds(pieces, jerk)
+    return _sample(pieces, f, hold_end, path, jerk)
 
 
 def _pieces(path: Toolpath, a: float, rapid: float) -> list[_Piece]:
@@ -253,7 +261,52 @@ def _round_corners(
     return out
 
 
-def _junction_speeds(pieces: list[_Piece], a: float) -> None:
+def _change(
+    v0: float, v1: float, a: float, jerk: float | None
+) -> list[tuple[float, float, float]]:
+    """Segments ``(duration, acceleration at its start, jerk)`` taking ``v0`` to ``v1``.
+
+    Without a jerk limit: one segment at ``+-a``. With one: an S-curve with zero
+    acceleration at both ends, ``a`` reached when ``|dv| >= a^2 / j`` (else a triangle of
+    peak ``sqrt(|dv| j)``).
+    """
+    dv = v1 - v0
+    if dv == 0.0:
+        return []
+    sg = 1.0 if dv > 0 else -1.0
+    if jerk is None:
+        return [(abs(dv) / a, sg * a, 0.0)]
+    if abs(dv) >= a * a / jerk:
+        tj = a / jerk
+        return [(tj, 0.0, sg * jerk), (abs(dv) / a - tj, sg * a, 0.0), (tj, sg * a, -sg * jerk)]
+    tj = math.sqrt(abs(dv) / jerk)
+    return [(tj, 0.0, sg * jerk), (tj, sg * jerk * tj, -sg * jerk)]
+
+
+def _change_distance(v0: float, v1: float, a: float, jerk: float | None) -> float:
+    """Distance of :func:`_change`: the mean speed (point-symmetric profile) times its time."""
+    return 0.5 * (v0 + v1) * sum(d for d, _, _ in _change(v0, v1, a, jerk))
+
+
+def _reach(v0: float, length: float, a: float, jerk: float | None, cap: float) -> float:
+    """The largest speed ``<= cap`` reachable from ``v0`` within ``length``."""
+    if jerk is None:
+        return min(cap, math.sqrt(v0 * v0 + 2 * a * length))
+    if cap <= v0 or _change_distance(v0, cap, a, jerk) <= length:
+        return cap
+    lo, hi = v0, cap
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if _change_distance(v0, mid, a, jerk) <= length:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo <= 1e-15 * hi:
+            break
+    return lo
+
+
+def _junction_speeds(pieces: list[_Piece], jerk: float | None) -> None:
     """Entry and exit speeds: limits at the joints, then forward and backward passes."""
     n = len(pieces)
     vj = np.zeros(n + 1)  # speed at the joint before piece i (vj[n]: the end)
@@ -267,30 +320,70 @@ def _junction_speeds(pieces: list[_Piece], a: float) -> None:
             vj[i] = min(p.vmax, q.vmax)
     for i in range(n):  # forward: what each piece can reach
         p = pieces[i]
-        vj[i + 1] = min(vj[i + 1], math.sqrt(vj[i] ** 2 + 2 * p.accel * p.length))
+        vj[i + 1] = _reach(float(vj[i]), p.length, p.accel, jerk, float(vj[i + 1]))
     for i in range(n - 1, -1, -1):  # backward: what each piece can stop from
         p = pieces[i]
-        vj[i] = min(vj[i], math.sqrt(vj[i + 1] ** 2 + 2 * p.accel * p.length))
+        vj[i] = _reach(float(vj[i + 1]), p.length, p.accel, jerk, float(vj[i]))
     for i, p in enumerate(pieces):
         p.v0, p.v1 = float(vj[i]), float(vj[i + 1])
 
 
-def _profile(p: _Piece) -> tuple[float, float, float, float]:
-    """``(peak speed, t_accel, t_cruise, t_decel)`` of a piece's trapezoid."""
+def _profile(p: _Piece, jerk: float | None) -> list[tuple[float, float, float]]:
+    """The piece's segments: speed up to the peak, cruise, slow down to the exit speed."""
     if p.geom is None:
-        return 0.0, 0.0, p.hold, 0.0
-    a, v0, v1, vm, length = p.accel, p.v0, p.v1, p.vmax, p.length
-    d_acc = (vm * vm - v0 * v0) / (2 * a)
-    d_dec = (vm * vm - v1 * v1) / (2 * a)
-    if d_acc + d_dec <= length:
-        return vm, (vm - v0) / a, (length - d_acc - d_dec) / vm, (vm - v1) / a
-    vp = math.sqrt(max((2 * a * length + v0 * v0 + v1 * v1) / 2, max(v0, v1) ** 2))
-    return vp, (vp - v0) / a, 0.0, (vp - v1) / a
+        return [(p.hold, 0.0, 0.0)]
+    a, v0, v1, length = p.accel, p.v0, p.v1, p.length
+
+    def need(vp: float) -> float:
+        return _change_distance(v0, vp, a, jerk) + _change_distance(vp, v1, a, jerk)
+
+    lo = max(v0, v1)
+    if need(p.vmax) <= length:
+        vp = p.vmax
+    elif jerk is None:
+        vp = min(p.vmax, math.sqrt(max((2 * a * length + v0 * v0 + v1 * v1) / 2, lo * lo)))
+    else:
+        hi = p.vmax
+        for _ in range(200):
+            mid = 0.5 * (lo + hi)
+            if need(mid) <= length:
+                lo = mid
+            else:
+                hi = mid
+            if hi - lo <= 1e-15 * hi:
+                break
+        vp = lo
+    cruise = max(length - need(vp), 0.0) / vp if vp > 0 else 0.0
+    return [*_change(v0, vp, a, jerk), (cruise, 0.0, 0.0), *_change(vp, v1, a, jerk)]
 
 
-def _sample(pieces: list[_Piece], fs: float, settle: float, path: Toolpath) -> Trajectory:
-    profiles = [_profile(p) for p in pieces]
-    durations = np.array([ta + tc + td for _, ta, tc, td in profiles])
+def _evaluate(
+    segs: list[tuple[float, float, float]], v0: float, tau: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Distance and speed at times ``tau`` through segments of constant jerk."""
+    dur = np.array([d for d, _, _ in segs])
+    acc = np.array([a for _, a, _ in segs])
+    jk = np.array([j for _, _, j in segs])
+    ends = np.cumsum(dur)
+    k = np.minimum(np.searchsorted(ends, tau, side="right"), len(segs) - 1)
+    s0 = np.empty(len(segs))
+    w0 = np.empty(len(segs))
+    s_acc, v_acc = 0.0, v0
+    for m, (d, a, j) in enumerate(segs):  # distance and speed at each segment's start
+        s0[m], w0[m] = s_acc, v_acc
+        s_acc += v_acc * d + a * d * d / 2 + j * d**3 / 6
+        v_acc += a * d + j * d * d / 2
+    dt = tau - (ends[k] - dur[k])
+    s = s0[k] + w0[k] * dt + acc[k] * dt**2 / 2 + jk[k] * dt**3 / 6
+    v = w0[k] + acc[k] * dt + jk[k] * dt**2 / 2
+    return s, v
+
+
+def _sample(
+    pieces: list[_Piece], fs: float, settle: float, path: Toolpath, jerk: float | None
+) -> Trajectory:
+    profiles = [_profile(p, jerk) for p in pieces]
+    durations = np.array([sum(d for d, _, _ in segs) for segs in profiles])
     starts = np.r_[0.0, np.cumsum(durations)]
     total = float(starts[-1])
     n = math.ceil((total + settle) * fs - 1e-9) + 1  # the last sample at or after the end
@@ -308,33 +401,16 @@ def _sample(pieces: list[_Piece], fs: float, settle: float, path: Toolpath) -> T
     pose[:, :2] = last
     idx = np.searchsorted(starts, t, side="right") - 1  # sorted: each piece a slice
     bounds = np.searchsorted(idx, np.arange(len(pieces) + 1))
-    for i, (p, (vp, ta, tc, _)) in enumerate(zip(pieces, profiles, strict=True)):
+    for i, (p, segs) in enumerate(zip(pieces, profiles, strict=True)):
         sel = slice(int(bounds[i]), int(bounds[i + 1]))
+        line[sel] = p.line
         if p.geom is None:
             pose[sel, :2] = last
-            line[sel] = p.line
             continue
         tau = t[sel] - starts[i]
-        a = p.accel
-        s = np.where(
-            tau < ta,
-            p.v0 * tau + 0.5 * a * tau**2,
-            np.where(
-                tau < ta + tc,
-                p.v0 * ta + 0.5 * a * ta**2 + vp * (tau - ta),
-                0.0,
-            ),
-        )
-        dec = tau >= ta + tc
-        s0 = p.v0 * ta + 0.5 * a * ta**2 + vp * tc
-        td_ = tau[dec] - ta - tc
-        s[dec] = s0 + vp * td_ - 0.5 * a * td_**2
-        v = np.where(tau < ta, p.v0 + a * tau, np.where(tau < ta + tc, vp, 0.0))
-        v[dec] = vp - a * td_
-        s = np.clip(s, 0.0, p.length)
-        pose[sel, :2] = p.geom.point(s)
+        s, v = _evaluate(segs, p.v0, tau)
+        pose[sel, :2] = p.geom.point(np.clip(s, 0.0, p.length))
         speed[sel] = np.maximum(v, 0.0)
-        line[sel] = p.line
         cutting[sel] = p.cutting
         last = np.asarray(p.geom.end, dtype=float)
     after = t >= total
