@@ -151,3 +151,20 @@ def test_cli_follow_bad_input_exit_2(program, extra, match, tmp_path, capsys):
     )
     assert code == 2 and stdout == "" and err.count("\n") == 1 and match in err, err
     assert not out.exists() and prog.read_text() == program
+
+
+def test_cli_follow_a_dxf_outline_as_a_pocket(tmp_path, capsys):
+    ezdxf = pytest.importorskip("ezdxf")
+    doc = ezdxf.new()
+    doc.header["$INSUNITS"] = 4
+    doc.modelspace().add_circle((0, 0), 25)
+    doc.saveas(tmp_path / "o.dxf")
+    code, out, err = run(
+        ["follow", str(tmp_path / "o.dxf"), "--tool", "10mm", "--stepover", "6mm",
+         "--feed", "3000mm/min", "--strategy", "zigzag", "--panel", "2.54mm", "--json"],
+        capsys,
+    )  # fmt: skip
+    assert code == 0, err
+    assert json.loads(out)["path_length"] > 0.1
+    code, out, err = run(["follow", str(tmp_path / "o.dxf"), "--panel", "2.54mm"], capsys)
+    assert code == 2 and "needs the tool" in err

@@ -65,7 +65,13 @@ def cmd_follow(a: argparse.Namespace) -> str:
     from ..toolpath.sources import read_path
 
     feed = parse_quantity(a.feed, "velocity", "--feed") if a.feed else None
-    path = read_path(Path(a.path), feed=feed)
+    path = read_path(
+        Path(a.path),
+        feed=feed,
+        tool=parse_quantity(a.tool, "length", "--tool") if a.tool else None,
+        stepover=parse_quantity(a.stepover, "length", "--stepover") if a.stepover else None,
+        strategy=a.strategy,
+    )
     params, sources = _params(a)
     tol = parse_quantity(a.tolerance, "length", "--tolerance") if a.tolerance else None
     outputs = [Path(p) for p in (a.out, a.plot) if p]
@@ -159,6 +165,9 @@ def register(sub: Any) -> None:
         "path", help="G-code (.nc .ngc .gcode .tap ...) or CSV (x,y[,feed] or time,x,y)"
     )
     s.add_argument("--params", default=None, help="JSON of `magclamp parameters --json`")
+    s.add_argument("--tool", default=None, help="DXF outline: tool diameter, e.g. 10mm")
+    s.add_argument("--stepover", default=None, help="DXF outline: stepover, e.g. 6mm")
+    s.add_argument("--strategy", default="contour", choices=["contour", "zigzag"])
     s.add_argument("--model", default="planar", choices=["planar", "1d"])
     s.add_argument("--feed", default=None, help="feed for every cutting move, e.g. 3000mm/min")
     s.add_argument("--rapid", default=None, help="speed of G0 moves (default: the feed)")

@@ -68,12 +68,38 @@ def read_trajectory(path: Path | str) -> Trajectory:
     )
 
 
-def read_path(path: Path | str, *, feed: float | None = None) -> Toolpath | Trajectory:
-    """Any path file, by its kind: G-code, a polyline CSV or a trajectory CSV."""
+def read_path(
+    path: Path | str,
+    *,
+    feed: float | None = None,
+    tool: float | None = None,
+    stepover: float | None = None,
+    strategy: str = "contour",
+) -> Toolpath | Trajectory:
+    """Any path file, by its kind: G-code, a polyline or trajectory CSV, a DXF outline.
+
+    A DXF outline becomes a pocket (:func:`magclamp.toolpath.pockets.pocket`) for the
+    ``tool`` diameter and ``stepover`` (m) at ``feed`` (m/s).
+    """
     from .gcode import read_gcode
 
     p = Path(path)
     suffix = p.suffix.lower()
+    if suffix == ".dxf":
+        from .pockets import pocket, read_dxf_outline
+
+        if tool is None or stepover is None or feed is None:
+            raise InputError(f"{p}: a DXF outline needs the tool, the stepover and the feed.")
+        return pocket(
+            read_dxf_outline(p),
+            tool,
+            stepover,
+            feed=feed,
+            strategy=strategy,  # type: ignore[arg-type]
+            source=str(p),
+        )
+    if tool is not None or stepover is not None:
+        raise InputError(f"{p}: the tool and stepover go with a DXF outline.")
     if suffix in GCODE_SUFFIXES or not suffix:
         return read_gcode(p)
     if suffix == ".csv":
@@ -85,7 +111,8 @@ def read_path(path: Path | str, *, feed: float | None = None) -> Toolpath | Traj
         names = [c.split("[")[0].strip().lower() for c in head.split(",")]
         return read_trajectory(p) if "time" in names else read_polyline(p, feed=feed)
     raise InputError(
-        f"{p}: unknown path type {suffix!r}; give G-code ({', '.join(GCODE_SUFFIXES)}) or CSV."
+        f"{p}: unknown path type {suffix!r}; give G-code ({', '.join(GCODE_SUFFIXES)}), CSV "
+        "or a DXF outline."
     )
 
 
