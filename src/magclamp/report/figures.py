@@ -5,6 +5,7 @@ from __future__ import annotations
 import io
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from matplotlib.colors import ListedColormap
@@ -33,6 +34,7 @@ __all__ = [
     "save_figure",
     "simulation_figure",
     "stiffness_gap_figure",
+    "sweep_figure",
     "validation_figure",
 ]
 
@@ -164,6 +166,48 @@ def follow_figure(res: FollowResult, *, title: str = "") -> Figure:
     ax_v.plot(tr.t, tr.speed * mm, color="C0", lw=0.8)
     ax_v.set_ylabel("master speed (mm/s)")
     ax_v.set_xlabel("time (s)")
+    return fig
+
+
+def sweep_figure(da: Any, x: str, y: str | None = None) -> Figure:
+    """A sweep's metric: a map over ``x`` and ``y`` with contours, or curves along ``x``.
+
+    ``da`` is an ``xarray.DataArray`` with dimensions ``x`` (and ``y``, or one more that
+    gives the curves); axis labels carry the coordinates' units.
+    """
+
+    def label(name: str, obj: Any) -> str:
+        unit = obj.attrs.get("units", "")
+        return f"{name} ({unit})" if unit else name
+
+    fig = Figure(figsize=(7, 5), layout="constrained")
+    ax = fig.subplots()
+    z = da.astype(float)
+    if y is not None:
+        zz = z.transpose(y, x).values
+        xs, ys = da[x].values, da[y].values
+        mesh = ax.pcolormesh(xs, ys, zz, shading="auto", cmap="viridis")
+        fig.colorbar(mesh, ax=ax, label=label(da.name, da))
+        if np.isfinite(zz).sum() > 3 and np.nanmax(zz) > np.nanmin(zz) and min(zz.shape) > 1:
+            cs = ax.contour(xs, ys, zz, levels=6, colors="w", linewidths=0.7)
+            ax.clabel(cs, fontsize=7, fmt="%.3g")
+        ax.set_ylabel(label(y, da[y]))
+    else:
+        other = [d for d in da.dims if d != x]
+        if other:
+            for v in da[other[0]].values:
+                ax.plot(
+                    da[x].values,
+                    z.sel({other[0]: v}).values,
+                    marker=".",
+                    label=f"{other[0]} = {v:.4g}",
+                )
+            ax.legend(fontsize=8)
+        else:
+            ax.plot(da[x].values, z.values, marker=".")
+        ax.set_ylabel(label(da.name, da))
+    ax.set_xlabel(label(x, da[x]))
+    ax.set_title(f"{da.name} over the sweep", fontsize=10)
     return fig
 
 

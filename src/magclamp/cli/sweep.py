@@ -1,0 +1,153 @@
+"""``magclamp sweep SPEC.toml --out RESULT`` and ``magclamp sweep plot RESULT``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from typing import Any
+
+from ..errors import InputError
+from ._util import Parser, common
+
+USAGE = (
+    "magclamp sweep SPEC.toml --out RESULT.zarr|RESULT.nc [--engine serial|processes|dask] "
+    "[--workers N] [--scheduler tcp://HOST:PORT] [--resume] [--quiet] [--json]\n"
+    "       magclamp sweep plot RESULT --x KEY [--y KEY] --metric NAME --out FIG.png "
+    "[--at KEY=VALUE ...]"
+)
+
+
+def _run_parser() -> Parser:
+    p = Parser(prog="magclamp sweep", description="run a design sweep or Monte Carlo study")
+    p.add_argument("spec", help="the sweep specification (TOML)")
+    p.add_argument("--out", required=True, help="RESULT.zarr (resumable) or RESULT.nc")
+    p.add_argument("--engine", default="processes", choices=["serial", "processes", "dask"])
+    p.add_argument("--workers", default=None, help="processes or Dask workers (default: cores)")
+    p.add_argument("--scheduler", default=None, help="a running Dask scheduler, tcp://HOST:PORT")
+    p.add_argument("--resume", action="store_true", help="continue an interrupted zarr sweep")
+    common(p)
+    return p
+
+
+def _plot_parser() -> Parser:
+    p = Parser(prog="magclamp sweep plot", description="maps and curves of a sweep's metric")
+    p.add_argument("result", help="RESULT.zarr or RESULT.nc")
+    p.add_argument("--x", required=True, help="dimension along x")
+    p.add_argument("--y", default=None, help="dimension along y (a map); without: curves")
+    p.add_argument("--metric", required=True, help="data variable to draw")
+    p.add_argument("--at", action="append", default=[], help="KEY=VALUE for other dimensions")
+    p.add_argument("--out", required=True, help="PNG file")
+    common(p)
+    return p
+
+
+def cmd_sweep(a: argparse.Namespace) -> str:
+    """Run ``magclamp sweep`` (or ``sweep plot``)."""
+    argv = list(a.rest)
+    if a.help_sweep and not argv:
+        return _run_parser().format_help() + "\n" + _plot_parser().format_help()
+    if argv and argv[0] == "plot":
+        return _plot(_plot_parser().parse_args(argv[1:]))
+    return _run(_run_parser().parse_args(argv))
+
+
+def _workers(text: str | None) -> int | None:
+    if text is None:
+        return None
+    try:
+        n = int(text)
+    except ValueError:
+        raise InputError(f"--workers: a whole number >= 1; got {text!r}.") from None
+    if n < 1:
+        raise InputError(f"--workers: a whole number >= 1; got {text!r}.")
+    return n
+
+
+def _run(a: argparse.Namespace) -> str:
+    from ..sweep import read_spec, run
+
+    spec = read_spec(a.spec)
+    ds = run(
+        spec,
+        engine=a.engine,
+        workers=_workers(a.workers),
+        scheduler=a.scheduler,
+        out=a.out,
+        resume=a.resume,
+        progress=False if a.quiet else None,
+    )
+    d = {
+        "out": a.out,
+        "cases": spec.n_cases,
+        "dims": {k: int(n) for k, n in zip(spec.dims, spec.shape, strict=True)},
+        "metrics": {
+            m: {"min": float(ds[m].min()), "max": float(ds[m].max())}
+            for m in spec.metrics
+            if ds[m].dtype.kind == "f"
+        },
+    }
+    if a.json:
+        return json.dumps(d)
+    dims = ", ".join(f"{k} {n}" for k, n in d["dims"].items()) or "one case"
+    lines = [f"{spec.n_cases} cases ({dims}) written to {a.out}"]
+    for m, r in d["metrics"].items():
+        lines.append(f"  {m}: {r['min']:.6g} .. {r['max']:.6g}")
+    return "\n".join(lines)
+
+
+def _open(path: Path) -> Any:
+    import xarray as xr
+
+    if not path.exists():
+        raise InputError(f"{path}: no such result.")
+    try:
+        if path.suffix == ".zarr":
+            return xr.open_zarr(path).load()
+        return xr.open_dataset(path).load()
+    except (OSError, ValueError, KeyError) as exc:
+        raise InputError(f"{path}: not a sweep result ({exc}).") from None
+
+
+def _plot(a: argparse.Namespace) -> str:
+    from ..atomic import write_atomic
+    from ..report.figures import png_bytes, sweep_figure
+
+    ds = _open(Path(a.result))
+    if a.metric not in ds.data_vars or a.metric == "done":
+        names = ", ".join(v for v in ds.data_vars if v != "done")
+        raise InputError(f"--metric: {a.metric!r} is not in {a.result}; it holds {names}.")
+    da = ds[a.metric]
+    for opt, key in (("--x", a.x), ("--y", a.y)):
+        if key is not None and key not in da.dims:
+            raise InputError(f"{opt}: {key!r} is not a dimension; there are {', '.join(da.dims)}.")
+    if a.y is not None and a.y == a.x:
+        raise InputError("--x and --y must be two different dimensions.")
+    for item in a.at:
+        key, sep, val = item.partition("=")
+        if not sep or key not in da.dims:
+            raise InputError(f"--at: expected KEY=VALUE with KEY a dimension; got {item!r}.")
+        try:
+            da = da.sel({key: float(val)}, method="nearest")
+        except ValueError:
+            raise InputError(f"--at {item}: the value must be a number in SI.") from None
+    left = [d for d in da.dims if d not in (a.x, a.y) and da.sizes[d] > 1]
+    if left:
+        raise InputError(f"fix the other dimensions with --at: {', '.join(left)}.")
+    da = da.squeeze(drop=True)
+    out = Path(a.out)
+    write_atomic(out, png_bytes(sweep_figure(da, a.x, a.y)))
+    return json.dumps({"plot": str(out)}) if a.json else f"figure written to {out}"
+
+
+def register(sub: Any) -> None:
+    """Add ``sweep`` to the ``magclamp`` subparsers."""
+    s = sub.add_parser(
+        "sweep",
+        help="design sweeps and Monte Carlo (serial, processes, Dask); `sweep plot` draws them",
+        usage=USAGE,
+        add_help=False,
+    )
+    s.add_argument("-h", "--help", action="store_true", dest="help_sweep")
+    s.add_argument("rest", nargs=argparse.REMAINDER)
+    s.set_defaults(func=cmd_sweep)

@@ -1,0 +1,14 @@
+"""Design sweeps and Monte Carlo: a TOML spec, one engine, an ``xarray.Dataset``.
+
+:func:`read_spec` checks a specification before any work; :func:`run` evaluates its cases
+serially, in local processes or on a Dask cluster, with the same batches and the same
+results; the results go to zarr (resumable) or netCDF. Needs the ``distributed`` extra
+(xarray, zarr, dask, distributed, netCDF4, tqdm).
+"""
+
+from __future__ import annotations
+
+from .run import ENGINES, batches, run
+from .spec import KINDS, METRICS, SweepSpec, parse_spec, read_spec
+
+__all__ = ["ENGINES", "KINDS", "METRICS", "SweepSpec", "batches", "parse_spec", "read_spec", "run"]

@@ -1,0 +1,211 @@
+"""One batch of sweep cases: the clamp and motion of each, simulated, reduced to metrics.
+
+Pure of engines: :func:`evaluate` takes the spec and case indices and returns one array
+per metric, the same on any machine and in any process (no case draws random numbers:
+the random values are drawn up front from the spec's seed).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..errors import InputError
+from ..parameters import ClampParameters
+from .spec import SweepSpec
+
+__all__ = ["check_case", "clamp_of", "evaluate", "planar_of"]
+
+_NEEDS = {
+    "sine": ("amplitude", "frequency", "duration", "fs"),
+    "steady": ("amplitude", "frequency"),
+    "ramp": ("speed", "duration", "fs"),
+    "circle": ("radius", "frequency", "duration", "fs"),
+    "path": ("path",),
+}
+_CLAMP = ("mass", "stiffness", "damping", "friction_force", "static_friction_force")
+
+
+def clamp_of(v: dict[str, Any]) -> ClampParameters:
+    """The 1-D clamp of a case: its own fields, or the paper's tables at ``panel``."""
+    if "panel" in v:
+        from ..magnets import gap_parameters
+
+        given = [k for k in ("stiffness", "damping", "friction_force") if k in v]
+        if given:
+            raise InputError(f"[clamp] panel sets {given[0]}: give one or the other.")
+        gp = gap_parameters(
+            v["panel"],
+            v.get("pad", 2.5e-3),
+            source=v.get("source", "measured"),  # type: ignore[arg-type]
+            mass=v.get("mass", 0.67),
+            friction_coefficient=v.get("friction_coefficient", 0.17),
+        )
+        return gp.params
+    missing = [k for k in ("mass", "stiffness", "damping") if k not in v]
+    if missing:
+        raise InputError(f"[clamp] {missing[0]}: missing (or give panel = ...).")
+    return ClampParameters(**{k: v[k] for k in _CLAMP if k in v})
+
+
+def planar_of(v: dict[str, Any]) -> Any:
+    """The planar slave of a case."""
+    from ..planar import PlanarParameters
+
+    r = v.get("contact_radius", 0.04)
+    if "panel" in v:
+        p, _ = PlanarParameters.for_panel(
+            v["panel"],
+            source=v.get("source", "measured"),  # type: ignore[arg-type]
+            pad_thickness=v.get("pad", 2.5e-3),
+            inertia=v.get("inertia"),
+            contact_radius=r,
+            mass=v.get("mass", 0.67),
+            friction_coefficient=v.get("friction_coefficient", 0.17),
+        )
+        return p
+    c = clamp_of(v)
+    if "rotational_stiffness" not in v:
+        raise InputError("[planar] rotational_stiffness: missing (or give panel = ...).")
+    return PlanarParameters.from_clamp(
+        c,
+        inertia=v.get("inertia", 0.5 * c.mass * r * r),
+        rotational_stiffness=v["rotational_stiffness"],
+        contact_radius=r,
+    )
+
+
+def check_case(spec: SweepSpec) -> None:
+    """Refuse, before any work, a spec whose cases cannot be built or are too long."""
+    from ..slave.motions import MAX_SAMPLES
+
+    kind = spec.kind
+    v = spec.case(0)
+    missing = [k for k in _NEEDS[kind] if k not in v]
+    if missing:
+        raise InputError(f"[motion] {missing[0]}: kind {kind!r} needs it.")
+    (planar_of if kind in ("circle",) else clamp_of)(v)
+    if "duration" in v and "fs" in v:
+        dur = max(
+            [v["duration"], *spec.axes.get("duration", []), *spec.samples.get("duration", [])]
+        )
+        fs = max([v["fs"], *spec.axes.get("fs", []), *spec.samples.get("fs", [])])
+        if dur * fs + 1 > MAX_SAMPLES:
+            raise InputError(
+                f"[motion] duration x fs gives {dur * fs:.3g} samples, more than "
+                f"{MAX_SAMPLES:.3g}."
+            )
+    if kind == "path":
+        from ..toolpath.sources import read_path
+
+        read_path(v["path"], feed=v.get("feed"))
+        if "max_feed" in spec.metrics and "tolerance" not in v:
+            raise InputError("[output] metrics: max_feed needs [motion] tolerance.")
+
+
+def evaluate(spec: SweepSpec, indices: NDArray[np.int64]) -> dict[str, NDArray[Any]]:
+    """The spec's metrics for the cases ``indices`` (flat, C order), one array each."""
+    cases = [spec.case(int(i)) for i in indices]
+    kind = spec.kind
+    if kind == "sine":
+        rows = _sine(cases)
+    else:
+        fn = {"steady": _steady, "ramp": _ramp, "circle": _circle, "path": _path}[kind]
+        rows = [fn(c) for c in cases]
+    return {m: np.array([r[m] for r in rows]) for m in spec.metrics}
+
+
+def _lag_metrics(t: NDArray, r1: NDArray, r2: NDArray, stuck: NDArray) -> dict[str, float]:
+    lag = np.abs(r1 - r2)
+    half = t.size // 2
+    span1 = float(np.ptp(r1[half:]))
+    return {
+        "max_lag": float(lag.max()),
+        "rms_lag": float(np.sqrt(np.mean(lag**2))),
+        "stick_fraction": float(np.mean(stuck)),
+        "amplitude_ratio": float(np.ptp(r2[half:]) / span1) if span1 > 0 else math.nan,
+        "stops": float(np.count_nonzero(np.diff(stuck.astype(np.int8)) == 1)),
+        "final_lag": float(lag[-1]),
+    }
+
+
+def _sine(cases: list[dict[str, Any]]) -> list[dict[str, float]]:
+    """Sine cases, those sharing a time grid in one compiled batch."""
+    from ..slave import simulate_batch
+    from ..slave.motions import sine
+
+    out: list[dict[str, float] | None] = [None] * len(cases)
+    groups: dict[tuple[float, float], list[int]] = {}
+    for i, c in enumerate(cases):
+        groups.setdefault((c["duration"], c["fs"]), []).append(i)
+    for (dur, fs), idx in groups.items():
+        motions = [sine(cases[i]["amplitude"], cases[i]["frequency"], dur, fs) for i in idx]
+        t = motions[0].t
+        b = simulate_batch([clamp_of(cases[i]) for i in idx], t, np.stack([m.r1 for m in motions]))
+        for j, i in enumerate(idx):
+            out[i] = _lag_metrics(t, b.r1[j], b.r2[j], b.stuck[j])
+    return [o for o in out if o is not None]
+
+
+def _steady(c: dict[str, Any]) -> dict[str, float]:
+    from ..slave import steady_state
+
+    d = steady_state(clamp_of(c), c["amplitude"], c["frequency"]).as_dict()
+    amp = d["amplitude_simulated"]
+    return {
+        "max_lag": d["max_lag"],
+        "stick_fraction": d["stick_fraction"],
+        "amplitude_ratio": amp / c["amplitude"] if amp is not None else math.nan,
+        "stops_per_cycle": d["stops_per_cycle"],
+    }
+
+
+def _ramp(c: dict[str, Any]) -> dict[str, float]:
+    from ..slave import simulate
+    from ..slave.motions import ramp
+
+    m = ramp(c["speed"], c["duration"], c["fs"])
+    r = simulate(clamp_of(c), m.t, m.r1, model="coulomb")
+    return _lag_metrics(m.t, r.r1, r.r2, r.stuck)
+
+
+def _circle(c: dict[str, Any]) -> dict[str, float]:
+    from ..planar import simulate_planar
+    from ..planar.motions import circle
+
+    m = circle(c["radius"], c["frequency"], c["duration"], c["fs"])
+    r = simulate_planar(planar_of(c), m.t, m.pose)
+    return {
+        "max_error": r.max_error,
+        "max_rotation": r.max_rotation,
+        "residual_offset": r.residual_offset,
+        "stick_fraction": r.stick_fraction,
+        "lost_coupling": bool(r.lost_coupling),
+    }
+
+
+def _path(c: dict[str, Any]) -> dict[str, Any]:
+    from ..toolpath import follow
+    from ..toolpath.sources import read_path
+
+    path = read_path(c["path"], feed=c.get("feed"))
+    params = clamp_of(c) if c.get("model") == "1d" else planar_of(c)
+    law: dict[str, Any] = {"acceleration": c.get("acceleration", 2.0)}
+    for k in ("corner", "jerk", "tolerance"):
+        if k in c:
+            law[k] = c[k]
+    feed = c.get("feed")
+    r = follow(path, params, feed=feed if not hasattr(path, "pose") else None, **law)
+    d = r.summary()
+    return {
+        "max_error": d["max_error"],
+        "rms_error": d["rms_error"],
+        "residual_offset": d["residual_offset"],
+        "max_rotation": d["max_rotation"],
+        "stick_fraction": d["stick_fraction"],
+        "lost_coupling": bool(d["lost_coupling"]),
+        "max_feed": math.nan if d.get("max_feed") is None else d["max_feed"],
+    }

@@ -1,0 +1,332 @@
+"""Run a sweep on one engine: serial, local processes, or Dask distributed.
+
+The cases are cut into batches that are blocks of the result grid (one zarr chunk each);
+every engine runs the same batches with the same code and the results are written by
+index, so the engines give bitwise the same dataset. With a zarr store each finished
+batch is written as it arrives, with a ``done`` flag: ``resume=True`` skips what a
+crashed or interrupted run already wrote.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import os
+import sys
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .. import __version__
+from ..errors import InputError
+from ..units import SI_UNITS
+from .cases import evaluate
+from .spec import SweepSpec, _kind_of
+
+__all__ = ["ENGINES", "Batch", "batches", "run"]
+
+ENGINES = ("serial", "processes", "dask")
+SPAWN_HINT = (
+    "a worker process died while starting or running. The workers are spawned, so a "
+    "script that calls magclamp.sweep.run with engine 'processes' or 'dask' must guard its "
+    "entry point: if __name__ == '__main__': main()"
+)
+BOOL_METRICS = ("lost_coupling",)
+
+
+@dataclass(frozen=True)
+class Batch:
+    """A block of the result grid: its region (dimension -> slice) and flat case indices."""
+
+    number: int
+    region: dict[str, slice]
+    indices: NDArray[np.int64]
+
+
+def batches(spec: SweepSpec) -> list[Batch]:
+    """Cut the grid into blocks of about ``spec.batch`` cases, each one zarr chunk."""
+    shape, dims = spec.shape, spec.dims
+    if not shape:
+        return [Batch(0, {}, np.array([0], dtype=np.int64))]
+    k = 0
+    while k < len(shape) - 1 and math.prod(shape[k + 1 :]) > spec.batch:
+        k += 1
+    rows = max(1, spec.batch // max(1, math.prod(shape[k + 1 :])))
+    out: list[Batch] = []
+    for lead in itertools.product(*(range(n) for n in shape[:k])):
+        for a in range(0, shape[k], rows):
+            b = min(a + rows, shape[k])
+            region = {dims[i]: slice(j, j + 1) for i, j in enumerate(lead)}
+            region[dims[k]] = slice(a, b)
+            for d in dims[k + 1 :]:
+                region[d] = slice(None)
+            grids = np.meshgrid(
+                *[np.arange(n)[region[d]] for d, n in zip(dims, shape, strict=True)],
+                indexing="ij",
+            )
+            flat = np.ravel_multi_index([g.ravel() for g in grids], shape)
+            out.append(Batch(len(out), region, flat.astype(np.int64)))
+    return out
+
+
+def _chunks(spec: SweepSpec) -> dict[str, int]:
+    b = batches(spec)[0]
+    return {
+        d: (s.stop - s.start if s.stop is not None else n)
+        for (d, s), n in zip(b.region.items(), spec.shape, strict=True)
+    }
+
+
+def _unit(key: str) -> str:
+    return SI_UNITS[_kind_of(key)]
+
+
+def empty_dataset(spec: SweepSpec) -> Any:
+    """The result grid, every metric NaN (False for flags), ``done`` all False."""
+    import xarray as xr
+
+    coords: dict[str, Any] = {}
+    for k, axis in spec.axes.items():
+        coords[k] = xr.Variable((k,), axis, {"units": _unit(k)})
+    if spec.samples:
+        n = spec.shape[-1]
+        coords["sample"] = np.arange(n)
+        for k, vals in spec.samples.items():
+            coords[k] = xr.Variable(("sample",), vals, {"units": _unit(k)})
+    shape = spec.shape
+    data = {}
+    for m in spec.metrics:
+        if m in BOOL_METRICS:
+            data[m] = (spec.dims, np.zeros(shape, dtype=bool))
+        else:
+            data[m] = (spec.dims, np.full(shape, np.nan))
+    data["done"] = (spec.dims, np.zeros(shape, dtype=bool))
+    ds = xr.Dataset(data, coords=coords)
+    for m in spec.metrics:
+        if m in ("max_lag", "rms_lag", "final_lag", "max_error", "rms_error", "residual_offset"):
+            ds[m].attrs["units"] = "m"
+        elif m == "max_rotation":
+            ds[m].attrs["units"] = "rad"
+        elif m == "max_feed":
+            ds[m].attrs["units"] = "m/s"
+    ds.attrs.update(
+        {
+            "spec": spec.text,
+            "spec_values": spec.as_json(),
+            "magclamp_version": __version__,
+            "kind": spec.kind,
+        }
+    )
+    return ds
+
+
+def _evaluate_task(spec: SweepSpec, indices: NDArray[np.int64]) -> dict[str, NDArray[Any]]:
+    """A worker's task: one numba thread, the batch evaluated."""
+    import numba
+
+    numba.set_num_threads(1)
+    return evaluate(spec, indices)
+
+
+def _init_worker() -> None:
+    import numba
+
+    numba.set_num_threads(1)
+
+
+def _serial(spec: SweepSpec, todo: list[Batch], workers: int) -> Iterator[tuple[Batch, dict]]:
+    import numba
+
+    old = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        for b in todo:
+            yield b, evaluate(spec, b.indices)
+    finally:
+        numba.set_num_threads(old)
+
+
+def _processes(spec: SweepSpec, todo: list[Batch], workers: int) -> Iterator[tuple[Batch, dict]]:
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    ctx = mp.get_context("spawn")  # fork after numba's threads have started is unsafe
+    with ProcessPoolExecutor(
+        max_workers=workers, mp_context=ctx, initializer=_init_worker
+    ) as pool:
+        futs = {pool.submit(evaluate, spec, b.indices): b for b in todo}
+        try:
+            for f in as_completed(futs):
+                yield futs[f], f.result()
+        except BaseException:
+            for f in futs:
+                f.cancel()
+            raise
+
+
+def _dask(
+    spec: SweepSpec, todo: list[Batch], workers: int, scheduler: str | None
+) -> Iterator[tuple[Batch, dict]]:
+    import logging
+
+    from distributed import Client, LocalCluster, as_completed
+
+    cluster = None
+    if scheduler is None:
+        cluster = LocalCluster(
+            n_workers=workers,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=logging.ERROR,
+        )
+        client = Client(cluster)
+    else:
+        try:
+            client = Client(scheduler, timeout=10)
+        except OSError as exc:
+            raise InputError(f"--scheduler {scheduler}: cannot connect ({exc}).") from None
+    try:
+        shared = client.scatter(spec, broadcast=True)
+        futs = {client.submit(_evaluate_task, shared, b.indices, pure=False): b for b in todo}
+        for f, res in as_completed(list(futs), with_results=True):
+            yield futs[f], res
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def run(
+    spec: SweepSpec,
+    *,
+    engine: str = "processes",
+    workers: int | None = None,
+    scheduler: str | None = None,
+    out: Path | str | None = None,
+    resume: bool = False,
+    progress: bool | None = None,
+    on_batch: Callable[[int], None] | None = None,
+) -> Any:
+    """Run a sweep and return its ``xarray.Dataset`` (one dimension per swept key).
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        From :func:`magclamp.sweep.read_spec`.
+    engine : {"serial", "processes", "dask"}
+        One process; local processes (one numba thread each); Dask distributed, on a
+        LocalCluster started here or on ``scheduler``.
+    workers : int, optional
+        Processes or Dask workers (default: the machine's cores).
+    scheduler : str, optional
+        Address of a running Dask scheduler (``tcp://host:port``).
+    out : Path, optional
+        ``.zarr`` (written batch by batch, resumable) or ``.nc`` (netCDF, written at the
+        end, atomically).
+    resume : bool
+        Continue a zarr store of the same spec, skipping the batches it holds.
+    progress : bool, optional
+        A progress bar on stderr; default when stderr is a terminal.
+
+    Notes
+    -----
+    The worker processes are spawned (fork after numba's threads have started is not
+    safe), so a script running the ``processes`` or ``dask`` engine must guard its entry
+    point with ``if __name__ == "__main__":``.
+    on_batch : callable, optional
+        Called with the count of finished batches after each (an interruption raised
+        from it stops the run as Ctrl-C would).
+
+    Returns
+    -------
+    xarray.Dataset
+        Metrics over the grid, coordinates in SI, ``attrs`` with the spec and the version.
+    """
+    import xarray as xr
+
+    if engine not in ENGINES:
+        raise InputError(f"`engine` must be one of {', '.join(ENGINES)}; got {engine!r}.")
+    if scheduler is not None and engine != "dask":
+        raise InputError("a scheduler address goes with engine 'dask'.")
+    nw = (os.cpu_count() or 1) if workers is None else int(workers)
+    if nw < 1:
+        raise InputError(f"`workers` must be >= 1; got {workers!r}.")
+    path = Path(out) if out is not None else None
+    zarr_out = path is not None and path.suffix == ".zarr"
+    if path is not None and path.suffix not in (".zarr", ".nc"):
+        raise InputError(f"{path}: the result must be .zarr or .nc.")
+    if resume and not zarr_out:
+        raise InputError("resuming needs a .zarr result.")
+    if path is not None and not (path.parent if str(path.parent) else Path(".")).is_dir():
+        raise InputError(f"{path}: folder {path.parent} does not exist.")
+    all_batches = batches(spec)
+    ds = empty_dataset(spec)
+    chunks = _chunks(spec)
+    if zarr_out:
+        assert path is not None
+        if path.exists():
+            if not resume:
+                raise InputError(f"{path}: exists; resume it (--resume) or choose another name.")
+            old = xr.open_zarr(path)
+            if old.attrs.get("spec_values") != spec.as_json():
+                raise InputError(f"{path}: holds the results of another spec; cannot resume.")
+            ds = old.load()
+            old.close()
+        else:
+            enc = {v: {"chunks": tuple(chunks[d] for d in ds[v].dims)} for v in ds.data_vars}
+            ds.to_zarr(path, mode="w", encoding=enc, compute=True, zarr_format=2)
+    done = ds["done"].values
+    todo = [b for b in all_batches if not done.ravel()[b.indices].all()]
+    if todo:
+        evaluate(spec, todo[0].indices[:1])  # compile (and cache) before workers start
+    show = sys.stderr.isatty() if progress is None else progress
+    from tqdm import tqdm
+
+    bar = tqdm(total=len(all_batches), initial=len(all_batches) - len(todo), disable=not show,
+               file=sys.stderr, unit="batch", desc="sweep")  # fmt: skip
+    if engine == "serial":
+        stream = _serial(spec, todo, nw)
+    elif engine == "processes":
+        stream = _processes(spec, todo, nw)
+    else:
+        stream = _dask(spec, todo, nw, scheduler)
+    count = 0
+    try:
+        for b, res in stream:
+            sel = {d: s for d, s in b.region.items()}
+            block = tuple(sel[d] for d in spec.dims)
+            for m, vals in res.items():
+                ds[m].values[block] = vals.reshape(ds[m].values[block].shape)
+            ds["done"].values[block] = True
+            if zarr_out:
+                part = ds[[*spec.metrics, "done"]].isel(sel).drop_vars(list(ds.coords))
+                part.to_zarr(path, region=sel, zarr_format=2)
+            count += 1
+            bar.update(1)
+            if on_batch is not None:
+                on_batch(count)
+    finally:
+        bar.close()
+        if hasattr(stream, "close"):
+            stream.close()
+    if path is not None and path.suffix == ".nc":
+        _write_netcdf(ds, path)
+    return ds
+
+
+def _write_netcdf(ds: Any, path: Path) -> None:
+    import tempfile
+
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".nc", dir=path.parent or ".")
+    os.close(fd)
+    try:
+        ds.to_netcdf(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
