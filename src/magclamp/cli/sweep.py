@@ -132,7 +132,7 @@ def _plot(a: argparse.Namespace) -> str:
         except ValueError:
             raise InputError(f"--at {item}: the value must be a number in SI.") from None
     left = [d for d in da.dims if d not in (a.x, a.y) and da.sizes[d] > 1]
-    if left:
+    if len(left) > (0 if a.y is not None else 1):  # curves: one dimension may remain
         raise InputError(f"fix the other dimensions with --at: {', '.join(left)}.")
     da = da.squeeze(drop=True)
     out = Path(a.out)

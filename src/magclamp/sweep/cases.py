@@ -109,45 +109,31 @@ def check_case(spec: SweepSpec) -> None:
 def evaluate(spec: SweepSpec, indices: NDArray[np.int64]) -> dict[str, NDArray[Any]]:
     """The spec's metrics for the cases ``indices`` (flat, C order), one array each."""
     cases = [spec.case(int(i)) for i in indices]
-    kind = spec.kind
-    if kind == "sine":
-        rows = _sine(cases)
-    else:
-        fn = {"steady": _steady, "ramp": _ramp, "circle": _circle, "path": _path}[kind]
-        rows = [fn(c) for c in cases]
+    fn = {"sine": _sine, "steady": _steady, "ramp": _ramp, "circle": _circle, "path": _path}
+    rows = [fn[spec.kind](c) for c in cases]
     return {m: np.array([r[m] for r in rows]) for m in spec.metrics}
 
 
-def _lag_metrics(t: NDArray, r1: NDArray, r2: NDArray, stuck: NDArray) -> dict[str, float]:
-    lag = np.abs(r1 - r2)
-    half = t.size // 2
-    span1 = float(np.ptp(r1[half:]))
+def _lag_metrics(r: Any) -> dict[str, float]:
+    """A 1-D run's metrics: its own properties, and the amplitude ratio of its second half."""
+    half = r.t.size // 2
+    span1 = float(np.ptp(r.r1[half:]))
     return {
-        "max_lag": float(lag.max()),
-        "rms_lag": float(np.sqrt(np.mean(lag**2))),
-        "stick_fraction": float(np.mean(stuck)),
-        "amplitude_ratio": float(np.ptp(r2[half:]) / span1) if span1 > 0 else math.nan,
-        "stops": float(np.count_nonzero(np.diff(stuck.astype(np.int8)) == 1)),
-        "final_lag": float(lag[-1]),
+        "max_lag": r.max_lag,
+        "rms_lag": r.rms_lag,
+        "stick_fraction": r.stick_fraction,
+        "amplitude_ratio": float(np.ptp(r.r2[half:]) / span1) if span1 > 0 else math.nan,
+        "stops": float(r.events.n_stops),
+        "final_lag": float(abs(r.lag[-1])),
     }
 
 
-def _sine(cases: list[dict[str, Any]]) -> list[dict[str, float]]:
-    """Sine cases, those sharing a time grid in one compiled batch."""
-    from ..slave import simulate_batch
+def _sine(c: dict[str, Any]) -> dict[str, float]:
+    from ..slave import simulate
     from ..slave.motions import sine
 
-    out: list[dict[str, float] | None] = [None] * len(cases)
-    groups: dict[tuple[float, float], list[int]] = {}
-    for i, c in enumerate(cases):
-        groups.setdefault((c["duration"], c["fs"]), []).append(i)
-    for (dur, fs), idx in groups.items():
-        motions = [sine(cases[i]["amplitude"], cases[i]["frequency"], dur, fs) for i in idx]
-        t = motions[0].t
-        b = simulate_batch([clamp_of(cases[i]) for i in idx], t, np.stack([m.r1 for m in motions]))
-        for j, i in enumerate(idx):
-            out[i] = _lag_metrics(t, b.r1[j], b.r2[j], b.stuck[j])
-    return [o for o in out if o is not None]
+    m = sine(c["amplitude"], c["frequency"], c["duration"], c["fs"])
+    return _lag_metrics(simulate(clamp_of(c), m.t, m.r1, model="coulomb"))
 
 
 def _steady(c: dict[str, Any]) -> dict[str, float]:
@@ -168,8 +154,7 @@ def _ramp(c: dict[str, Any]) -> dict[str, float]:
     from ..slave.motions import ramp
 
     m = ramp(c["speed"], c["duration"], c["fs"])
-    r = simulate(clamp_of(c), m.t, m.r1, model="coulomb")
-    return _lag_metrics(m.t, r.r1, r.r2, r.stuck)
+    return _lag_metrics(simulate(clamp_of(c), m.t, m.r1, model="coulomb"))
 
 
 def _circle(c: dict[str, Any]) -> dict[str, float]:

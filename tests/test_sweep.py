@@ -1,0 +1,192 @@
+"""Sweeps: engines agree bit for bit, values equal the direct calls, resume, bad specs."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+xr = pytest.importorskip("xarray")
+
+from magclamp import ClampParameters, simulate, steady_state  # noqa: E402
+from magclamp.cli import main  # noqa: E402
+from magclamp.errors import InputError  # noqa: E402
+from magclamp.slave.motions import sine  # noqa: E402
+from magclamp.sweep import parse_spec, run  # noqa: E402
+
+SPEC = """
+[clamp]
+mass = "0.67kg"
+stiffness = "14967N/m"
+damping = 0.909
+friction_force = "11.3N"
+[motion]
+kind = "sine"
+amplitude = "2mm"
+frequency = "5Hz"
+duration = "0.5s"
+fs = "10kHz"
+[sweep]
+frequency = ["2Hz", "5Hz", "20Hz"]
+friction_force = { start = "2N", stop = "12N", num = 4 }
+[output]
+metrics = ["max_lag", "stick_fraction", "amplitude_ratio"]
+[run]
+batch = 3
+"""
+
+
+def same(a, b):
+    return all(np.array_equal(a[v].values, b[v].values, equal_nan=True) for v in a.data_vars)
+
+
+@pytest.fixture(scope="module")
+def serial():
+    return run(parse_spec(SPEC), engine="serial", progress=False)
+
+
+def test_dimensions_coordinates_and_attributes(serial):
+    assert serial["max_lag"].dims == ("frequency", "friction_force")
+    np.testing.assert_array_equal(serial["frequency"], [2.0, 5.0, 20.0])  # Hz, as named
+    np.testing.assert_allclose(
+        serial["friction_force"], [2.0, 5.333333333333333, 8.666666666666666, 12.0]
+    )
+    assert (
+        serial["friction_force"].attrs["units"] == "N" and serial["max_lag"].attrs["units"] == "m"
+    )
+    assert 'kind = "sine"' in serial.attrs["spec"] and serial.attrs["magclamp_version"]
+    assert bool(serial["done"].all())
+
+
+@pytest.mark.parametrize("engine", ["processes", "dask"])
+def test_every_engine_gives_the_same_dataset(engine, serial):
+    ds = run(parse_spec(SPEC), engine=engine, workers=2, progress=False)
+    assert same(ds, serial) and ds.attrs == serial.attrs
+
+
+def test_a_sweep_value_is_the_direct_simulate_call(serial):
+    c = ClampParameters(0.67, 14967.0, 0.909, 12.0)
+    m = sine(2e-3, 20.0, 0.5, 1e4)
+    r = simulate(c, m.t, m.r1, model="coulomb")
+    v = serial.sel(frequency=20.0, friction_force=12.0)
+    assert float(v["max_lag"]) == r.max_lag  # bitwise: the same kernel
+    assert float(v["stick_fraction"]) == r.stick_fraction
+
+
+def test_steady_kind_is_the_direct_steady_state_call():
+    text = SPEC.replace('kind = "sine"', 'kind = "steady"')
+    spec = parse_spec(text.replace('"stick_fraction", ', ""))
+    ds = run(spec, engine="serial", progress=False)
+    st = steady_state(ClampParameters(0.67, 14967.0, 0.909, 2.0), 2e-3, 5.0).as_dict()
+    v = ds.sel(frequency=5.0, friction_force=2.0)
+    assert float(v["max_lag"]) == st["max_lag"]
+    assert float(v["amplitude_ratio"]) == st["amplitude_simulated"] / 2e-3
+
+
+def test_a_killed_sweep_resumed_gives_the_same_dataset(tmp_path, serial):
+    out = tmp_path / "r.zarr"
+
+    def kill(n):
+        if n == 2:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run(parse_spec(SPEC), engine="serial", out=out, progress=False, on_batch=kill)
+    part = xr.open_zarr(out)
+    assert 0 < int(part["done"].sum()) < 12
+    part.close()
+    ds = run(parse_spec(SPEC), engine="processes", workers=2, out=out, resume=True, progress=False)
+    on_disk = xr.open_zarr(out).load()
+    assert same(ds, serial) and same(on_disk, serial)
+    with pytest.raises(InputError, match="exists"):
+        run(parse_spec(SPEC), engine="serial", out=out, progress=False)
+    with pytest.raises(InputError, match="another spec"):
+        run(parse_spec(SPEC.replace('"20Hz"', '"21Hz"')), engine="serial", out=out, resume=True)
+
+
+def test_netcdf_result(tmp_path, serial):
+    out = tmp_path / "r.nc"
+    run(parse_spec(SPEC), engine="serial", out=out, progress=False)
+    assert same(xr.open_dataset(out).load(), serial)
+
+
+def test_monte_carlo_and_space_filling_designs_are_reproducible():
+    text = (
+        SPEC.split("[sweep]")[0]
+        + """
+[random]
+n = 64
+seed = 7
+method = "{m}"
+friction_force = {{ dist = "normal", mean = "11.3N", std = "1N" }}
+damping = {{ dist = "uniform", low = 0.5, high = 1.5 }}
+stiffness = {{ dist = "lognormal", median = "14967N/m", sigma = 0.05 }}
+"""
+    )
+    for m in ("mc", "sobol", "lhs"):
+        a, b = parse_spec(text.format(m=m)), parse_spec(text.format(m=m))
+        assert a.dims == ("sample",) and a.shape == (64,)
+        np.testing.assert_array_equal(a.samples["friction_force"], b.samples["friction_force"])
+        f = a.samples["friction_force"]
+        assert abs(f.mean() - 11.3) < 3 * 1.0 / 8  # 3 standard errors of 64 samples
+        d = a.samples["damping"]
+        assert d.min() >= 0.5 and d.max() <= 1.5
+    ds = run(parse_spec(text.format(m="sobol")), engine="serial", progress=False)
+    assert ds["max_lag"].dims == ("sample",) and "friction_force" in ds.coords
+
+
+@pytest.mark.parametrize(
+    ("edit", "match"),
+    [
+        (("damping = 0.909", "dampng = 0.909"), r"\[clamp\] dampng: unknown key"),
+        (('stiffness = "14967N/m"', 'stiffness = "14967N"'), r"\[clamp\] stiffness"),
+        (("num = 4", "num = 0"), r"\[sweep\] friction_force: num"),
+        (
+            ('frequency = ["2Hz", "5Hz", "20Hz"]', "frequency = []"),
+            r"\[sweep\] frequency: an empty",
+        ),
+        (("batch = 3", "batch = -1"), r"\[run\] batch"),
+        (("[output]", "[outputs]"), r"unknown section \[outputs\]"),
+        (('"amplitude_ratio"]', '"max_error"]'), "not reported by kind"),
+        (('kind = "sine"', 'kind = "spiral"'), r"\[motion\] kind"),
+    ],
+)
+def test_bad_specs_fail_naming_the_key(edit, match):
+    with pytest.raises(InputError, match=match):
+        parse_spec(SPEC.replace(*edit))
+
+
+def test_negative_sample_count_fails_naming_the_key():
+    bad = (
+        SPEC.split("[sweep]")[0]
+        + '[random]\nn = -3\nfriction_force = { dist = "uniform", low = 1, high = 2 }\n'
+    )
+    with pytest.raises(InputError, match=r"\[random\] n"):
+        parse_spec(bad)
+
+
+def test_cli_sweep_and_plot(tmp_path, capsys):
+    spec = tmp_path / "s.toml"
+    spec.write_text(SPEC)
+    out = tmp_path / "r.zarr"
+    assert main(["sweep", str(spec), "--out", str(out), "--engine", "serial", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["cases"] == 12 and d["dims"] == {"frequency": 3, "friction_force": 4}
+    fig = tmp_path / "m.png"
+    plot = ["sweep", "plot", str(out), "--metric", "max_lag", "--out", str(fig)]
+    assert main([*plot, "--x", "frequency", "--y", "friction_force"]) == 0
+    assert fig.read_bytes()[:4] == b"\x89PNG"
+    capsys.readouterr()
+    assert main([*plot, "--x", "frequency"]) == 0  # curves, one per friction force
+    assert main([*plot, "--x", "panel"]) == 2
+    assert "not a dimension" in capsys.readouterr().err
+
+
+def test_cli_bad_spec_exits_2_before_any_work(tmp_path, capsys):
+    spec = tmp_path / "s.toml"
+    spec.write_text(SPEC.replace("num = 4", "num = -2"))
+    out = tmp_path / "r.zarr"
+    assert main(["sweep", str(spec), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "friction_force" in err and not out.exists()
