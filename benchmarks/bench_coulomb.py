@@ -164,7 +164,7 @@ def part2():
     print(f"   magclamp.simulate(model='coulomb')  {t_ours * 1e3:8.2f} ms")
     print(
         f"   scipy.signal.lfilter (2nd order)    {t_lf * 1e3:8.2f} ms   magclamp / lfilter "
-        f"{t_ours / t_lf:5.2f}x (target <= 5x)"
+        f"{t_ours / t_lf:5.2f}x (goal <= 4x, issue 12)"
     )
 
 

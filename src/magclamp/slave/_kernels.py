@@ -213,6 +213,7 @@ def coulomb_kernel(
     t: np.ndarray,
     u: np.ndarray,
     f_ext: np.ndarray,
+    has_force: bool,
     mass: float,
     stiffness: float,
     damping: float,
@@ -233,8 +234,9 @@ def coulomb_kernel(
     Friction acts on the slave's absolute velocity: kinetic ``F_k`` while sliding,
     static ``F_s >= F_k`` to hold it while the force ``K (u - x) + C u' + F`` stays
     within ``F_s``. ``f_ext`` is an external force on the slave (an impact hammer),
-    linear between samples like ``u``; with ``u`` and ``F`` linear in an interval the
-    particular solution is ``u + (F - sigma F_k)/K - C F'/K^2``.
+    linear between samples like ``u``, read only when ``has_force``; with ``u`` and
+    ``F`` linear in an interval the particular solution is ``u + (F - sigma F_k)/K -
+    C F'/K^2``.
     """
     n = t.shape[0]
     cap = ev_t.shape[0]
@@ -256,14 +258,26 @@ def coulomb_kernel(
     h_prev = -1.0
     ec_h = 0.0
     es_h = 0.0
+    inv_k = 1.0 / stiffness  # products instead of divisions in the loop
+    c_kk = damping * inv_k * inv_k
+    inv_dt = 1.0 / dt if dt > 0.0 else 0.0
     x_out[0] = x
     v_out[0] = v
     stuck_out[0] = mode == 0
     for k in range(n - 1):
-        h = dt if dt > 0.0 else t[k + 1] - t[k]
-        s = (u[k + 1] - u[k]) / h
-        f0 = f_ext[k]
-        phi = (f_ext[k + 1] - f0) / h
+        if dt > 0.0:
+            h = dt
+            inv_h = inv_dt
+        else:
+            h = t[k + 1] - t[k]
+            inv_h = 1.0 / h
+        s = (u[k + 1] - u[k]) * inv_h
+        if has_force:
+            f0 = f_ext[k]
+            phi = (f_ext[k + 1] - f0) * inv_h
+        else:
+            f0 = 0.0
+            phi = 0.0
         tol = 4e-16 * (abs(t[k]) + h)
         tau = 0.0
         # the sample instant itself may hold a release (force jumps with the slope)
@@ -293,9 +307,9 @@ def coulomb_kernel(
                 continue
             # sliding in direction sigma from tau: deviation from the particular solution
             sigma = float(mode)
-            d = (f0 - sigma * f_kinetic) / stiffness - damping * phi / (stiffness * stiffness)
-            vp = s + phi / stiffness
-            e0 = x - (u[k] + s * tau + phi * tau / stiffness) - d
+            d = (f0 - sigma * f_kinetic) * inv_k - c_kk * phi
+            vp = s + phi * inv_k
+            e0 = x - (u[k] + s * tau + phi * tau * inv_k) - d
             de0 = v - vp
             span = h - tau
             if tau == 0.0:
@@ -341,13 +355,13 @@ def coulomb_kernel(
                     a_sub = b_sub
                 eb, deb = _advance(e0, de0, wn, zeta, ec, es)
             if not found:
-                x = eb + u[k + 1] + phi * h / stiffness + d
+                x = eb + u[k + 1] + phi * h * inv_k + d
                 v = deb + vp
                 tau = h
                 break
             e, _, _, _ = _slip_state(troot, e0, de0, wn, zeta, vp, sigma)
             tau = tau + troot
-            x = e + u[k] + s * tau + phi * tau / stiffness + d
+            x = e + u[k] + s * tau + phi * tau * inv_k + d
             v = 0.0
             force = stiffness * (u[k] + s * tau - x) + damping * s + f0 + phi * tau
             if abs(force) <= f_static and f_static > 0.0:
@@ -389,12 +403,13 @@ def coulomb_batch(
     """
     ev_t = np.empty(0)
     ev_k = np.empty(0, dtype=np.int8)
-    f_ext = np.zeros(t.shape[0])
+    f_ext = np.zeros(1)
     for i in numba.prange(prm.shape[0]):
         n_events[i] = coulomb_kernel(
             t,
             u[i],
             f_ext,
+            False,
             prm[i, 0],
             prm[i, 1],
             prm[i, 2],

@@ -12,22 +12,37 @@ __all__ = ["check_time"]
 
 
 def check_time(
-    t: ArrayLike, r1: ArrayLike, *, name: str = "r1"
+    t: ArrayLike, r1: ArrayLike, *, name: str = "r1", copy: bool = True
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
     """Check a time vector and a signal sampled on it.
+
+    Parameters
+    ----------
+    t, r1 : array_like
+    name : str
+        The signal's name in messages.
+    copy : bool
+        Return copies; with ``False``, float64 inputs come back as read-only views of
+        themselves (no copy of the samples: a result holding them shares their memory).
 
     Returns
     -------
     t, r1 : ndarray
-        Float64 copies; ``t`` strictly increasing and as long as ``r1``, both finite.
+        Float64; ``t`` strictly increasing and as long as ``r1``, both finite.
     dt : float
         The step of a uniform grid, or 0.0 when the grid is not uniform. A grid counts
         as uniform when no step differs from ``(t[-1] - t[0]) / (n - 1)`` by more than
         the rounding of the times themselves (64 ulp of the largest time), as for
         ``numpy.arange(n) / fs``.
     """
-    ta = np.array(t, dtype=np.float64)
-    ra = np.array(r1, dtype=np.float64)
+    if copy:
+        ta = np.array(t, dtype=np.float64)
+        ra = np.array(r1, dtype=np.float64)
+    else:
+        ta = np.asarray(t, dtype=np.float64).view()
+        ra = np.asarray(r1, dtype=np.float64).view()
+        ta.flags.writeable = False
+        ra.flags.writeable = False
     for nm, a in (("t", ta), (name, ra)):
         if a.ndim != 1:
             raise InputError(f"`{nm}` must be one-dimensional; got shape {a.shape}.")

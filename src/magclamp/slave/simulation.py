@@ -228,12 +228,13 @@ def _run_linear(
 def _run_coulomb(
     t: NDArray[np.float64],
     r1: NDArray[np.float64],
-    f_ext: NDArray[np.float64],
+    f_ext: NDArray[np.float64] | None,
     dt: float,
     params: ClampParameters,
     x0: float,
     v0: float,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_], Events]:
+    force = np.zeros(1) if f_ext is None else f_ext
     x = np.empty_like(t)
     v = np.empty_like(t)
     st = np.empty(t.size, dtype=np.bool_)
@@ -245,7 +246,8 @@ def _run_coulomb(
         n = _kernels.coulomb_kernel(
             t,
             r1,
-            f_ext,
+            force,
+            f_ext is not None,
             params.mass,
             params.stiffness,
             params.damping,
@@ -333,21 +335,21 @@ def simulate(
     >>> res.events.n_stops, round(res.max_lag * 1e3, 3), round(res.stick_fraction, 3)
     (17, 0.92, 0.551)
     """
-    ta, ra, dt = check_time(t, r1)
+    ta, ra, dt = check_time(t, r1, copy=False)
     x0 = (
         ra[0]
         if initial_position is None
         else check_scalar("initial_position", initial_position, "m")
     )
     v0 = check_scalar("initial_velocity", initial_velocity, "m/s")
-    f_ext = np.zeros_like(ta)
+    f_ext = None
     if force is not None:
         if model != "coulomb":
             raise InputError(
                 "`force` is supported by model='coulomb' (set friction to 0 "
                 "for a linear response)."
             )
-        _, f_ext, _ = check_time(ta, force)
+        _, f_ext, _ = check_time(ta, force, copy=False)
     if model == "none":
         x, v = _run_linear(ta, ra, dt, params, params.damping, 0.0, x0, v0)
         return SimulationResult(ta, ra, x, v, np.zeros(ta.size, bool), "none", params)
