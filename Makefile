@@ -39,6 +39,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_planar.py
 	$(BIN)/python benchmarks/bench_planar_mujoco.py
 	$(BIN)/python benchmarks/bench_follow.py
+	$(BIN)/python benchmarks/bench_sweep.py
 
 clean:
 	rm -rf $(VENV) magclamp-demo .pytest_cache .mypy_cache

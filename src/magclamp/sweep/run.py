@@ -27,7 +27,7 @@ from ..units import SI_UNITS
 from .cases import evaluate
 from .spec import SweepSpec, _kind_of
 
-__all__ = ["ENGINES", "Batch", "batches", "run"]
+__all__ = ["ENGINES", "Batch", "batches", "run", "start_method"]
 
 ENGINES = ("serial", "processes", "dask")
 SPAWN_HINT = (
@@ -139,22 +139,37 @@ def _init_worker() -> None:
 
 
 def _serial(spec: SweepSpec, todo: list[Batch], workers: int) -> Iterator[tuple[Batch, dict]]:
+    # the cases' kernels are not parallel: no numba threads are started here (which keeps
+    # a later fork of this process safe)
+    for b in todo:
+        yield b, evaluate(spec, b.indices)
+
+
+def start_method() -> str:
+    """``"fork"`` while numba's threading layer is not running here, else ``"spawn"``.
+
+    Forked workers inherit the imported modules and compiled kernels (no start-up cost),
+    but forking after the OpenMP or workqueue layer has started is unsafe; spawned
+    workers start a fresh interpreter (and need the caller's ``__main__`` guard).
+    """
+    import multiprocessing as mp
+
     import numba
 
-    old = numba.get_num_threads()
-    numba.set_num_threads(1)
+    if "fork" not in mp.get_all_start_methods():
+        return "spawn"
     try:
-        for b in todo:
-            yield b, evaluate(spec, b.indices)
-    finally:
-        numba.set_num_threads(old)
+        numba.threading_layer()
+    except ValueError:  # "Threading layer is not initialized"
+        return "fork"
+    return "spawn"
 
 
 def _processes(spec: SweepSpec, todo: list[Batch], workers: int) -> Iterator[tuple[Batch, dict]]:
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
-    ctx = mp.get_context("spawn")  # fork after numba's threads have started is unsafe
+    ctx = mp.get_context(start_method())
     with ProcessPoolExecutor(
         max_workers=workers, mp_context=ctx, initializer=_init_worker
     ) as pool:
@@ -173,17 +188,30 @@ def _dask(
 ) -> Iterator[tuple[Batch, dict]]:
     import logging
 
+    import dask
     from distributed import Client, LocalCluster, as_completed
 
     cluster = None
     if scheduler is None:
-        cluster = LocalCluster(
-            n_workers=workers,
-            threads_per_worker=1,
-            processes=True,
-            dashboard_address=None,
-            silence_logs=logging.ERROR,
-        )
+        # Dask's workers get MALLOC_TRIM_THRESHOLD_=65536 by default; an explicit glibc
+        # threshold turns off the dynamic mmap threshold, so every array of a case
+        # (160 kB at 2 s, 10 kHz) is mmapped and faulted in afresh: the cases ran 1.9x
+        # slower. Our workers keep glibc's heap (trim at 128 MiB, mmap above 16 MiB).
+        environ = {
+            "MALLOC_TRIM_THRESHOLD_": 134217728,
+            "MALLOC_MMAP_THRESHOLD_": 16777216,
+            "OMP_NUM_THREADS": 1,
+            "MKL_NUM_THREADS": 1,
+            "OPENBLAS_NUM_THREADS": 1,
+        }
+        with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}):
+            cluster = LocalCluster(
+                n_workers=workers,
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=None,
+                silence_logs=logging.ERROR,
+            )
         client = Client(cluster)
     else:
         try:
@@ -235,9 +263,10 @@ def run(
 
     Notes
     -----
-    The worker processes are spawned (fork after numba's threads have started is not
-    safe), so a script running the ``processes`` or ``dask`` engine must guard its entry
-    point with ``if __name__ == "__main__":``.
+    Local worker processes are forked while numba's threading layer has not started in
+    this process (:func:`start_method`), else spawned, as Dask's always are: a script
+    running the ``processes`` or ``dask`` engine should guard its entry point with
+    ``if __name__ == "__main__":``.
     on_batch : callable, optional
         Called with the count of finished batches after each (an interruption raised
         from it stops the run as Ctrl-C would).

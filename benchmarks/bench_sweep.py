@@ -1,0 +1,77 @@
+"""Sweep engines: 2 000 cases of 2 s at 10 kHz, cases per second and overhead.
+
+The spec sweeps frequency x friction (40 x 50 cases) of the paper's clamp under a 2 mm
+sine; each engine runs the same batches (64 cases each). The overhead is the engine's
+time against the ideal, the serial time divided by the workers. "processes" and "dask"
+include starting their workers, as a `magclamp sweep` run pays it (local processes are
+forked, Dask's LocalCluster spawns its own); "dask, running cluster" is a second run on
+a cluster already up (warm workers): the engine's own overhead. Issue 12's goal: within
+10 % with 2 workers.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+from magclamp.sweep import parse_spec, run
+
+SPEC = """
+[clamp]
+mass = "0.67kg"
+stiffness = "14967N/m"
+damping = 0.909
+friction_force = "11.3N"
+[motion]
+kind = "sine"
+amplitude = "2mm"
+duration = "2s"
+fs = "10kHz"
+[sweep]
+frequency = { start = "1Hz", stop = "40Hz", num = 40 }
+friction_force = { start = "2N", stop = "14N", num = 50 }
+[output]
+metrics = ["max_lag", "stick_fraction", "amplitude_ratio"]
+[run]
+batch = 64
+"""
+
+
+def main() -> None:
+    spec = parse_spec(SPEC)
+    workers = 2
+    run(parse_spec(SPEC.replace("num = 40", "num = 1")), engine="serial", progress=False)
+    times = {}
+    for engine in ("serial", "processes", "dask"):
+        t0 = time.perf_counter()
+        ds = run(spec, engine=engine, workers=workers, progress=False)
+        times[engine] = time.perf_counter() - t0
+        assert bool(ds["done"].all())
+    import logging
+
+    from distributed import LocalCluster
+
+    # an existing cluster (its workers started and warm): the engine's steady overhead
+    with LocalCluster(
+        n_workers=workers, threads_per_worker=1, dashboard_address=None,
+        silence_logs=logging.ERROR,
+    ) as cluster:  # fmt: skip
+        run(spec, engine="dask", scheduler=cluster.scheduler_address, progress=False)
+        t0 = time.perf_counter()
+        run(spec, engine="dask", scheduler=cluster.scheduler_address, progress=False)
+        times["dask, running cluster"] = time.perf_counter() - t0
+    n = spec.n_cases
+    ideal = times["serial"] / workers
+    print(
+        f"sweep: {n} cases of 2 s at 10 kHz (sine, stick-slip), batches of 64, {workers} workers"
+    )
+    for engine, dt in times.items():
+        over = (
+            "" if engine == "serial" else f"   overhead {dt / ideal - 1:+6.1%} vs serial/{workers}"
+        )
+        print(f"  {engine:<22} {dt:7.2f} s   {n / dt:8.0f} cases/s{over}")
+    sys.stdout.flush()
+
+
+if __name__ == "__main__":
+    main()
