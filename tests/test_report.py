@@ -25,6 +25,7 @@ def test_demo_writes_a_self_contained_report(tmp_path, capsys):
         "Steady state",
         "The slave in the plane",
         "Following toolpaths",
+        "Envelope",
         "Identification from impact-hammer recordings",
         "Validation against master/slave recordings",
         "Errata",

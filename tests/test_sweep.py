@@ -190,3 +190,20 @@ def test_cli_bad_spec_exits_2_before_any_work(tmp_path, capsys):
     assert main(["sweep", str(spec), "--out", str(out)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "friction_force" in err and not out.exists()
+
+
+def test_envelope_is_the_largest_value_within_the_limit_from_below():
+    from magclamp.sweep import envelope
+
+    amp = np.array([1.0, 2.0, 3.0, 4.0])
+    lag = np.array([[0.1, 0.2, 0.9, 0.3], [0.6, 0.7, 0.8, 0.9]])  # row 0: 4.0 is a lucky case
+    ds = xr.Dataset(
+        {"max_lag": (("panel", "amplitude"), lag)},
+        coords={
+            "panel": [1.0, 2.0],
+            "amplitude": xr.Variable(("amplitude",), amp, {"units": "m"}),
+        },
+    )
+    env = envelope(ds, over="amplitude", metric="max_lag", limit=0.5)
+    assert env.sel(panel=1.0) == 2.0 and np.isnan(env.sel(panel=2.0))
+    assert env.attrs["units"] == "m"

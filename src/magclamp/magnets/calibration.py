@@ -8,6 +8,7 @@ uncertainty), fits the unknown magnet size and recess to Table 2, and builds
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Literal
 
@@ -78,6 +79,7 @@ class MagnetCalibration:
         )
 
 
+@functools.lru_cache(maxsize=16)  # a least-squares fit: done once per process and input
 def calibrate_magnets(
     *, polarization: float = 1.3, set_radius: float = 40e-3
 ) -> MagnetCalibration:

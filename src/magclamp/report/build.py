@@ -99,6 +99,9 @@ def build_report(
         "sticks part of each cycle, or follows without stops (exact amplitude ratio "
         "contours).",
     )
+    from .envelope import add_envelope
+
+    add_envelope(rep, size=(6, 6, 12))
     rep.heading("Parameters and units")
     rep.table(
         "Parameters used for validation and the regime map.",

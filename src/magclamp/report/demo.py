@@ -216,6 +216,11 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
     prog = pocket(rectangle(0.08, 0.05, center=(0.04, 0.025)), 0.01, 0.006, feed=0.05)
     add_follow(rep, [("80 x 50 mm pocket, 10 mm tool, 3000 mm/min", prog)], [1.5e-3, 2.54e-3])
 
+    _progress(quiet, "envelope sweep")
+    from .envelope import add_envelope
+
+    add_envelope(rep)
+
     _progress(quiet, "steady state and regime map")
     rep.heading("Steady state under harmonic master motion")
     rows = []

@@ -8,7 +8,18 @@ results; the results go to zarr (resumable) or netCDF. Needs the ``distributed``
 
 from __future__ import annotations
 
+from .analysis import envelope
 from .run import ENGINES, batches, run
 from .spec import KINDS, METRICS, SweepSpec, parse_spec, read_spec
 
-__all__ = ["ENGINES", "KINDS", "METRICS", "SweepSpec", "batches", "parse_spec", "read_spec", "run"]
+__all__ = [
+    "ENGINES",
+    "KINDS",
+    "METRICS",
+    "SweepSpec",
+    "batches",
+    "envelope",
+    "parse_spec",
+    "read_spec",
+    "run",
+]

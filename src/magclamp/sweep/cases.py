@@ -7,6 +7,7 @@ the random values are drawn up front from the spec's seed).
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import Any
 
@@ -29,8 +30,27 @@ _NEEDS = {
 _CLAMP = ("mass", "stiffness", "damping", "friction_force", "static_friction_force")
 
 
+_CLAMP_KEYS = (*_CLAMP, "panel", "pad", "source", "friction_coefficient")
+_PLANAR_KEYS = (*_CLAMP_KEYS, "inertia", "rotational_stiffness", "contact_radius")
+
+
+def _key(v: dict[str, Any], keys: tuple[str, ...]) -> tuple[tuple[str, Any], ...]:
+    return tuple((k, v[k]) for k in keys if k in v)
+
+
 def clamp_of(v: dict[str, Any]) -> ClampParameters:
     """The 1-D clamp of a case: its own fields, or the paper's tables at ``panel``."""
+    return _clamp(_key(v, _CLAMP_KEYS))
+
+
+def planar_of(v: dict[str, Any]) -> Any:
+    """The planar slave of a case (built once per process for each distinct clamp)."""
+    return _planar(_key(v, _PLANAR_KEYS))
+
+
+@functools.lru_cache(maxsize=256)
+def _clamp(items: tuple[tuple[str, Any], ...]) -> ClampParameters:
+    v = dict(items)
     if "panel" in v:
         from ..magnets import gap_parameters
 
@@ -51,10 +71,11 @@ def clamp_of(v: dict[str, Any]) -> ClampParameters:
     return ClampParameters(**{k: v[k] for k in _CLAMP if k in v})
 
 
-def planar_of(v: dict[str, Any]) -> Any:
-    """The planar slave of a case."""
+@functools.lru_cache(maxsize=64)  # a panel's magnet wrench table takes ~0.5 s
+def _planar(items: tuple[tuple[str, Any], ...]) -> Any:
     from ..planar import PlanarParameters
 
+    v = dict(items)
     r = v.get("contact_radius", 0.04)
     if "panel" in v:
         p, _ = PlanarParameters.for_panel(

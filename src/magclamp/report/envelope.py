@@ -1,0 +1,57 @@
+"""The envelope section: how large a motion the paper's clamp follows, against the panel."""
+
+from __future__ import annotations
+
+from ..sweep import envelope, parse_spec, run
+from . import figures
+from .html import Report
+
+__all__ = ["add_envelope"]
+
+SPEC = """
+[clamp]
+panel = "2.54mm"
+[motion]
+kind = "sine"
+amplitude = "1mm"
+frequency = "2Hz"
+duration = "1s"
+fs = "10kHz"
+[sweep]
+panel = {{ start = "1mm", stop = "6mm", num = {panels} }}
+frequency = {{ start = "1Hz", stop = "30Hz", num = {freqs}, log = true }}
+amplitude = {{ start = "0.1mm", stop = "10mm", num = {amps}, log = true }}
+[output]
+metrics = ["max_lag"]
+[run]
+batch = 64
+"""
+
+
+def add_envelope(
+    rep: Report,
+    *,
+    tolerances: tuple[float, ...] = (0.5e-3, 1.5e-3),
+    size: tuple[int, int, int] = (8, 10, 16),
+) -> None:
+    """Sweep panel x frequency x amplitude of the paper's clamp; map the envelopes."""
+    panels, freqs, amps = size
+    spec = parse_spec(SPEC.format(panels=panels, freqs=freqs, amps=amps), source="envelope")
+    ds = run(spec, engine="serial", progress=False)
+    rep.heading("Envelope: how large a motion the clamp follows, against the panel")
+    rep.paragraph(
+        f"A sweep (magclamp.sweep, {spec.n_cases} cases) of the paper's clamp from its "
+        "measured tables over panel thickness, master frequency and amplitude (1 s of sine "
+        "at 10 kHz, exact stick-slip), and the largest amplitude whose lag stays within "
+        "the tolerance (every smaller amplitude within it too). While the slave slides "
+        "it trails by at least F_k/K, 0.6-1.1 mm over these panels: below that tolerance "
+        "the clamp follows only motions it never slides on, amplitudes below the tolerance "
+        "itself."
+    )
+    for tol in tolerances:
+        env = envelope(ds, over="amplitude", metric="max_lag", limit=tol)
+        rep.figure(
+            figures.sweep_figure(env, "panel", "frequency"),
+            f"The largest master amplitude (m) the clamp follows within {tol * 1e3:g} mm, "
+            "against panel thickness (m) and frequency (Hz); blank: not even 0.1 mm.",
+        )
