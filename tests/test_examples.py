@@ -41,3 +41,10 @@ def test_will_it_follow_pocket(capsys):
     # thicker panels: weaker magnets, a wider dead band and a larger error
     assert [r["dead_band"] for r in rows] == sorted(r["dead_band"] for r in rows)
     assert rows[-1]["max_error"] > rows[0]["max_error"]
+
+
+def test_the_example_sweep_spec_is_valid():
+    from magclamp.sweep import read_spec
+
+    spec = read_spec(EXAMPLES / "sweep.toml")
+    assert spec.dims == ("frequency", "friction_force") and spec.n_cases == 24
