@@ -7,6 +7,7 @@ can print them verbatim as a one-line error.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -69,3 +70,16 @@ def check_signal(name: str, values: ArrayLike, *, min_length: int = 2) -> NDArra
         i = int(np.flatnonzero(bad)[0])
         raise InputError(f"`{name}` must be finite; sample {i} is {a[i]!r}.")
     return a
+
+
+def check_fit(sol: Any, what: str) -> None:
+    """Warn when a scipy optimiser's result did not converge (its values are doubtful)."""
+    if not getattr(sol, "success", True):
+        import warnings
+
+        msg = getattr(sol, "message", "")
+        warnings.warn(
+            f"the {what} fit did not converge ({msg}); its values are doubtful.",
+            RuntimeWarning,
+            stacklevel=3,
+        )

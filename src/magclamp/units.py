@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import functools
 import math
+import re
 from typing import Any
 
 from .errors import InputError
@@ -29,6 +30,18 @@ SI_UNITS = {
     "jerk": "m/s**3",
     "ratio": "dimensionless",
 }
+
+
+#: A quantity starts with its number.
+_NUMBER_FIRST = re.compile(r"^[-+]?(\d|\.\d)")
+#: Powers that would make pint compute for ever (``9**9**9``) or overflow.
+_POWERS = re.compile(r"(\*\*|\^)[^*^]*(\*\*|\^)|(\*\*|\^)\s*\(?\s*[-+]?\d{3,}")
+_ANGLES = ("radian", "revolution", "degree", "turn", "cycle", "revolutions_per_minute")
+
+
+def _is_angular(q: Any) -> bool:
+    """Whether a quantity's units carry an angle (rpm, rad/s, deg/s, rev/s)."""
+    return any(a in str(q.units) for a in _ANGLES)
 
 
 @functools.cache
@@ -66,28 +79,46 @@ def parse_quantity(text: str, kind: str, name: str) -> float:
     14967.0
     >>> parse_quantity("5mm", "length", "--amplitude")
     0.005
+    >>> parse_quantity("300rpm", "frequency", "--frequency")  # 5 turns a second
+    5.0
     """
     unit = SI_UNITS[kind]
     s = str(text).strip()
+    what = kind.replace("_", " ")
+    if "," in s:
+        raise InputError(f"{name}: {s!r} has a comma; write a decimal point (2.54mm, not 2,54mm).")
+    if not _NUMBER_FIRST.match(s):
+        raise InputError(f"{name}: {s!r} has no number; give one, e.g. 1.5 or 1.5{unit}.")
+    if len(s) > 64 or _POWERS.search(s):
+        raise InputError(f"{name}: cannot read {s!r} as a {what} (e.g. 1.5 or 1.5{unit}).")
     try:
         value = float(s)
     except ValueError:
         value = None
+    if value is None and kind == "ratio" and s.endswith("%"):
+        try:
+            value = float(s[:-1]) / 100.0
+        except ValueError:
+            value = None
     if value is None:
         import pint
 
         ureg = _registry()
         try:
             q = ureg.Quantity(s)
-            value = float(q.to(unit).magnitude)
+            if kind == "frequency" and _is_angular(q):
+                # rpm, rad/s, deg/s: an angular rate; pint's radian is dimensionless, so
+                # 300 rpm would come out as 31.4 "Hz" (rad/s): f = omega / (2 pi)
+                value = float(q.to("rad/s").magnitude) / (2.0 * math.pi)
+            else:
+                value = float(q.to(unit).magnitude)
         except pint.DimensionalityError:
             raise InputError(
-                f"{name} expects a {kind.replace('_', ' ')} in {unit}; got {s!r} "
-                f"({q.dimensionality})."
+                f"{name} expects a {what} in {unit}; got {s!r} ({q.dimensionality})."
             ) from None
         except Exception:
             raise InputError(
-                f"{name}: cannot read {s!r} as a {kind.replace('_', ' ')} (e.g. 1.5 or 1.5{unit})."
+                f"{name}: cannot read {s!r} as a {what} (e.g. 1.5 or 1.5{unit})."
             ) from None
     if not math.isfinite(value):
         raise InputError(f"{name} must be finite; got {s!r}.")

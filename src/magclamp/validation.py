@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import optimize, stats
 
+from ._validation import check_fit
 from .errors import InputError
 from .identification import Integration, displacement_filter, integrate
 from .metrics import nrmse, r_squared
@@ -231,6 +232,7 @@ def fit_parameters(
         diff_step=1e-3,
         bounds=(np.zeros_like(x0), np.full_like(x0, np.inf)),
     )
+    check_fit(sol, "validation")
     p = make(sol.x)
     dof = max(t.size - x0.size, 1)
     cov = float(sol.fun @ sol.fun) / dof * np.linalg.pinv(sol.jac.T @ sol.jac)

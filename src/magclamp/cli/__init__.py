@@ -13,7 +13,7 @@ from collections.abc import Sequence
 
 from ..errors import InputError, MagclampError
 from . import data, follow, models, sweep
-from ._util import Parser, UsageError
+from ._util import Parser, UsageError, check_outputs
 
 __all__ = ["build_parser", "main"]
 
@@ -34,12 +34,29 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def _one_line_warning(message, category, filename, lineno, file=None, line=None):  # type: ignore[no-untyped-def]
+    print(f"warning: {str(message).splitlines()[0]}", file=sys.stderr)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``magclamp``; return the exit status."""
+    import warnings
+
     args_list = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in args_list
+    shown = warnings.showwarning
+    if not debug:
+        warnings.showwarning = _one_line_warning  # warnings as one line each, no source
+    try:
+        return _main(args_list, debug)
+    finally:
+        warnings.showwarning = shown
+
+
+def _main(args_list: list[str], debug: bool) -> int:
     try:
         args = build_parser().parse_args(args_list)
+        check_outputs(args)
         out = args.func(args)
     except SystemExit as exc:  # --help and --version
         return int(exc.code or 0)
@@ -57,5 +74,15 @@ def main(argv: Sequence[str] | None = None) -> int:
             file=sys.stderr,
         )
         return EXIT_INTERNAL
-    print(out)
+    try:
+        print(out)
+        sys.stdout.flush()
+    except BrokenPipeError:  # the reader went away (| head): end quietly
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_OK
+    except OSError as exc:  # a full disk behind a redirect
+        print(f"error: cannot write the output ({exc.strerror or exc})", file=sys.stderr)
+        return EXIT_INTERNAL
     return EXIT_OK

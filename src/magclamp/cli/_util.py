@@ -120,3 +120,71 @@ def progress(items: list[Path], quiet: bool) -> Iterator[Path]:
         yield item
     if show:
         print(file=sys.stderr)
+
+
+def to_json(obj: Any) -> str:
+    """One JSON object, strict: NaN and infinities (not JSON) become null."""
+    import json
+
+    def clean(v: Any) -> Any:
+        if isinstance(v, float):
+            return v if math.isfinite(v) else None
+        if isinstance(v, dict):
+            return {k: clean(x) for k, x in v.items()}
+        if isinstance(v, list | tuple):
+            return [clean(x) for x in v]
+        if hasattr(v, "item") and callable(v.item) and getattr(v, "ndim", 1) == 0:
+            return clean(v.item())  # numpy scalars
+        return v
+
+    return json.dumps(clean(obj), allow_nan=False)
+
+
+def whole(text: str, name: str, *, ge: int = 0) -> int:
+    """A whole number option, ``>= ge``; one clear line otherwise."""
+    try:
+        v = int(str(text).strip())
+    except ValueError:
+        raise InputError(f"{name} must be a whole number >= {ge}; got {text!r}.") from None
+    if v < ge:
+        raise InputError(f"{name} must be a whole number >= {ge}; got {text!r}.")
+    return v
+
+
+#: Options that name a file the command reads, and ones it writes.
+INPUT_OPTIONS = ("file", "master", "path", "params", "spec", "result")
+OUTPUT_OPTIONS = ("out", "plot")
+
+
+def check_outputs(a: argparse.Namespace) -> None:
+    """Refuse before any work: empty names, folders, missing folders, an input overwritten."""
+    import os
+
+    outs = [(k, getattr(a, k)) for k in OUTPUT_OPTIONS if getattr(a, k, None) is not None]
+    if getattr(a, "command", None) == "demo":  # its --out is a folder it creates
+        return
+    inputs = [Path(getattr(a, k)) for k in INPUT_OPTIONS if isinstance(getattr(a, k, None), str)]
+    inputs += [Path(p) for p in getattr(a, "inputs", None) or []]
+    seen: dict[str, str] = {}
+    for key, text in outs:
+        flag = f"--{key}"
+        if not str(text).strip():
+            raise InputError(f"{flag}: an empty file name.")
+        p = Path(text)
+        if p.is_dir():
+            raise InputError(f"{flag} {p}: is a folder; name a file.")
+        folder = p.parent if str(p.parent) else Path(".")
+        makes_folder = getattr(a, "command", None) == "report"  # it creates its folder
+        if not folder.is_dir() and not makes_folder:
+            raise InputError(f"{flag} {p}: folder {folder} does not exist.")
+        real = os.path.realpath(p)
+        for q in inputs:
+            if q.exists() and (
+                os.path.realpath(q) == real or (p.exists() and os.path.samefile(p, q))
+            ):
+                raise InputError(
+                    f"{flag} {p}: is an input of this command; it would be overwritten."
+                )
+        if real in seen:
+            raise InputError(f"{flag} and --{seen[real]} name the same file {p}.")
+        seen[real] = key

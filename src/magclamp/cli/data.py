@@ -21,6 +21,8 @@ from ._util import (
     progress,
     sensitivities,
     table,
+    to_json,
+    whole,
 )
 
 
@@ -61,7 +63,7 @@ def cmd_identify(a: argparse.Namespace) -> str:
                 [f.name, r.omega_n, r.zeta, r.stiffness, r.damping, r.friction_force, r.decay]
             )
         if a.json:
-            return json.dumps({"files": out})
+            return to_json({"files": out})
         return grid_table(
             f"{path}: one row per recording",
             ["file", "omega_n rad/s", "zeta", "K N/m", "C N s/m", "F_k N", "decay"],
@@ -76,13 +78,13 @@ def cmd_identify(a: argparse.Namespace) -> str:
         hammer_sensitivity=hsens,
         method=a.method,
     )
-    if a.plot:
+    if a.plot is not None:
         from ..identification import decay_curves
         from ..report.figures import decay_figure, save_figure
 
         save_figure(decay_figure(decay_curves(res)), Path(a.plot))
     if a.json:
-        return json.dumps(res.as_dict())
+        return to_json(res.as_dict())
     ci = res.intervals
 
     def row(name: str, key: str, unit: str) -> tuple[str, str, str]:
@@ -135,7 +137,7 @@ def cmd_stiffness(a: argparse.Namespace) -> str:
         parse_quantity(a.mass, "mass", "--mass"),
     )
     if a.json:
-        return json.dumps(d)
+        return to_json(d)
     return table(
         [
             ("stiffness K = F/delta (Eq. 8)", d["stiffness"], "N/m"),
@@ -156,9 +158,9 @@ def cmd_synth_impact(a: argparse.Namespace) -> str:
         duration=parse_quantity(a.duration, "time", "--duration"),
         fs=parse_quantity(a.fs, "frequency", "--fs"),
         peak_force=parse_quantity(a.peak_force, "force", "--peak-force"),
-        noise=float(a.noise),
-        hits=int(a.hits),
-        seed=int(a.seed),
+        noise=parse_quantity(a.noise, "ratio", "--noise"),
+        hits=whole(a.hits, "--hits", ge=1),
+        seed=whole(a.seed, "--seed"),
         double_hit=parse_quantity(a.double_hit, "time", "--double-hit") if a.double_hit else None,
         accel_sensitivity=parse_sensitivity(a.sensitivity, "acceleration"),
         hammer_sensitivity=parse_sensitivity(
@@ -175,7 +177,7 @@ def cmd_synth_impact(a: argparse.Namespace) -> str:
         "synthetic": True,
     }
     if a.json:
-        return json.dumps(d)
+        return to_json(d)
     return (
         f"synthetic impact test (virtual experiment) written to {a.out}: "
         f"{len(test.hit_times)} hit(s), channels hammer and slave in V"
@@ -242,7 +244,7 @@ def cmd_validate(a: argparse.Namespace) -> str:
         fit=fit,
         integration=integ,
     )
-    if a.plot:
+    if a.plot is not None:
         from ..report.figures import save_figure, validation_figure
 
         save_figure(
@@ -251,7 +253,7 @@ def cmd_validate(a: argparse.Namespace) -> str:
         )
     d = res.as_dict()
     if a.json:
-        return json.dumps(d)
+        return to_json(d)
     rows = [
         [k, v["r_squared"], v["nrmse"], v["r_squared_acceleration"]]
         for k, v in d["models"].items()
@@ -290,8 +292,8 @@ def cmd_synth_hand(a: argparse.Namespace) -> str:
         duration=parse_quantity(a.duration, "time", "--duration"),
         fs=parse_quantity(a.fs, "frequency", "--fs"),
         amplitude=parse_quantity(a.amplitude, "length", "--amplitude"),
-        noise=float(a.noise),
-        seed=int(a.seed),
+        noise=parse_quantity(a.noise, "ratio", "--noise"),
+        seed=whole(a.seed, "--seed"),
         sensitivity=parse_sensitivity(a.sensitivity, "acceleration"),
     )
     write_recording(test.recording, Path(a.out))
@@ -302,7 +304,7 @@ def cmd_synth_hand(a: argparse.Namespace) -> str:
         "synthetic": True,
     }
     if a.json:
-        return json.dumps(d)
+        return to_json(d)
     return f"synthetic hand-driven test (virtual experiment) written to {a.out}"
 
 
@@ -326,7 +328,7 @@ def cmd_report(a: argparse.Namespace) -> str:
         quiet=a.quiet or not sys.stderr.isatty(),
     )
     if a.json:
-        return json.dumps({"report": str(path)})
+        return to_json({"report": str(path)})
     return f"report written to {path}"
 
 
@@ -336,7 +338,7 @@ def cmd_demo(a: argparse.Namespace) -> str:
 
     path = build_demo(Path(a.out), quiet=a.quiet or not sys.stderr.isatty())
     if a.json:
-        return json.dumps({"report": str(path)})
+        return to_json({"report": str(path)})
     return f"report written to {path}"
 
 

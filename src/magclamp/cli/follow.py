@@ -11,7 +11,7 @@ from typing import Any
 
 from ..errors import InputError
 from ..units import parse_quantity
-from ._util import common, table
+from ._util import common, table, to_json
 from .planar import geometry_args, panel_args, planar_params
 
 
@@ -74,7 +74,7 @@ def cmd_follow(a: argparse.Namespace) -> str:
     )
     params, sources = _params(a)
     tol = parse_quantity(a.tolerance, "length", "--tolerance") if a.tolerance else None
-    outputs = [Path(p) for p in (a.out, a.plot) if p]
+    outputs = [Path(p) for p in (a.out, a.plot) if p is not None]
     if len(set(outputs)) < len(outputs) or Path(a.path) in outputs:
         raise InputError("--out, --plot and the path must be three different files.")
     for o in outputs:
@@ -94,7 +94,7 @@ def cmd_follow(a: argparse.Namespace) -> str:
         fs=parse_quantity(a.fs, "frequency", "--fs"),
     )
     payloads: list[tuple[Path, bytes]] = []
-    if a.out:
+    if a.out is not None:
         tr, sim = res.trajectory, res.simulation
         slave = sim.pose if hasattr(sim, "pose") else _slave_1d(res)
         buf = io.StringIO()
@@ -109,7 +109,7 @@ def cmd_follow(a: argparse.Namespace) -> str:
             fmt="%.10g",
         )
         payloads.append((Path(a.out), buf.getvalue().encode()))
-    if a.plot:
+    if a.plot is not None:
         from ..report.figures import follow_figure, png_bytes
 
         payloads.append((Path(a.plot), png_bytes(follow_figure(res, title=Path(a.path).name))))
@@ -118,7 +118,7 @@ def cmd_follow(a: argparse.Namespace) -> str:
     d = res.summary()
     d["sources"] = sources
     if a.json:
-        return json.dumps(d)
+        return to_json(d)
     mm = 1e3
     at = d["max_error_at"]
     rows = [

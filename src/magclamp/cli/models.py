@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 from typing import Any
 
@@ -17,6 +16,7 @@ from ._util import (
     params_from,
     quantity_list,
     table,
+    to_json,
 )
 from .planar import cmd_simulate_planar, planar_args
 
@@ -33,7 +33,7 @@ def cmd_steady_state(a: argparse.Namespace) -> str:
     )
     d = st.as_dict()
     if a.json:
-        return json.dumps(d)
+        return to_json(d)
     mm = 1e3
 
     def amp(v: float | None) -> float | None:
@@ -56,6 +56,11 @@ def cmd_steady_state(a: argparse.Namespace) -> str:
             ("zeta", d["zeta"], ""),
             ("breakaway amplitude", d["breakaway_amplitude"] * mm, "mm"),
             ("dead band F_k/K", d["dead_band"] * mm, "mm"),
+            *(
+                []
+                if d["converged"]
+                else [("warning", "the periodic orbit did not converge: doubtful values", "")]
+            ),
         ]
     )
 
@@ -138,7 +143,7 @@ def cmd_simulate(a: argparse.Namespace) -> str:
     res = simulate(
         params, mm.t, mm.r1, a.model, amplitude=eq.get("amplitude"), frequency=eq.get("frequency")
     )
-    if a.out:
+    if a.out is not None:
         import io as _io
 
         import numpy as np
@@ -153,7 +158,7 @@ def cmd_simulate(a: argparse.Namespace) -> str:
             fmt="%.10g",
         )
         write_atomic(Path(a.out), buf.getvalue().encode())
-    if a.plot:
+    if a.plot is not None:
         from ..report.figures import save_figure, simulation_figure
 
         save_figure(simulation_figure(res, title=mm.description), Path(a.plot))
@@ -164,7 +169,7 @@ def cmd_simulate(a: argparse.Namespace) -> str:
     summ["parameters"] = params.as_dict()
     summ["out"] = a.out
     if a.json:
-        return json.dumps(summ)
+        return to_json(summ)
     rows = [(k, v, "") for k, v in summ.items() if not isinstance(v, dict)]
     return table(rows)
 
@@ -175,7 +180,7 @@ def cmd_paper(a: argparse.Namespace) -> str:
 
     s = summary()
     if a.json:
-        return json.dumps(s)
+        return to_json(s)
     t1 = grid_table(
         "Table 1: impact-hammer identification (printed, and recomputed from omega_n, zeta)",
         ["gap mm", "omega_n rad/s", "K N/m", "zeta", "C N s/m", "m omega_n^2", "2 sqrt(Km) zeta"],
@@ -250,12 +255,12 @@ def cmd_magnets(a: argparse.Namespace) -> str:
     gaps = quantity_list(a.gaps, "length", "--gaps")
     offset = parse_quantity(a.offset, "length", "--offset") if a.offset else 0.0
     res = magnet_forces(layout, gaps, offset)
-    if a.plot:
+    if a.plot is not None:
         from ..report.figures import magnets_figure, save_figure
 
         save_figure(magnets_figure(res), Path(a.plot))
     if a.json:
-        return json.dumps(res.as_dict())
+        return to_json(res.as_dict())
     head = ["gap mm", "F_z N", "K_r N/m"]
     cols = [list(res.gaps * 1e3), list(res.axial_force), list(res.lateral_stiffness)]
     if offset:
@@ -299,7 +304,7 @@ def cmd_parameters(a: argparse.Namespace) -> str:
         "sources": gp.sources,
     }
     if a.json:
-        return json.dumps(d)
+        return to_json(d)
     p = gp.params
     rows = [
         ("gap (panel + pads)", gp.gap * 1e3, "mm"),

@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import argparse
-import json
 import math
 from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
 from ..units import parse_quantity
-from ._util import table
+from ._util import table, to_json
 
 MOTIONS = (
     "line:LENGTH@SPEED[,ANGLE], circle:RADIUS@FREQ, sine:AMP@FREQ[,ANGLE], rotation:ANGLE@FREQ"
@@ -226,9 +225,9 @@ def cmd_simulate_planar(a: argparse.Namespace) -> str:
     params, _ = planar_params(a)
     motion = planar_master(a)
     res = simulate_planar(params, motion.t, motion.pose)
-    outputs = [Path(p) for p in (a.out, a.plot) if p]
+    outputs = [Path(p) for p in (a.out, a.plot) if p is not None]
     payloads: list[tuple[Path, bytes]] = []
-    if a.out:
+    if a.out is not None:
         buf = io.StringIO()
         np.savetxt(
             buf,
@@ -239,7 +238,7 @@ def cmd_simulate_planar(a: argparse.Namespace) -> str:
             fmt="%.10g",
         )
         payloads.append((Path(a.out), buf.getvalue().encode()))
-    if a.plot:
+    if a.plot is not None:
         from ..report.figures import planar_figure, png_bytes
 
         payloads.append((Path(a.plot), png_bytes(planar_figure(res, title=motion.description))))
@@ -255,7 +254,7 @@ def cmd_simulate_planar(a: argparse.Namespace) -> str:
     summ["parameters"] = params.as_dict()
     summ["out"] = a.out
     if a.json:
-        return json.dumps(summ)
+        return to_json(summ)
     mm = 1e3
     rows = [
         ("master", motion.description, ""),

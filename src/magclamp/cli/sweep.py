@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
-from ._util import Parser, common
+from ._util import Parser, common, to_json
 
 USAGE = (
     "magclamp sweep SPEC.toml --out RESULT.zarr|RESULT.nc [--engine serial|processes|dask] "
@@ -88,7 +87,7 @@ def _run(a: argparse.Namespace) -> str:
         },
     }
     if a.json:
-        return json.dumps(d)
+        return to_json(d)
     dims = ", ".join(f"{k} {n}" for k, n in d["dims"].items()) or "one case"
     lines = [f"{spec.n_cases} cases ({dims}) written to {a.out}"]
     for m, r in d["metrics"].items():
@@ -137,7 +136,7 @@ def _plot(a: argparse.Namespace) -> str:
     da = da.squeeze(drop=True)
     out = Path(a.out)
     write_atomic(out, png_bytes(sweep_figure(da, a.x, a.y)))
-    return json.dumps({"plot": str(out)}) if a.json else f"figure written to {out}"
+    return to_json({"plot": str(out)}) if a.json else f"figure written to {out}"
 
 
 def register(sub: Any) -> None:

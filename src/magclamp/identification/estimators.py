@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import optimize, signal, stats
 
+from .._validation import check_fit
 from ..errors import RecordingError
 from ..parameters import ClampParameters
 from ..sampling import parabolic_peak, sample_rate
@@ -238,6 +239,7 @@ def nls(
     sol = optimize.least_squares(
         lambda p: damped_sinusoid(tt, a, p[1], p[0])[1], x0, x_scale=np.abs(x0) + 1e-3, method="lm"
     )
+    check_fit(sol, "damped-sinusoid decay")
     wd, sigma = (float(v) for v in sol.x)
     coef, res = damped_sinusoid(tt, a, sigma, wd)
     e = np.exp(-sigma * tt)
@@ -362,6 +364,7 @@ def frf(
 
     p0 = np.array([2 * math.pi * f0, 0.02, mass])
     sol = optimize.least_squares(resid, p0, x_scale=np.abs(p0), method="lm")
+    check_fit(sol, "free-decay")
     wn, z, mm = sol.x
     dof = 2 * om.size - 3
     s2 = float(sol.fun @ sol.fun) / dof
@@ -438,6 +441,7 @@ def decay_fit(
         sol = optimize.least_squares(
             resid, q0, x_scale=np.maximum(np.abs(q0), floor), diff_step=1e-7
         )
+        check_fit(sol, "friction decay")
         th = full.copy()
         th[free] = sol.x
         rss = float(sol.fun @ sol.fun)

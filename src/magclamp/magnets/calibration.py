@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 from scipy import optimize
 
 from .. import paper
-from .._validation import check_scalar
+from .._validation import check_fit, check_scalar
 from ..curves import fit_exponential, fit_offset_exponential
 from ..errors import InputError
 from ..parameters import ClampParameters
@@ -116,6 +116,7 @@ def calibrate_magnets(
     sol = optimize.least_squares(
         resid, x0=[10e-3, 3e-3], bounds=([3e-3, 0.0], [30e-3, 30e-3]), x_scale=[1e-3, 1e-3]
     )
+    check_fit(sol, "magnet calibration")
     lay = layout(sol.x)
     g1 = np.array([r.gap for r in paper.TABLE1])
     k1 = np.array([r.stiffness for r in paper.TABLE1])

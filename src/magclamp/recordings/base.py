@@ -6,6 +6,7 @@ them); a reader builds its channels and hands them to :func:`checked`.
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass, field
 
@@ -174,8 +175,8 @@ def parse_sensitivity(text: str, kind: str, name: str = "--sensitivity") -> floa
         raise InputError(f"{name} expects volts per {SI_OF_KIND[kind]}; got {text!r}.") from None
     except Exception:
         raise InputError(f"{name}: cannot read {text!r} (e.g. 10mV/g).") from None
-    if not v > 0:
-        raise InputError(f"{name} must be > 0; got {text!r}.")
+    if not (v > 0 and math.isfinite(v)):
+        raise InputError(f"{name} must be finite and > 0; got {text!r}.")
     return v
 
 

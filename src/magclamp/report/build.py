@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import __version__, paper
+from ..errors import InputError
 from ..identification import IdentificationResult
 from ..magnets import paper_gap_parameters
 from ..parameters import ClampParameters
@@ -52,6 +53,12 @@ def build_report(
     Path
     """
     inp = sections.classify(paths, quiet=quiet)
+    if not (inp.impacts or inp.validations or inp.programs):
+        where = ", ".join(str(p) for p in paths)
+        if inp.problems:
+            more = f" (and {len(inp.problems) - 1} more)" if len(inp.problems) > 1 else ""
+            raise InputError(f"no readable recording in {where}: {inp.problems[0]}{more}")
+        raise InputError(f"no recordings or programs in {where}.")
     if gap is not None:
         inp.impacts = [(f, r, g if g is not None else gap) for f, r, g in inp.impacts]
         inp.validations = [(f, r, g if g is not None else gap) for f, r, g in inp.validations]

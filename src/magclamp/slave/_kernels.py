@@ -231,6 +231,9 @@ def coulomb_kernel(
 ) -> int:
     """Exact stick-slip response; returns the number of events (may exceed capacity).
 
+    Returns -1 when the solution stops advancing (more than ``64 n + 10 000`` stick and
+    slip pieces in all: parameters far outside a clamp's, e.g. a slave of 1e-30 kg).
+
     Friction acts on the slave's absolute velocity: kinetic ``F_k`` while sliding,
     static ``F_s >= F_k`` to hold it while the force ``K (u - x) + C u' + F`` stays
     within ``F_s``. ``f_ext`` is an external force on the slave (an impact hammer),
@@ -264,6 +267,8 @@ def coulomb_kernel(
     x_out[0] = x
     v_out[0] = v
     stuck_out[0] = mode == 0
+    pieces = 0
+    max_pieces = 64 * n + 10_000
     for k in range(n - 1):
         if dt > 0.0:
             h = dt
@@ -282,6 +287,9 @@ def coulomb_kernel(
         tau = 0.0
         # the sample instant itself may hold a release (force jumps with the slope)
         while tau < h:
+            pieces += 1
+            if pieces > max_pieces:
+                return -1
             if mode == 0:
                 force = stiffness * (u[k] + s * tau - x) + damping * s + f0 + phi * tau
                 if abs(force) > f_static:

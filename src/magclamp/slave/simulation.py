@@ -225,6 +225,29 @@ def _run_linear(
     return x, v
 
 
+#: Most sub-intervals the exact stick-slip solution may take (a step longer than a
+#: quarter of the slave's damped period is cut into quarters to find every stop).
+MAX_SUBINTERVALS = 100_000_000
+
+
+def _refuse_endless(t: NDArray[np.float64], params: ClampParameters) -> None:
+    """Refuse up front a run whose sub-intervals would take hours (no hang)."""
+    zeta = params.zeta
+    if zeta >= 1.0:
+        return
+    h_sub = 0.5 * math.pi / (params.omega_n * math.sqrt(1.0 - zeta * zeta))
+    duration = float(t[-1] - t[0])
+    step = duration / (t.size - 1)
+    need = duration / h_sub
+    if step > h_sub and need > MAX_SUBINTERVALS:
+        raise InputError(
+            f"the slave's quarter period ({h_sub:.3g} s, omega_n = {params.omega_n:.3g} rad/s) "
+            f"is {step / h_sub:.3g} times shorter than the sample step ({step:.3g} s): the "
+            f"exact solution would need ~{need:.3g} sub-intervals (limit "
+            f"{MAX_SUBINTERVALS:.0e}); check the mass and stiffness, or sample finer."
+        )
+
+
 def _run_coulomb(
     t: NDArray[np.float64],
     r1: NDArray[np.float64],
@@ -235,6 +258,7 @@ def _run_coulomb(
     v0: float,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_], Events]:
     force = np.zeros(1) if f_ext is None else f_ext
+    _refuse_endless(t, params)
     x = np.empty_like(t)
     v = np.empty_like(t)
     st = np.empty(t.size, dtype=np.bool_)
@@ -263,6 +287,13 @@ def _run_coulomb(
             ev_k,
             ev_x,
         )
+        if n < 0:
+            raise InputError(
+                "the stick-slip solution does not advance (more than 64 stick and slip "
+                f"pieces per sample): omega_n = {params.omega_n:.3g} rad/s, zeta = "
+                f"{params.zeta:.3g} are far outside a clamp's; check the mass, stiffness "
+                "and damping."
+            )
         if n <= cap:
             return x, v, st, Events(ev_t[:n].copy(), ev_k[:n].copy(), ev_x[:n].copy())
         cap = 2 * n
@@ -470,5 +501,14 @@ def simulate_batch(
     v = np.empty((n, ta.size))
     st = np.empty((n, ta.size), dtype=np.bool_)
     nev = np.empty(n, dtype=np.int64)
+    for p in plist:
+        _refuse_endless(ta, p)
     _kernels.coulomb_batch(ta, u, prm, init, dt, x, v, st, nev)
+    if (nev < 0).any():
+        bad = int(np.flatnonzero(nev < 0)[0])
+        p = plist[bad % len(plist)]
+        raise InputError(
+            f"case {bad}: the stick-slip solution does not advance: omega_n = "
+            f"{p.omega_n:.3g} rad/s, zeta = {p.zeta:.3g} are far outside a clamp's."
+        )
     return BatchResult(ta, u, x, v, st, nev)

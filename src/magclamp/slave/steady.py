@@ -212,6 +212,9 @@ class SteadyState:
     coexisting : bool or None
         True where that orbit differs from the continuous one (with ``F_s > F_k`` a
         stick-slip orbit can coexist with Den Hartog's continuous one).
+    converged : bool
+        Every shooting behind the simulated values converged (True when none ran); when
+        False the simulated values are the last iterate's and doubtful.
     """
 
     regime: Regime
@@ -227,6 +230,7 @@ class SteadyState:
     max_lag: float | None = None
     amplitude_from_rest: float | None = None
     coexisting: bool | None = None
+    converged: bool = True
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready dict in SI, with the keys of ``magclamp steady-state --json``."""
@@ -253,6 +257,7 @@ class SteadyState:
             "max_lag": num(self.max_lag),
             "amplitude_from_rest": num(self.amplitude_from_rest),
             "coexisting": self.coexisting,
+            "converged": self.converged,
         }
 
 
@@ -327,6 +332,7 @@ def steady_state(
     pf = linearised_friction(params, y, f, formula="paper")
     sim = stops = stick = lag = rest = None
     coexist: bool | None = None
+    converged = True
     if simulate:
         if regime == "no-motion":
             sim, stops, stick, lag, rest, coexist = 0.0, 0.0, 1.0, y, 0.0, False
@@ -345,6 +351,16 @@ def steady_state(
                 orb_rest.stops_per_cycle != orb.stops_per_cycle or abs(rest - sim) > 1e-6 * sim
             )
             stops, stick, lag = orb.stops_per_cycle, orb.stick_fraction, orb.max_lag
+            converged = bool(orb.converged and orb_rest.converged)
+            if not converged:
+                import warnings
+
+                warnings.warn(
+                    f"the periodic orbit at {y:g} m, {f:g} Hz did not converge: the "
+                    "simulated amplitude, stops and lag are doubtful.",
+                    RuntimeWarning,
+                    stacklevel=2,
+                )
     return SteadyState(
         regime,
         exact,
@@ -359,6 +375,7 @@ def steady_state(
         lag,
         rest,
         coexist,
+        converged,
     )
 
 

@@ -1,0 +1,113 @@
+"""A table of user mistakes (issue 10): each exits 2 with one line, writes nothing, quickly.
+
+Every case is a reproducer of something that once gave a silent wrong answer, a hang, or
+a traceback. The expected exit status comes from the interface notes: 2 for bad input.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import time
+
+import pytest
+
+from magclamp.cli import main
+from magclamp.cli._util import to_json
+
+CLAMP = ["--mass", "0.67kg", "--stiffness", "14967N/m", "--damping", "0.909"]
+SINE = ["--master", "sine:1mm@2Hz", "--duration", "0.5s", "--fs", "10kHz"]
+STEADY = ["steady-state", *CLAMP, "--amplitude", "2mm"]
+
+
+def run(args, capsys):
+    t0 = time.perf_counter()
+    code = main(args)
+    out, err = capsys.readouterr()
+    return code, out, err, time.perf_counter() - t0
+
+
+CASES = [
+    (["parameters", "--panel", "2,54mm"], "comma"),
+    (["stiffness", "--force", "43,51N", "--displacement", "3mm", "--mass", "0.67kg"], "comma"),
+    (["simulate", "--mass", "kg", "--stiffness", "14967", "--damping", "0.9", *SINE], "no number"),
+    (["simulate", "--mass", "9**9**9kg", "--stiffness", "1", "--damping", "0", *SINE], "--mass"),
+    ([*STEADY, "--frequency", "2Hz", "--friction", "11", "--mass", "1e-30"], "far outside"),
+    (["simulate", *CLAMP, "--friction", "11", *SINE, "--mass", "1e-30"], "far outside"),
+    (["simulate", *CLAMP, "--friction", "11", *SINE, "--mass", "1e-30", "--damping", "0"],
+     "sub-intervals"),
+    (["simulate", *CLAMP, *SINE, "--duration", "1e7s"], "more than"),
+    (["simulate", *CLAMP, *SINE, "--out", ""], "empty file name"),
+    (["synth", "impact", *CLAMP, "--out", "x.tdms", "--hits", "abc"], "--hits"),
+    (["synth", "impact", *CLAMP, "--out", "x.tdms", "--seed", "-1"], "--seed"),
+    (["synth", "impact", *CLAMP, "--out", "x.tdms", "--sensitivity", "1e400mV/g"], "finite"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(("args", "match"), CASES)
+def test_user_mistakes_exit_2_with_one_line(args, match, capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, out, err, took = run(args, capsys)
+    assert code == 2, err
+    assert out == "" and err.count("\n") == 1 and err.startswith("error: ") and match in err, err
+    assert not list(tmp_path.iterdir())  # nothing written
+    assert took < 20
+
+
+def test_an_output_that_is_a_folder_or_the_input_is_refused(tmp_path, capsys):
+    master = tmp_path / "m.csv"
+    master.write_text("time,x\n0,0\n0.001,1e-4\n0.002,2e-4\n")
+    before = master.read_text()
+    for out in (str(tmp_path), str(master)):
+        code, stdout, err, _ = run(
+            ["simulate", *CLAMP, "--master", str(master), "--out", out], capsys
+        )
+        assert code == 2 and stdout == "" and err.count("\n") == 1, err
+    assert master.read_text() == before
+    files = ["--out", str(tmp_path / "a.csv"), "--plot", str(tmp_path / "nodir" / "p.png")]
+    code, _, err, _ = run(["simulate", *CLAMP, *SINE, *files], capsys)
+    assert code == 2 and not (tmp_path / "a.csv").exists()
+
+
+def test_report_with_nothing_to_report_exits_2(tmp_path, capsys):
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    code, _, err, _ = run(["report", str(empty), "--out", str(tmp_path / "r.html")], capsys)
+    assert code == 2 and "no recordings" in err
+    bad = tmp_path / "bad"
+    bad.mkdir()
+    (bad / "a.csv").write_text("time,a\n0,1\n")
+    code, _, err, _ = run(["report", str(bad), "--out", str(tmp_path / "r.html")], capsys)
+    assert code == 2 and "a.csv" in err and not (tmp_path / "r.html").exists()
+
+
+def test_rpm_and_rad_per_second_are_frequencies(capsys):
+    for text in ("300rpm", "31.41592653589793rad/s", "1800deg/s"):
+        code, out, err, _ = run([*STEADY, "--frequency", text, "--json"], capsys)
+        assert code == 0, err
+        assert json.loads(out)["frequency"] == pytest.approx(5.0, rel=1e-12)
+
+
+def test_percent_noise_is_a_ratio(tmp_path, capsys):
+    out = tmp_path / "x.tdms"
+    args = ["synth", "impact", *CLAMP, "--out", str(out), "--noise", "1%", "--json"]
+    code, _, err, _ = run(args, capsys)
+    assert code == 0, err
+
+
+def test_json_is_strict():
+    assert (
+        to_json({"a": float("nan"), "b": [float("inf"), 1.0]}) == '{"a": null, "b": [null, 1.0]}'
+    )
+
+
+def test_a_closed_pipe_ends_quietly():
+    p = subprocess.run(
+        f"{sys.executable} -m magclamp.cli paper | head -c 1 > /dev/null",
+        shell=True,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert "Traceback" not in p.stderr and "BrokenPipe" not in p.stderr
