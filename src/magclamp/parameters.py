@@ -104,7 +104,13 @@ class ClampParameters:
         return 4.0 * self.friction_force / (math.pi * self.stiffness)
 
     def with_(self, **changes: float | None) -> ClampParameters:
-        """Return a copy with some fields replaced (validated again)."""
+        """Return a copy with some fields replaced (validated again).
+
+        Parameters
+        ----------
+        **changes
+            Fields to replace, by name (SI).
+        """
         return replace(self, **changes)  # type: ignore[arg-type]
 
     def as_dict(self) -> dict[str, float]:

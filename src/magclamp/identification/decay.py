@@ -57,7 +57,15 @@ class DecayCurves:
 
 
 def decay_curves(res: IdentificationResult, hit: int = 0) -> DecayCurves:
-    """The curves of hit number ``hit`` (0: the first) of an identification."""
+    """The curves of hit number ``hit`` (0: the first) of an identification.
+
+    Parameters
+    ----------
+    res : IdentificationResult
+        From :func:`identify`.
+    hit : int
+        Which hit, from 0.
+    """
     h = res.hits[hit]
     e = h.estimate
     t, a, st = h.t, h.acceleration, h.start

@@ -226,6 +226,15 @@ def displacement_filter(
 ) -> NDArray[np.float64]:
     """What :func:`integrate` does to a displacement: its high-pass, applied to ``x``.
 
+    Parameters
+    ----------
+    t : ndarray
+        Sample times in s.
+    x : ndarray
+        The signal to high-pass.
+    settings : Integration
+        The corner frequency and method.
+
     A displacement known directly (a simulation) filtered so that it compares like for
     like with one integrated from acceleration; the offsets that friction leaves when the
     motion stops are removed from both.

@@ -64,7 +64,19 @@ class CylinderMagnet:
         position: tuple[float, float] = (0.0, 0.0),
         polarity: int = 1,
     ) -> CylinderMagnet:
-        """A magnet of an NdFeB grade (``"N42"`` ...), see :data:`GRADES`."""
+        """A magnet of an NdFeB grade (``"N42"`` ...), see :data:`GRADES`.
+
+        Parameters
+        ----------
+        grade : str
+            NdFeB grade, a key of :data:`GRADES` (``"N42"`` ...).
+        diameter, height : float
+            Size in m, > 0.
+        position : (float, float)
+            In-plane position of the axis in m.
+        polarity : int
+            +1 or -1.
+        """
         key = grade.upper()
         if key not in GRADES:
             raise InputError(f"unknown grade {grade!r}; known: {', '.join(GRADES)}.")
@@ -103,7 +115,17 @@ class MagnetLayout:
         *,
         recess: float = 0.0,
     ) -> MagnetLayout:
-        """One master magnet facing one equal slave magnet."""
+        """One master magnet facing one equal slave magnet.
+
+        Parameters
+        ----------
+        diameter, height : float
+            Each magnet's size in m.
+        polarization : float
+            Polarisation ``J`` in T.
+        recess : float
+            Extra face distance beyond the gap, m.
+        """
         m = CylinderMagnet(diameter, height, polarization)
         return cls((m,), (m,), recess, "pair")
 

@@ -55,6 +55,17 @@ def line(
 ) -> PlanarMotion:
     """Constant feed ``speed`` (m/s) along ``direction`` (rad) for ``length`` m, then hold.
 
+    Parameters
+    ----------
+    length : float
+        Travel, m.
+    speed : float
+        Feed, m/s.
+    duration, fs : float
+        Length in s and sample rate in Hz.
+    direction : float
+        rad from the x axis.
+
     The master sets off at full speed at t = 0 (no acceleration limit: see the toolpath
     time laws for that) and stops dead after ``length / speed`` s.
     """
@@ -71,7 +82,17 @@ def line(
 
 
 def circle(radius: float, frequency: float, duration: float, fs: float) -> PlanarMotion:
-    """A circle of ``radius`` m about the origin, ``frequency`` turns per second, from (R, 0)."""
+    """A circle of ``radius`` m about the origin, ``frequency`` turns per second, from (R, 0).
+
+    Parameters
+    ----------
+    radius : float
+        m.
+    frequency : float
+        Turns per second, Hz.
+    duration, fs : float
+        Length in s and sample rate in Hz.
+    """
     r = check_scalar("radius", radius, "m", gt=0.0)
     f = check_scalar("frequency", frequency, "Hz", gt=0.0)
     t = sample_grid(duration, fs)
@@ -87,7 +108,19 @@ def circle(radius: float, frequency: float, duration: float, fs: float) -> Plana
 def sine(
     amplitude: float, frequency: float, duration: float, fs: float, *, direction: float = 0.0
 ) -> PlanarMotion:
-    """``Y sin(2 pi f t)`` along ``direction`` (rad): the 1-D motion in any direction."""
+    """``Y sin(2 pi f t)`` along ``direction`` (rad): the 1-D motion in any direction.
+
+    Parameters
+    ----------
+    amplitude : float
+        m.
+    frequency : float
+        Hz.
+    duration, fs : float
+        Length in s and sample rate in Hz.
+    direction : float
+        rad from the x axis.
+    """
     y = check_scalar("amplitude", amplitude, "m", ge=0.0)
     f = check_scalar("frequency", frequency, "Hz", gt=0.0)
     a = check_scalar("direction", direction, "rad")
@@ -102,7 +135,17 @@ def sine(
 
 
 def rotation(amplitude: float, frequency: float, duration: float, fs: float) -> PlanarMotion:
-    """``theta = A sin(2 pi f t)`` about the cutter axis (amplitude in rad)."""
+    """``theta = A sin(2 pi f t)`` about the cutter axis (amplitude in rad).
+
+    Parameters
+    ----------
+    amplitude : float
+        rad.
+    frequency : float
+        Hz.
+    duration, fs : float
+        Length in s and sample rate in Hz.
+    """
     y = check_scalar("amplitude", amplitude, "rad", ge=0.0)
     f = check_scalar("frequency", frequency, "Hz", gt=0.0)
     t = sample_grid(duration, fs)
@@ -116,6 +159,17 @@ def rotation(amplitude: float, frequency: float, duration: float, fs: float) -> 
 
 def polyline(points: ArrayLike, speed: float, fs: float, *, hold: float = 0.0) -> PlanarMotion:
     """Through ``points`` (m, shape (k, 2)) at constant ``speed``, then ``hold`` s at the end.
+
+    Parameters
+    ----------
+    points : array_like, shape (k, 2)
+        Corners, m.
+    speed : float
+        m/s.
+    fs : float
+        Sample rate, Hz.
+    hold : float
+        Time at the end, s.
 
     The direction changes at the corners at full speed (no acceleration limit).
     """
@@ -139,6 +193,13 @@ def polyline(points: ArrayLike, speed: float, fs: float, *, hold: float = 0.0) -
 
 def read_planar_motion(path: Path | str, *, fs: float | None = None) -> PlanarMotion:
     """A master pose from a recording with channels ``x``, ``y`` and optionally ``theta``.
+
+    Parameters
+    ----------
+    path : Path or str
+        A recording (any format of :mod:`magclamp.recordings`).
+    fs : float, optional
+        Sample rate for a file without a time base, Hz.
 
     Units in the header are converted (``x [mm]``, ``theta [deg]``); without one, SI.
     Channel names are matched without regard to case.

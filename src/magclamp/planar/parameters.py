@@ -266,6 +266,21 @@ class PlanarParameters:
     ) -> PlanarParameters:
         """The planar slave of a 1-D clamp plus its geometry.
 
+        Parameters
+        ----------
+        clamp : ClampParameters
+            Mass, stiffness, damping and friction of the 1-D clamp.
+        inertia : float
+            About the cutter axis, kg m^2.
+        rotational_stiffness : float
+            N m/rad.
+        contact_radius : float
+            The pad's radius, m.
+        rotational_damping : float, optional
+            N m s/rad (default: the same damping ratio).
+        **kw
+            Further fields of :class:`PlanarParameters`.
+
         Without ``rotational_damping`` the rotational mode gets the translational damping
         ratio: ``c_theta = 2 zeta sqrt(K_theta I)``.
         """

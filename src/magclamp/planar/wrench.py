@@ -166,7 +166,13 @@ class MagnetWrench:
         )
 
     def evaluate(self, offset: ArrayLike) -> WrenchValue:
-        """The wrench on the slave at ``offset = (x, y, theta)`` from the master (m, rad)."""
+        """The wrench on the slave at ``offset = (x, y, theta)`` from the master (m, rad).
+
+        Parameters
+        ----------
+        offset : array_like
+            ``(x, y[, theta])`` of the slave from the master, m and rad.
+        """
         q = np.asarray(offset, dtype=float).ravel()
         if q.size == 2:
             q = np.r_[q, 0.0]
@@ -178,16 +184,35 @@ class MagnetWrench:
         return WrenchValue(np.array([r[0], r[1]]), float(r[2]), float(r[6]), float(r[7] - r0[7]))
 
     def restoring_force(self, offsets: ArrayLike, direction: float = 0.0) -> NDArray[np.float64]:
-        """Force back toward alignment (N) at translations ``offsets`` (m) along ``direction``."""
+        """Force back toward alignment (N) at translations ``offsets`` (m) along ``direction``.
+
+        Parameters
+        ----------
+        offsets : array_like
+            Translations of the slave, m.
+        direction : float
+            Their direction in the plane, rad.
+        """
         d = np.array([math.cos(direction), math.sin(direction)])
         return np.array([-(self.evaluate(o * d).force @ d) for o in np.atleast_1d(offsets)])
 
     def restoring_torque(self, angles: ArrayLike) -> NDArray[np.float64]:
-        """Torque back toward alignment (N m) at rotations ``angles`` (rad)."""
+        """Torque back toward alignment (N m) at rotations ``angles`` (rad).
+
+        Parameters
+        ----------
+        angles : array_like
+            Rotations of the slave, rad.
+        """
         return np.array([-self.evaluate((0.0, 0.0, a)).torque for a in np.atleast_1d(angles)])
 
     def pull_out_offset(self, directions: int = 12) -> float:
         """The offset (m) of the lateral force's peak, the smallest over directions.
+
+        Parameters
+        ----------
+        directions : int
+            Directions of the offset searched in [0, 180) deg.
 
         Past it the restoring force falls as the lag grows: the slave is lost. The peak
         along each of ``directions`` directions in [0, 180) deg is bracketed on a grid of

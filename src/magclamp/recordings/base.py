@@ -66,7 +66,13 @@ class Recording:
         return sample_rate(self.t)
 
     def channel(self, name: str | None) -> tuple[str, NDArray[np.float64]]:
-        """Return ``(name, samples)`` of a channel; ``None`` picks the only channel."""
+        """Return ``(name, samples)`` of a channel; ``None`` picks the only channel.
+
+        Parameters
+        ----------
+        name : str or None
+            Channel name; None picks the only channel.
+        """
         if name is None:
             if len(self.channels) != 1:
                 raise RecordingError(
@@ -154,6 +160,15 @@ def _pint_unit(text: str) -> str:
 
 def parse_sensitivity(text: str, kind: str, name: str = "--sensitivity") -> float:
     """Sensitivity such as ``10mV/g`` or ``0.23mV/N`` in V per SI unit of ``kind``.
+
+    Parameters
+    ----------
+    text : str
+        The sensitivity with its unit, e.g. ``"10mV/g"``.
+    kind : str
+        What the channel measures: ``"acceleration"``, ``"force"`` ...
+    name : str
+        Option name for messages.
 
     Examples
     --------

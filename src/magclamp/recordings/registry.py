@@ -50,7 +50,13 @@ SUFFIXES: tuple[str, ...] = tuple(s for f in FORMATS for s in f.suffixes)
 
 
 def format_for(path: Path) -> Format | None:
-    """The format of ``path`` by its suffix, or None."""
+    """The format of ``path`` by its suffix, or None.
+
+    Parameters
+    ----------
+    path : Path
+        A file name; its suffix chooses the format.
+    """
     ext = path.suffix.lower()
     return next((f for f in FORMATS if ext in f.suffixes), None)
 
@@ -93,7 +99,15 @@ def read_recording(path: Path | str, *, fs: float | None = None) -> Recording:
 
 
 def write_recording(rec: Recording, path: Path) -> None:
-    """Write a recording in the format of ``path``'s suffix, atomically."""
+    """Write a recording in the format of ``path``'s suffix, atomically.
+
+    Parameters
+    ----------
+    rec : Recording
+        What to write.
+    path : Path or str
+        Destination; its suffix chooses the format. Written atomically.
+    """
     fmt = format_for(path)
     if fmt is None or fmt.writer is None:
         writable = ", ".join(s for f in FORMATS if f.writer for s in f.suffixes)

@@ -183,7 +183,13 @@ class SimulationResult:
         return np.where(stuck, 0.0, (f - np.sign(self.v2) * fk) / p.mass)
 
     def stops_per_cycle(self, frequency: float) -> float:
-        """Mean number of stops per cycle of a master motion at ``frequency`` Hz."""
+        """Mean number of stops per cycle of a master motion at ``frequency`` Hz.
+
+        Parameters
+        ----------
+        frequency : float
+            The master's frequency in Hz, > 0.
+        """
         f = check_scalar("frequency", frequency, "Hz", gt=0.0)
         return self.events.n_stops / ((self.t[-1] - self.t[0]) * f)
 

@@ -48,7 +48,13 @@ class Batch:
 
 
 def batches(spec: SweepSpec) -> list[Batch]:
-    """Cut the grid into blocks of about ``spec.batch`` cases, each one zarr chunk."""
+    """Cut the grid into blocks of about ``spec.batch`` cases, each one zarr chunk.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The sweep.
+    """
     shape, dims = spec.shape, spec.dims
     if not shape:
         return [Batch(0, {}, np.array([0], dtype=np.int64))]
@@ -260,13 +266,6 @@ def run(
         Continue a zarr store of the same spec, skipping the batches it holds.
     progress : bool, optional
         A progress bar on stderr; default when stderr is a terminal.
-
-    Notes
-    -----
-    Local worker processes are forked while numba's threading layer has not started in
-    this process (:func:`start_method`), else spawned, as Dask's always are: a script
-    running the ``processes`` or ``dask`` engine should guard its entry point with
-    ``if __name__ == "__main__":``.
     on_batch : callable, optional
         Called with the count of finished batches after each (an interruption raised
         from it stops the run as Ctrl-C would).
@@ -275,6 +274,13 @@ def run(
     -------
     xarray.Dataset
         Metrics over the grid, coordinates in SI, ``attrs`` with the spec and the version.
+
+    Notes
+    -----
+    Local worker processes are forked while numba's threading layer has not started in
+    this process (:func:`start_method`), else spawned, as Dask's always are: a script
+    running the ``processes`` or ``dask`` engine should guard its entry point with
+    ``if __name__ == "__main__":``.
     """
     import xarray as xr
 

@@ -150,7 +150,13 @@ class SweepSpec:
         return math.prod(self.shape) if self.shape else 1
 
     def case(self, index: int) -> dict[str, Any]:
-        """The values of case ``index`` (C order over :attr:`dims`)."""
+        """The values of case ``index`` (C order over :attr:`dims`).
+
+        Parameters
+        ----------
+        index : int
+            Flat case index, C order over :attr:`dims`.
+        """
         idx = np.unravel_index(index, self.shape) if self.shape else ()
         v = dict(self.base)
         for (k, axis), i in zip(self.axes.items(), idx, strict=False):
@@ -283,7 +289,13 @@ def _random(table: dict[str, Any]) -> dict[str, NDArray[np.float64]]:
 
 
 def read_spec(path: Path | str) -> SweepSpec:
-    """Read and check a sweep specification (TOML)."""
+    """Read and check a sweep specification (TOML).
+
+    Parameters
+    ----------
+    path : Path or str
+        The TOML file.
+    """
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")
@@ -295,7 +307,15 @@ def read_spec(path: Path | str) -> SweepSpec:
 
 
 def parse_spec(text: str, *, source: str = "<spec>") -> SweepSpec:
-    """Check a sweep specification given as TOML text; see the module docstring."""
+    """Check a sweep specification given as TOML text; see the module docstring.
+
+    Parameters
+    ----------
+    text : str
+        TOML.
+    source : str
+        Name for messages.
+    """
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

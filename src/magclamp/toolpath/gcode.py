@@ -59,7 +59,13 @@ ARC_TOL_REL = 1e-3
 
 
 def read_gcode(path: Path | str) -> Toolpath:
-    """Read a G-code file into a :class:`Toolpath` (SI); errors name the file and line."""
+    """Read a G-code file into a :class:`Toolpath` (SI); errors name the file and line.
+
+    Parameters
+    ----------
+    path : Path or str
+        The program (UTF-8 text).
+    """
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8", errors="strict")

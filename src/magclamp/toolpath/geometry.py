@@ -40,13 +40,25 @@ class Line:
         return math.hypot(self.end[0] - self.start[0], self.end[1] - self.start[1])
 
     def direction(self, at_end: bool = False) -> NDArray[np.float64]:
-        """Unit tangent (the same at both ends)."""
+        """Unit tangent (the same at both ends).
+
+        Parameters
+        ----------
+        at_end : bool
+            Unused (a line's tangent is constant); as :meth:`Arc.direction`.
+        """
         d = np.subtract(self.end, self.start)
         n = float(np.hypot(*d))
         return d / n if n > 0 else np.zeros(2)
 
     def point(self, s: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Points at arc lengths ``s`` from the start, shape (k, 2)."""
+        """Points at arc lengths ``s`` from the start, shape (k, 2).
+
+        Parameters
+        ----------
+        s : ndarray
+            Distances from the start, m.
+        """
         u = self.direction()
         return np.asarray(self.start) + s[:, None] * u[None, :]
 
@@ -81,13 +93,25 @@ class Arc:
         return math.atan2(self.start[1] - self.center[1], self.start[0] - self.center[0])
 
     def direction(self, at_end: bool = False) -> NDArray[np.float64]:
-        """Unit tangent at the start (or the end)."""
+        """Unit tangent at the start (or the end).
+
+        Parameters
+        ----------
+        at_end : bool
+            The tangent at the end instead of the start.
+        """
         a = self._angle0() + (self.sweep if at_end else 0.0)
         sgn = 1.0 if self.sweep > 0 else -1.0
         return sgn * np.array([-math.sin(a), math.cos(a)])
 
     def point(self, s: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Points at arc lengths ``s`` from the start, shape (k, 2)."""
+        """Points at arc lengths ``s`` from the start, shape (k, 2).
+
+        Parameters
+        ----------
+        s : ndarray
+            Arc lengths from the start, m.
+        """
         r = self.radius
         a = self._angle0() + np.sign(self.sweep) * s / r
         return np.column_stack([self.center[0] + r * np.cos(a), self.center[1] + r * np.sin(a)])
@@ -174,13 +198,29 @@ class Toolpath:
 
     @staticmethod
     def sample(m: Move, n: int = 33) -> NDArray[np.float64]:
-        """``n`` points along one move (its one point for a dwell)."""
+        """``n`` points along one move (its one point for a dwell).
+
+        Parameters
+        ----------
+        m : Line, Arc or Dwell
+            The move.
+        n : int
+            Points.
+        """
         if isinstance(m, Dwell):
             return np.array([m.at])
         return m.point(np.linspace(0.0, m.length, n))
 
     def with_feed(self, feed: float, rapid: float | None = None) -> Toolpath:
-        """The same path with every feed move at ``feed`` m/s (and rapids at ``rapid``)."""
+        """The same path with every feed move at ``feed`` m/s (and rapids at ``rapid``).
+
+        Parameters
+        ----------
+        feed : float
+            m/s for every feed move.
+        rapid : float, optional
+            m/s for the rapids (default: keep them rapid).
+        """
         out: list[Move] = []
         for m in self.moves:
             if isinstance(m, Line | Arc):
@@ -200,7 +240,17 @@ class Toolpath:
         *,
         source: str = "<polyline>",
     ) -> Toolpath:
-        """Straight moves through ``points`` (m) at ``feed`` (m/s, one or one per move)."""
+        """Straight moves through ``points`` (m) at ``feed`` (m/s, one or one per move).
+
+        Parameters
+        ----------
+        points : array_like, shape (k, 2)
+            m.
+        feed : float or array_like
+            m/s, one or one per move.
+        source : str
+            Name for messages.
+        """
         p = np.asarray(points, dtype=float)
         if p.ndim != 2 or p.shape[1] != 2 or p.shape[0] < 2 or not np.isfinite(p).all():
             raise InputError(f"{source}: a polyline needs two or more finite (x, y) points.")

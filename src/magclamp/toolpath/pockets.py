@@ -34,7 +34,15 @@ MAX_PASSES = 10_000
 
 
 def rectangle(width: float, height: float, center: tuple[float, float] = (0.0, 0.0)) -> Any:
-    """A rectangular outline, m."""
+    """A rectangular outline, m.
+
+    Parameters
+    ----------
+    width, height : float
+        m.
+    center : (float, float)
+        m.
+    """
     from shapely.geometry import box
 
     w = check_scalar("width", width, "m", gt=0.0)
@@ -43,7 +51,15 @@ def rectangle(width: float, height: float, center: tuple[float, float] = (0.0, 0
 
 
 def circle_outline(radius: float, center: tuple[float, float] = (0.0, 0.0)) -> Any:
-    """A circular outline (a 256-gon), m."""
+    """A circular outline (a 256-gon), m.
+
+    Parameters
+    ----------
+    radius : float
+        m.
+    center : (float, float)
+        m.
+    """
     from shapely.geometry import Point
 
     r = check_scalar("radius", radius, "m", gt=0.0)
@@ -51,7 +67,13 @@ def circle_outline(radius: float, center: tuple[float, float] = (0.0, 0.0)) -> A
 
 
 def polygon_outline(points: Sequence[Sequence[float]]) -> Any:
-    """A polygonal outline through ``points`` (m); refused if it crosses itself."""
+    """A polygonal outline through ``points`` (m); refused if it crosses itself.
+
+    Parameters
+    ----------
+    points : array_like, shape (k, 2)
+        Corners in order, m.
+    """
     from shapely.geometry import Polygon
 
     p = np.asarray(points, dtype=float)
@@ -136,6 +158,9 @@ def pocket(
     feed : float
         m/s for every move.
     strategy : {"contour", "zigzag"}
+        Rings from the centre outwards, or passes along x.
+    source : str
+        Name for messages.
 
     Returns
     -------

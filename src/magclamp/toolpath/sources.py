@@ -30,7 +30,15 @@ GCODE_SUFFIXES = (".nc", ".ngc", ".gcode", ".gc", ".tap", ".cnc", ".txt")
 
 
 def read_polyline(path: Path | str, *, feed: float | None = None) -> Toolpath:
-    """A polyline CSV (``x, y[, feed]``) as straight moves; ``feed`` (m/s) if no column."""
+    """A polyline CSV (``x, y[, feed]``) as straight moves; ``feed`` (m/s) if no column.
+
+    Parameters
+    ----------
+    path : Path or str
+        The CSV file.
+    feed : float, optional
+        m/s when the file has no feed column.
+    """
     from ..recordings import channel_si, read_recording
 
     rec = read_recording(path, fs=1.0)  # rows as samples
@@ -50,7 +58,13 @@ def read_polyline(path: Path | str, *, feed: float | None = None) -> Toolpath:
 
 
 def read_trajectory(path: Path | str) -> Trajectory:
-    """A time-stamped trajectory CSV (``time, x, y[, theta]``) as the master pose itself."""
+    """A time-stamped trajectory CSV (``time, x, y[, theta]``) as the master pose itself.
+
+    Parameters
+    ----------
+    path : Path or str
+        The CSV (or other recording) file.
+    """
     from ..planar.motions import read_planar_motion
 
     m = read_planar_motion(path)
@@ -77,6 +91,17 @@ def read_path(
     strategy: str = "contour",
 ) -> Toolpath | Trajectory:
     """Any path file, by its kind: G-code, a polyline or trajectory CSV, a DXF outline.
+
+    Parameters
+    ----------
+    path : Path or str
+        The file.
+    feed : float, optional
+        m/s: a polyline without a feed column, or a DXF pocket.
+    tool, stepover : float, optional
+        DXF outline: tool diameter and stepover, m.
+    strategy : {"contour", "zigzag"}
+        DXF outline: the pocket's strategy.
 
     A DXF outline becomes a pocket (:func:`magclamp.toolpath.pockets.pocket`) for the
     ``tool`` diameter and ``stepover`` (m) at ``feed`` (m/s).
@@ -143,6 +168,13 @@ class RobotMove:
 
 def robot_program(start: Sequence[float], moves: Sequence[RobotMove]) -> tuple[Toolpath, float]:
     """A robot segment list as a toolpath, and its (largest) blend radius.
+
+    Parameters
+    ----------
+    start : (float, float)
+        Where the robot starts, m.
+    moves : sequence of RobotMove
+        The program.
 
     The time law rounds every corner with one radius (``corner="blend"``); the largest
     zone of the program is returned for it, and a fine point (zone 0) anywhere makes the
