@@ -51,7 +51,7 @@ autodoc_typehints = "none"
 autosummary_generate = False
 numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False
-numpydoc_validation_checks = {"PR01"}  # every parameter of every documented function
+numpydoc_validation_checks = {"PR01", "GL08"}  # a docstring, and every parameter in it
 
 
 def _dataclasses() -> set[str]:
