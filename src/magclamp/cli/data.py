@@ -26,6 +26,24 @@ from ._util import (
 )
 
 
+def _mode_options(a: argparse.Namespace) -> dict[str, Any]:
+    """``--mode N`` or ``--band LO:HI`` as the keywords of ``identify``."""
+    if a.mode is not None and a.band is not None:
+        raise InputError("give --mode or --band, not both.")
+    if a.mode is not None:
+        return {"mode": whole(a.mode, "--mode", ge=1)}
+    if a.band is not None:
+        lo, sep, hi = a.band.partition(":")
+        if not sep:
+            raise InputError(f"--band: expected LO:HI, e.g. 800Hz:1000Hz; got {a.band!r}.")
+        f0 = parse_quantity(lo, "frequency", "--band")
+        f1 = parse_quantity(hi, "frequency", "--band")
+        if not 0 < f0 < f1:
+            raise InputError(f"--band: need 0 < LO < HI; got {a.band!r}.")
+        return {"band": (f0, f1)}
+    return {}
+
+
 def cmd_identify(a: argparse.Namespace) -> str:
     """Run ``magclamp identify``."""
     from ..identification import identify
@@ -35,6 +53,7 @@ def cmd_identify(a: argparse.Namespace) -> str:
     sens, hsens = sensitivities(a)
     fs = parse_quantity(a.fs, "frequency", "--fs") if a.fs else None
     path = Path(a.file)
+    modal = _mode_options(a)
     if path.is_dir():
         files = sorted(p for p in path.iterdir() if p.suffix.lower() in SUFFIXES)
         if not files:
@@ -51,6 +70,7 @@ def cmd_identify(a: argparse.Namespace) -> str:
                     sensitivity=sens,
                     hammer_sensitivity=hsens,
                     method=a.method,
+                    **modal,
                 )
             except MagclampError as exc:
                 out.append({"file": str(f), "error": str(exc)})
@@ -77,6 +97,7 @@ def cmd_identify(a: argparse.Namespace) -> str:
         sensitivity=sens,
         hammer_sensitivity=hsens,
         method=a.method,
+        **modal,
     )
     if a.plot is not None:
         from ..identification import decay_curves
@@ -365,6 +386,8 @@ def register(sub: Any) -> None:
     s.add_argument("--sensitivity", default=None, help="accelerometer, e.g. 10mV/g")
     s.add_argument("--hammer-sensitivity", default=None, help="hammer, e.g. 0.23mV/N")
     s.add_argument("--method", default="auto", choices=list(METHOD_CHOICES))
+    s.add_argument("--mode", default=None, help="mode to identify, 1-based by frequency")
+    s.add_argument("--band", default=None, help="or the band holding it, e.g. 800Hz:1000Hz")
     s.add_argument("--fs", default=None, help="sample rate for files without a time base")
     s.add_argument("--plot", default=None, help="PNG of the decay, fit and peaks (Fig. 10)")
     common(s)

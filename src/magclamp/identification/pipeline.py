@@ -10,7 +10,7 @@ intervals, after deciding between viscous, Coulomb and mixed decay.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -21,6 +21,7 @@ from ..errors import InputError, RecordingError
 from ..recordings import Recording, channel_si
 from . import estimators
 from .estimators import Estimate
+from .modes import RELATIVE_HEIGHT, choose_mode, find_modes, isolate_mode
 from .signals import Impact, Integration, find_impacts, pulse_extent, remove_baseline
 
 __all__ = [
@@ -263,8 +264,14 @@ def analyse_hit(
     method: str = "auto",
     integration: Integration | None = None,
     source: str = "",
+    friction_share: float = 0.05,
 ) -> tuple[HitResult, list[str]]:
     """Run the chosen estimator (and, for ``"all"``, every other) on one hit.
+
+    ``friction_share``: with ``"auto"``, a friction whose drop per cycle is below this
+    share of the viscous one is taken as noise and the viscous fit reported (0.05; 0.5
+    for a mode isolated from a multi-mode structure, where a band-passed decay is seldom
+    exponential enough for AIC and the half-power bandwidth agrees with the viscous fit).
 
     Returns
     -------
@@ -279,7 +286,8 @@ def analyse_hit(
     try:
         if method in ("auto", "all"):
             df = estimators.decay_fit(tw, aw, mass, **kw)
-            chosen = df if df.decay != "viscous" else estimators.nls(tw, aw, mass, **kw)
+            frictional = df.decay != "viscous" and not _negligible_friction(df, friction_share)
+            chosen = df if frictional else estimators.nls(tw, aw, mass, **kw)
             if method == "all":  # keep what already ran beside the other estimators
                 others = {"decay-fit": df, chosen.method: chosen}
         else:
@@ -311,6 +319,19 @@ def analyse_hit(
                 f"mass {mass:g} kg by more than 10 %."
             )
     return HitResult(imp, chosen, others, tw, aw, start), notes
+
+
+def _negligible_friction(e: Estimate, share: float) -> bool:
+    """Whether a fitted friction is too small to believe.
+
+    Its amplitude drop per cycle, ``4 F_k / K``, under ``share`` of the viscous one,
+    ``2 pi zeta A0``: AIC's choice of a mixed decay is then noise, and the viscous fit (no
+    parameter to share the damping with) is the better estimate.
+    """
+    a0 = e.info.get("initial_amplitude")
+    if not isinstance(a0, float) or a0 <= 0 or e.zeta <= 0 or e.stiffness <= 0:
+        return False
+    return 4 * e.friction_force / e.stiffness < share * 2 * math.pi * e.zeta * a0
 
 
 def combine_hits(
@@ -372,6 +393,8 @@ def identify(
     integration: Integration | None = None,
     pre_trigger: float = 0.05,
     guard: float = 3e-3,
+    mode: int | None = None,
+    band: tuple[float, float] | None = None,
 ) -> IdentificationResult:
     """Identify natural frequency, damping, stiffness and friction from impact tests.
 
@@ -397,6 +420,10 @@ def identify(
         Seconds before each hit used for the baseline.
     guard : float
         Seconds skipped after the hammer pulse before the free decay.
+    mode : int, optional
+        Which mode to identify, 1-based by frequency, when the recording has several.
+    band : (float, float), optional
+        Or the band (Hz) that holds it.
 
     Returns
     -------
@@ -425,16 +452,84 @@ def identify(
         )
         force -= float(np.mean(force[: max(8, int(pre_trigger * rec.fs))]))  # our copy
     impacts = locate_impacts(rec, acc, force, pre_trigger=pre_trigger)
-    hits, notes = [], []
-    for w in hit_windows(rec, acc, force, impacts, pre_trigger=pre_trigger, guard=guard):
-        hit, hit_notes = analyse_hit(
-            w, m, method=method, integration=integration, source=rec.source
+    windows = hit_windows(rec, acc, force, impacts, pre_trigger=pre_trigger, guard=guard)
+
+    def run(ws: list[HitWindow], extra: list[str]) -> IdentificationResult:
+        hits, notes = [], list(extra)
+        share = 0.5 if extra else 0.05  # extra: the mode isolated by a band-pass
+        for w in ws:
+            hit, hit_notes = analyse_hit(
+                w,
+                m,
+                method=method,
+                integration=integration,
+                source=rec.source,
+                friction_share=share,
+            )
+            hits.append(hit)
+            notes += hit_notes
+        return combine_hits(
+            hits, m, method=method, warnings=notes, integration=integration, source=rec.source
         )
-        hits.append(hit)
-        notes += hit_notes
-    return combine_hits(
-        hits, m, method=method, warnings=notes, integration=integration, source=rec.source
-    )
+
+    def isolated() -> tuple[list[HitWindow], list[str]]:
+        w0 = windows[0]
+        floor = 0.0 if band is not None else RELATIVE_HEIGHT  # in a band: any clear peak
+        try:
+            found = find_modes(
+                w0.t, w0.acceleration, w0.force, start=w0.start, relative_height=floor
+            )
+            choice = choose_mode(found, mode=mode, band=band)
+        except RecordingError as exc:
+            raise RecordingError(f"{rec.source}: {exc}") from None
+        if choice.band is None:
+            return windows, []
+        ws = [
+            replace(w, acceleration=isolate_mode(w.t, w.acceleration, choice.band))
+            for w in windows
+        ]
+        return ws, [choice.note]
+
+    if mode is not None or band is not None:
+        res = run(*isolated())
+    else:
+        with np.errstate(over="ignore", invalid="ignore"):  # a fit of mixed modes may diverge
+            res = run(windows, [])
+        nyquist = res.omega_n / (2 * math.pi) > 0.45 * rec.fs
+        if res.zeta < 0 or nyquist:
+            # a fit of several modes at once: fit the lowest, alone
+            ws, note = isolated()
+            if note:
+                res = run(ws, note)
+        else:
+            _name_other_modes(res, windows[0])
+    if res.zeta < 0:
+        raise RecordingError(
+            f"{rec.source}: the fitted decay grows (zeta = {res.zeta:.3g}): no damping can "
+            "be identified from it; choose the mode with --mode or --band."
+        )
+    if res.omega_n / (2 * math.pi) > 0.45 * rec.fs:
+        raise RecordingError(
+            f"{rec.source}: the fitted frequency {res.omega_n / (2 * math.pi):.0f} Hz is "
+            f"beyond what {rec.fs:g} Hz sampling can hold."
+        )
+    return res
+
+
+def _name_other_modes(res: IdentificationResult, w: HitWindow) -> None:
+    """Warn when the recording holds other clear peaks than the mode fitted."""
+    try:
+        modes = find_modes(w.t, w.acceleration, w.force, start=w.start)
+    except RecordingError:
+        return
+    f = res.omega_d / (2 * math.pi)
+    others = [m.frequency for m in modes if abs(m.frequency / f - 1) > 0.2]
+    if others:
+        res.warnings.append(
+            "the FRF has other peaks, at "
+            + ", ".join(f"{x:.0f}" for x in others)
+            + f" Hz; this fit is of the mode at {f:.0f} Hz (--mode N or --band picks another)."
+        )
 
 
 def static_stiffness(force: float, displacement: float, mass: float) -> dict[str, float]:

@@ -1,0 +1,99 @@
+"""Identification on multi-mode recordings: a measured structure and an analytic one.
+
+The measured recordings (pyFRF, MIT; see ``tests/data/pyfrf-hammer/README.md``) are of a
+metal structure whose FRF has peaks near 900, 2640, 3670, 4130, 5030 and 5970 Hz; the
+reference values are computed here from the raw samples by plain numpy (the FRF's peak and
+its half-power bandwidth), not by magclamp's estimators.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from magclamp.errors import InputError, RecordingError
+from magclamp.identification import identify
+from magclamp.recordings import Recording, read_recording
+
+DATA = __import__("pathlib").Path(__file__).parent / "data" / "pyfrf-hammer"
+
+
+def _frf_peak(path, lo, hi):
+    """The FRF |A/F| peak in [lo, hi] Hz and its half-power bandwidth (independent)."""
+    d = np.loadtxt(path, delimiter=",", skiprows=1)
+    t, f, a = d[:, 0], d[:, 1], d[:, 2]
+    fs = 1.0 / (t[1] - t[0])
+    n = 1 << 22
+    freq = np.fft.rfftfreq(n, 1 / fs)
+    h = np.abs(np.fft.rfft(a - a.mean(), n) / np.fft.rfft(f - f[:50].mean(), n))
+    sel = (freq > lo) & (freq < hi)
+    i = np.flatnonzero(sel)[np.argmax(h[sel])]
+    half = h[i] / math.sqrt(2)
+    j, k = i, i
+    while h[j - 1] >= half:
+        j -= 1
+    while h[k + 1] >= half:
+        k += 1
+    return freq[i], (freq[k] - freq[j]) / (2 * freq[i])
+
+
+def _identify(path, **kw):
+    return identify(read_recording(path), 0.67, channel="accel", hammer="hammer", **kw)
+
+
+@pytest.mark.parametrize("name", ["hit_1.csv", "hit_5.csv"])
+def test_measured_multimode_hit_gives_the_first_mode(name):
+    res = _identify(DATA / name)
+    f_ref, zeta_ref = _frf_peak(DATA / name, 700, 1100)
+    assert res.omega_n / (2 * math.pi) == pytest.approx(f_ref, rel=2e-3)
+    # two independent estimates of one damping: the decay fit and the FRF's bandwidth
+    assert 0 < res.zeta and res.zeta == pytest.approx(zeta_ref, rel=0.05)
+    assert any("modes" in w and "900" in w for w in res.warnings)
+
+
+def test_the_hits_agree_with_each_other():
+    a, b = (_identify(DATA / n) for n in ("hit_1.csv", "hit_5.csv"))
+    assert a.omega_n == pytest.approx(b.omega_n, rel=5e-4)
+    assert a.zeta == pytest.approx(b.zeta, rel=0.1)
+
+
+def test_asked_mode_and_band():
+    f_ref, _ = _frf_peak(DATA / "hit_1.csv", 2400, 2900)
+    for kw in ({"mode": 2}, {"band": (2500.0, 2800.0)}):
+        res = _identify(DATA / "hit_1.csv", **kw)
+        assert res.omega_n / (2 * math.pi) == pytest.approx(f_ref, rel=2e-3)
+    with pytest.raises(InputError, match="mode 40 does not exist"):
+        _identify(DATA / "hit_1.csv", mode=40)
+    with pytest.raises(RecordingError, match="no mode between"):
+        _identify(DATA / "hit_1.csv", band=(100.0, 200.0))
+
+
+def _three_modes(fs=5000.0, seconds=3.0):
+    """An analytic impact response of three modes, the target (mode 1) not the largest."""
+    t = np.arange(int(fs * seconds)) / fs
+    hit = 0.2
+    tau = np.clip(t - hit, 0, None)
+    modes = [(30.0, 0.004, 1.0), (80.0, 0.003, 3.0), (137.0, 0.002, 1.5)]  # f, zeta, amp
+    acc = np.zeros_like(t)
+    for f, z, amp in modes:
+        w = 2 * math.pi * f
+        wd = w * math.sqrt(1 - z * z)
+        acc += amp * np.exp(-z * w * tau) * np.sin(wd * tau) * (t >= hit)
+    force = 50.0 * np.exp(-(((t - hit - 5e-4) / 2e-4) ** 2))
+    acc += 1e-3 * np.random.default_rng(0).standard_normal(t.size)
+    rec = Recording(
+        t, {"slave": acc, "hammer": force}, {"slave": "m/s^2", "hammer": "N"}, "three modes"
+    )
+    return rec, modes
+
+
+def test_synthetic_three_modes_recovers_the_asked_one():
+    # issue 10: the asked mode to 0.2 % in frequency and 5 % in damping
+    rec, modes = _three_modes()
+    for k in (1, 2, 3):
+        res = identify(rec, 0.67, hammer="hammer", mode=k)
+        f, z, _ = modes[k - 1]
+        assert res.omega_n / (2 * math.pi) == pytest.approx(f, rel=2e-3)
+        assert res.zeta == pytest.approx(z, rel=0.05)
