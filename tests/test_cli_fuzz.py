@@ -111,3 +111,21 @@ def test_a_closed_pipe_ends_quietly():
         timeout=60,
     )
     assert "Traceback" not in p.stderr and "BrokenPipe" not in p.stderr
+
+
+def test_validate_takes_the_json_parameters_writes(tmp_path, capsys):
+    from magclamp.magnets import paper_gap_parameters
+    from magclamp.recordings import write_recording
+    from magclamp.synth import synth_hand
+
+    code, out, _, _ = run(["parameters", "--panel", "2.54mm", "--json"], capsys)
+    pfile = tmp_path / "p.json"
+    pfile.write_text(out)
+    rec = tmp_path / "hand.csv"
+    hand = synth_hand(paper_gap_parameters(5.04e-3).params, seed=1, duration=3.0)
+    write_recording(hand.recording, rec)
+    args = ["validate", str(rec), "--params", str(pfile), "--sensitivity", "10mV/g", "--json"]
+    code, out, err, _ = run(args, capsys)
+    assert code == 0, err
+    given = json.loads(pfile.read_text())["parameters"]["stiffness"]
+    assert json.loads(out)["parameters"]["stiffness"] == pytest.approx(given)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -148,3 +149,29 @@ def test_coexisting_orbits_with_static_friction(clamp):
     assert s.amplitude_from_rest != pytest.approx(s.amplitude_exact, rel=1e-4)
     plain = steady_state(clamp, y, f)
     assert plain.coexisting is False
+
+
+def test_phase_lag_without_friction_is_the_linear_transfer_function():
+    # no friction: Den Hartog's motion is the linear response of Eq. 3, whose lag is
+    # -arg G(j omega) with G = (C s + K)/(m s^2 + C s + K) (python-control, independent)
+    import control
+
+    from magclamp import ClampParameters
+
+    p = ClampParameters(mass=0.67, stiffness=14967.0, damping=20.0, friction_force=0.0)
+    g = control.tf([p.damping, p.stiffness], [p.mass, p.damping, p.stiffness])
+    for f in (5.0, 23.0, 40.0):
+        st = steady_state(p, 2e-3, f, simulate=False)
+        lag = -float(np.angle(g(2j * np.pi * f)))
+        assert st.phase_exact == pytest.approx(lag, abs=1e-6)
+        assert st.phase_equivalent == pytest.approx(lag, abs=1e-9)
+
+
+def test_steady_state_json_has_the_phases(capsys):
+    from magclamp.cli import main
+
+    clamp = ["--mass", "0.67", "--stiffness", "14967", "--damping", "0.909", "--friction", "11.3"]
+    args = ["steady-state", *clamp, "--amplitude", "5mm", "--frequency", "30Hz", "--json"]
+    assert main(args) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert {"phase_exact", "phase_equivalent"} <= set(d)

@@ -219,6 +219,8 @@ def _validation_params(a: argparse.Namespace) -> Any:
             d = json.loads(Path(a.params).read_text())
         except (OSError, ValueError) as exc:
             raise InputError(f"{a.params}: cannot read identification JSON ({exc}).") from None
+        if isinstance(d, dict) and isinstance(d.get("parameters"), dict):
+            d = d["parameters"]  # what `magclamp parameters --json` writes
         try:
             mass = parse_quantity(a.mass, "mass", "--mass") if a.mass else float(d["mass"])
             fk = (
@@ -234,7 +236,8 @@ def _validation_params(a: argparse.Namespace) -> Any:
             )
         except (KeyError, TypeError):
             raise InputError(
-                f"{a.params}: not the JSON of magclamp identify (needs mass, stiffness, damping)."
+                f"{a.params}: not the JSON of magclamp identify or parameters (needs mass, "
+                "stiffness, damping)."
             ) from None
     if a.gap is not None:
         from ..magnets import paper_gap_parameters

@@ -56,6 +56,8 @@ def cmd_steady_state(a: argparse.Namespace) -> str:
             ("zeta", d["zeta"], ""),
             ("breakaway amplitude", d["breakaway_amplitude"] * mm, "mm"),
             ("dead band F_k/K", d["dead_band"] * mm, "mm"),
+            ("phase lag, exact", d["phase_exact"], "rad"),
+            ("phase lag, equivalent damping", d["phase_equivalent"], "rad"),
             *(
                 []
                 if d["converged"]

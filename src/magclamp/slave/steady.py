@@ -215,6 +215,12 @@ class SteadyState:
     converged : bool
         Every shooting behind the simulated values converged (True when none ran); when
         False the simulated values are the last iterate's and doubtful.
+    phase_exact : float or None
+        How far the slave's upper turning point trails the master's, rad in
+        ``(-pi, pi]`` (Den Hartog's continuous motion; None where it has stops).
+    phase_equivalent : float or None
+        The phase lag of the equivalent-damping linear model, ``-arg G(j omega)``, rad
+        (None below breakaway, where it does not move).
     """
 
     regime: Regime
@@ -231,6 +237,8 @@ class SteadyState:
     amplitude_from_rest: float | None = None
     coexisting: bool | None = None
     converged: bool = True
+    phase_exact: float | None = None
+    phase_equivalent: float | None = None
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready dict in SI, with the keys of ``magclamp steady-state --json``."""
@@ -258,6 +266,8 @@ class SteadyState:
             "amplitude_from_rest": num(self.amplitude_from_rest),
             "coexisting": self.coexisting,
             "converged": self.converged,
+            "phase_exact": num(self.phase_exact),
+            "phase_equivalent": num(self.phase_equivalent),
         }
 
 
@@ -376,7 +386,23 @@ def steady_state(
         rest,
         coexist,
         converged,
+        _wrap(omega * t_top - math.pi / 2) if t_top is not None else None,
+        _lag(params, omega, eq.equivalent_damping) if eq.moves else None,
     )
+
+
+def _wrap(a: float) -> float:
+    """An angle in ``(-pi, pi]``."""
+    w = math.remainder(a, 2 * math.pi)
+    return math.pi if w == -math.pi else w
+
+
+def _lag(params: ClampParameters, omega: float, c_eq: float | None) -> float:
+    """``-arg G(j omega)`` of Eq. 7 with ``C + C_eq`` between master and slave."""
+    c = params.damping + (c_eq or 0.0)
+    num = complex(params.stiffness, c * omega)
+    den = complex(params.stiffness - params.mass * omega * omega, c * omega)
+    return -math.atan2((num / den).imag, (num / den).real)
 
 
 @dataclass(frozen=True)
