@@ -20,7 +20,14 @@ class UsageError(Exception):
 
 
 class Parser(argparse.ArgumentParser):
-    """An ArgumentParser whose complaints become :class:`UsageError` (exit 2, one line)."""
+    """An ArgumentParser whose complaints become :class:`UsageError` (exit 2, one line).
+
+    Its help shows every option's default (the mass and sensitivities a command assumes).
+    """
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        kwargs.setdefault("formatter_class", argparse.ArgumentDefaultsHelpFormatter)
+        super().__init__(*args, **kwargs)
 
     def error(self, message: str) -> NoReturn:
         raise UsageError(f"{self.prog}: {message}")

@@ -172,7 +172,23 @@ def cmd_simulate(a: argparse.Namespace) -> str:
     summ["out"] = a.out
     if a.json:
         return to_json(summ)
-    rows = [(k, v, "") for k, v in summ.items() if not isinstance(v, dict)]
+    mm = 1e3
+    units = {  # the table in readable units, as steady-state prints them
+        "duration": (1.0, "s"),
+        "max_lag": (mm, "mm"),
+        "rms_lag": (mm, "mm"),
+        "jump_size_mean": (mm, "mm"),
+        "jump_size_max": (mm, "mm"),
+        "slave_amplitude": (mm, "mm"),
+        "master_amplitude": (mm, "mm"),
+        "equivalent_damping": (1.0, "N s/m"),
+    }
+    rows = []
+    for k, v in summ.items():
+        if isinstance(v, dict):
+            continue
+        scale, unit = units.get(k, (1.0, ""))
+        rows.append((k, v * scale if isinstance(v, float) else v, unit))
     return table(rows)
 
 
