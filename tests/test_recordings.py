@@ -146,3 +146,31 @@ def test_time_column_in_a_unit_that_is_not_time_is_refused(tmp_path):
     f.write_text("time [mm],a\n0,1\n2,3\n")
     with pytest.raises(RecordingError, match="not a unit of time"):
         read_recording(f)
+
+
+def test_european_csv_with_bom_semicolons_decimal_commas_and_units_in_parentheses(tmp_path):
+    # issue 10: what a spreadsheet in a European locale writes
+    from magclamp.recordings import STANDARD_GRAVITY, channel_si
+
+    f = tmp_path / "eu.csv"
+    f.write_bytes("\ufefftime (ms);accel (g)\n0;0,5\n1;1,5\n2;-0,25\n".encode())
+    rec = read_recording(f)
+    np.testing.assert_allclose(rec.t, [0.0, 1e-3, 2e-3], rtol=1e-15)
+    _, a = channel_si(rec, "accel", "acceleration", check_clipping=False)
+    np.testing.assert_allclose(a, np.array([0.5, 1.5, -0.25]) * STANDARD_GRAVITY, rtol=1e-12)
+
+
+def test_mat_time_vector_of_any_name_and_refusals(tmp_path):
+    from scipy import io
+
+    t = np.arange(100) / 1e3
+    io.savemat(tmp_path / "a.mat", {"tt": t, "accel": np.sin(200 * t)})
+    rec = read_recording(tmp_path / "a.mat")  # the one strictly increasing vector
+    np.testing.assert_array_equal(rec.t, t)
+    assert list(rec.channels) == ["accel"]
+    io.savemat(tmp_path / "b.mat", {"fs": "1kHz", "accel": np.sin(t)})
+    with pytest.raises(RecordingError, match="'fs' must be one real number"):
+        read_recording(tmp_path / "b.mat")
+    io.savemat(tmp_path / "c.mat", {"time": t, "accel": np.sin(t) * (1 + 1j)})
+    with pytest.raises(RecordingError, match="complex"):
+        read_recording(tmp_path / "c.mat")

@@ -1,6 +1,8 @@
 """CSV recordings: a header row, a ``time`` column in s (or ``fs`` given), one column a channel.
 
-Headers are ``name`` or ``name [unit]``; errors name the row and the column.
+Headers are ``name``, ``name [unit]`` or ``name (unit)``; errors name the row and the
+column. A byte-order mark is dropped; a file whose header is separated by semicolons (or
+tabs) is read with the comma as its decimal mark, as European spreadsheets write it.
 """
 
 from __future__ import annotations
@@ -18,15 +20,22 @@ from .base import Recording, checked, time_base, time_factor
 
 __all__ = ["read_csv", "write_csv"]
 
-_HEAD = re.compile(r"^\s*(?P<name>[^\[\]]+?)\s*(\[(?P<unit>[^\]]*)\])?\s*$")
+_HEAD = re.compile(r"^\s*(?P<name>[^\[\]()]+?)\s*(\[(?P<unit>[^\]]*)\]|\((?P<punit>[^)]*)\))?\s*$")
 
 
 def read_csv(path: Path, *, fs: float | None = None) -> Recording:
     """Read a CSV recording (see the module docstring); errors name the row and column."""
     src = str(path)
     try:
-        with open(path, newline="", encoding="utf-8") as fh:
-            rows = list(csv.reader(fh))
+        with open(path, newline="", encoding="utf-8-sig") as fh:  # a BOM is dropped
+            text = fh.read()
+        first = text.split("\n", 1)[0]
+        # a semicolon or tab between header cells: the European layout, where a comma is
+        # the decimal mark
+        delim = ";" if first.count(";") > first.count(",") else "\t" if "\t" in first else ","
+        rows = list(csv.reader(io.StringIO(text), delimiter=delim))
+        if delim != ",":
+            rows = [rows[0]] + [[c.replace(",", ".") for c in r] for r in rows[1:]]
     except FileNotFoundError:
         raise RecordingError(f"{src}: no such file.") from None
     except (OSError, UnicodeDecodeError) as exc:
@@ -40,7 +49,7 @@ def read_csv(path: Path, *, fs: float | None = None) -> Recording:
         if not m:
             raise RecordingError(f"{src}: cannot read header cell {h!r}.")
         names.append(m["name"])
-        units[m["name"]] = (m["unit"] or "").strip()
+        units[m["name"]] = (m["unit"] or m["punit"] or "").strip()
     if len(set(names)) != len(names):
         raise RecordingError(f"{src}: header row must name every column once; got {names}.")
     data = np.empty((len(rows) - 1, len(names)))
