@@ -129,3 +129,10 @@ def test_validate_takes_the_json_parameters_writes(tmp_path, capsys):
     assert code == 0, err
     given = json.loads(pfile.read_text())["parameters"]["stiffness"]
     assert json.loads(out)["parameters"]["stiffness"] == pytest.approx(given)
+
+
+def test_a_panel_outside_the_tables_is_warned_and_an_absurd_one_refused(capsys):
+    code, out, err, _ = run(["parameters", "--panel", "40mm", "--json"], capsys)
+    assert code == 0 and "outside the measured 5-14 mm" in json.loads(out)["warnings"][0]
+    code, out, err, _ = run(["parameters", "--panel", "4"], capsys)  # 4 m: a bare number is SI
+    assert code == 2 and "not a clamp's" in err

@@ -320,6 +320,7 @@ def cmd_parameters(a: argparse.Namespace) -> str:
         "axial_force": gp.axial_force,
         "parameters": gp.params.as_dict(),
         "sources": gp.sources,
+        "warnings": list(gp.warnings),
     }
     if a.json:
         return to_json(d)
@@ -334,7 +335,8 @@ def cmd_parameters(a: argparse.Namespace) -> str:
         ("dead band F_k/K", p.dead_band * 1e3, "mm"),
         ("breakaway amplitude", p.breakaway_amplitude * 1e3, "mm"),
     ]
-    return table(rows) + "\n\n" + "\n".join(f"{k}: {v}" for k, v in gp.sources.items())
+    text = table(rows) + "\n\n" + "\n".join(f"{k}: {v}" for k, v in gp.sources.items())
+    return text + "".join(f"\nwarning: {w}" for w in gp.warnings)
 
 
 def register(sub: Any) -> None:

@@ -24,6 +24,9 @@ from ..parameters import ClampParameters
 from .forces import magnet_forces
 from .layout import MagnetLayout
 
+#: Largest module-to-module gap accepted, m (a 50 mm panel is far beyond any clamp).
+MAX_GAP = 0.05
+
 __all__ = [
     "GapParameters",
     "MagnetCalibration",
@@ -138,12 +141,15 @@ class GapParameters:
         ``F_z`` in N.
     sources : dict of str to str
         Provenance of ``stiffness``, ``friction_force`` and ``damping``.
+    warnings : tuple of str
+        What is doubtful: a gap outside the measured range, extrapolated.
     """
 
     params: ClampParameters
     gap: float
     axial_force: float
     sources: dict[str, str]
+    warnings: tuple[str, ...] = ()
 
 
 def gap_parameters(
@@ -196,6 +202,11 @@ def gap_parameters(
     g = t + pad
     if g <= 0.0:
         raise InputError("the gap (panel plus pads) must be > 0 m.")
+    if g > MAX_GAP:
+        raise InputError(
+            f"a gap of {g * 1e3:g} mm (panel plus pads) is not a clamp's: magnets couple "
+            f"through at most {MAX_GAP * 1e3:g} mm; check the units (a bare number is m)."
+        )
     g1 = np.array([r.gap for r in paper.TABLE1])
     damping = float(np.interp(g, g1, [r.damping for r in paper.TABLE1]))
     sources = {"damping": "Table 1, interpolated linearly in gap"}
@@ -224,7 +235,16 @@ def gap_parameters(
     params = ClampParameters(
         mass=mass, stiffness=k, damping=damping, friction_force=mu * max(fz, 0.0)
     )
-    return GapParameters(params, g, fz, sources)
+    gaps = [r.gap for r in paper.TABLE1] + [r.gap for r in paper.TABLE2]
+    lo, hi = min(gaps), max(gaps)
+    notes: tuple[str, ...] = ()
+    if not lo <= g <= hi:
+        what = "fits" if source == "measured" else "damping of Table 1"
+        notes = (
+            f"the gap {g * 1e3:.3g} mm is outside the measured {lo * 1e3:.3g}-{hi * 1e3:.3g} mm "
+            f"of the paper's tables: their {what} are extrapolated.",
+        )
+    return GapParameters(params, g, fz, sources, notes)
 
 
 def paper_gap_parameters(gap: float) -> GapParameters:
