@@ -210,7 +210,10 @@ def _dask(
             "MKL_NUM_THREADS": 1,
             "OPENBLAS_NUM_THREADS": 1,
         }
-        with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}):
+        settings: dict[str, Any] = {"distributed.nanny.pre-spawn-environ": environ}
+        if start_method() == "fork":  # as the local processes: no interpreter start-up
+            settings["distributed.worker.multiprocessing-method"] = "fork"
+        with dask.config.set(settings):
             cluster = LocalCluster(
                 n_workers=workers,
                 threads_per_worker=1,
