@@ -174,3 +174,36 @@ def test_mat_time_vector_of_any_name_and_refusals(tmp_path):
     io.savemat(tmp_path / "c.mat", {"time": t, "accel": np.sin(t) * (1 + 1j)})
     with pytest.raises(RecordingError, match="complex"):
         read_recording(tmp_path / "c.mat")
+
+
+def _uff(path, sets):
+    pyuff = pytest.importorskip("pyuff")
+    prepared = [
+        pyuff.prepare_58(
+            func_type=1, rsp_node=1, rsp_dir=1, ref_node=1, ref_dir=1, data=v, x=x,
+            abscissa_min=float(x[0]), abscissa_inc=float(x[1] - x[0]), abscissa_spacing=1,
+            ord_data_type=4, id1=name, rsp_ent_name=name, ref_ent_name=name,
+            ordinate_spec_data_type=dtype, ordinate_axis_units_lab=label,
+            abscissa_spec_data_type=17, abscissa_axis_units_lab="s",
+            orddenom_spec_data_type=0, z_axis_spec_data_type=0,
+            orddenom_axis_units_lab="", z_axis_axis_units_lab="",
+        )
+        for name, x, v, dtype, label in sets
+    ]  # fmt: skip
+    pyuff.UFF(str(path)).write_sets(prepared, mode="overwrite")
+
+
+def test_uff_none_label_falls_back_to_the_data_type(tmp_path):
+    # issue 10: pyuff's default label NONE made magclamp refuse the channel
+    t = np.arange(50) / 1e3
+    _uff(tmp_path / "a.uff", [("accel", t, np.sin(50 * t), 12, "NONE")])
+    rec = read_recording(tmp_path / "a.uff")
+    assert rec.units["accel"] == "m/s^2"
+
+
+def test_uff_channels_on_different_time_bases_are_refused(tmp_path):
+    t1, t2 = np.arange(50) / 1e3, np.arange(50) / 2e3
+    sets = [("a", t1, np.sin(t1), 12, "m/s^2"), ("b", t2, np.cos(t2), 12, "m/s^2")]
+    _uff(tmp_path / "b.uff", sets)
+    with pytest.raises(RecordingError, match="own time base"):
+        read_recording(tmp_path / "b.uff")

@@ -15,6 +15,8 @@ from .base import Recording, checked
 
 __all__ = ["UFF_TYPES", "read_uff", "write_uff"]
 
+#: Ordinate labels that say nothing (pyuff writes "NONE" by default).
+_NO_LABEL = ("", "NONE", "-", "UNKNOWN", "N/A")
 #: UFF 58 ordinate data types (ordinate_spec_data_type) and their SI unit.
 UFF_TYPES = {8: "m", 11: "m/s", 12: "m/s^2", 13: "N", 9: "N", 4: "N"}
 
@@ -45,9 +47,18 @@ def read_uff(path: Path, *, fs: float | None = None) -> Recording:
             )
         chans[name] = x.astype(float)
         lab = str(s.get("ordinate_axis_units_lab", "")).strip()
+        if lab.upper() in _NO_LABEL:  # pyuff's default label: the data type says it
+            lab = ""
         units[name] = lab or UFF_TYPES.get(int(s.get("ordinate_spec_data_type", 0)), "")
+        ts = np.asarray(s["x"], dtype=np.float64)
         if t is None:
-            t = np.asarray(s["x"], dtype=np.float64)
+            t = ts
+        elif ts.shape != t.shape or not np.allclose(ts, t, rtol=1e-9, atol=0.0):
+            raise RecordingError(
+                f"{src}: data set {name!r} has its own time base ({ts.size} samples from "
+                f"{ts[0]:g} s, step {ts[1] - ts[0]:g} s, against {t.size} from {t[0]:g} s, "
+                f"step {t[1] - t[0]:g} s); magclamp reads channels sampled together."
+            )
     assert t is not None
     return checked(src, t, chans, units)
 
