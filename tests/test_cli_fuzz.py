@@ -136,3 +136,24 @@ def test_a_panel_outside_the_tables_is_warned_and_an_absurd_one_refused(capsys):
     assert code == 0 and "outside the measured 5-14 mm" in json.loads(out)["warnings"][0]
     code, out, err, _ = run(["parameters", "--panel", "4"], capsys)  # 4 m: a bare number is SI
     assert code == 2 and "not a clamp's" in err
+
+
+def test_undamped_frictionless_resonance_is_refused_not_a_number(capsys):
+    import math
+
+    f = math.sqrt(14967.0 / 0.67) / (2 * math.pi)  # omega_n of the clamp, in Hz
+    args = ["steady-state", "--mass", "0.67", "--stiffness", "14967", "--damping", "0",
+            "--amplitude", "2mm", "--frequency", repr(f)]  # fmt: skip
+    code, out, err, _ = run(args, capsys)
+    assert code == 2 and "without bound" in err
+
+
+def test_batch_and_single_agree_on_a_frictionless_slave_at_rest():
+    import numpy as np
+
+    from magclamp import ClampParameters, simulate, simulate_batch
+
+    p = ClampParameters(0.67, 14967.0, 0.909, 0.0)
+    t = np.arange(100) / 1e4
+    assert not simulate(p, t, 0 * t).stuck.any()
+    assert not simulate_batch(p, t, 0 * t).stuck.any()

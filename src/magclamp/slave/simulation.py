@@ -517,4 +517,5 @@ def simulate_batch(
             f"case {bad}: the stick-slip solution does not advance: omega_n = "
             f"{p.omega_n:.3g} rad/s, zeta = {p.zeta:.3g} are far outside a clamp's."
         )
+    st[prm[:, 4] == 0.0] = False  # no friction holds a frictionless slave (as simulate)
     return BatchResult(ta, u, x, v, st, nev)

@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._validation import check_scalar
+from ..errors import InputError
 from ..parameters import ClampParameters
 from ._kernels import _propagator, propagator_array
 from .transfer import linearised_friction
@@ -338,6 +339,11 @@ def steady_state(
     f = check_scalar("frequency", frequency, "Hz", gt=0.0)
     omega = 2.0 * math.pi * f
     regime, exact, t_top = _exact(params, y, omega)
+    if exact is not None and not math.isfinite(exact):
+        raise InputError(
+            f"no steady state at {f:g} Hz: without damping or friction the slave's amplitude "
+            "grows without bound at resonance."
+        )
     eq = linearised_friction(params, y, f, formula="textbook")
     pf = linearised_friction(params, y, f, formula="paper")
     sim = stops = stick = lag = rest = None
