@@ -145,7 +145,7 @@ def test_undamped_frictionless_resonance_is_refused_not_a_number(capsys):
     args = ["steady-state", "--mass", "0.67", "--stiffness", "14967", "--damping", "0",
             "--amplitude", "2mm", "--frequency", repr(f)]  # fmt: skip
     code, out, err, _ = run(args, capsys)
-    assert code == 2 and "without bound" in err
+    assert code == 2 and out == "" and "without bound" in err
 
 
 def test_batch_and_single_agree_on_a_frictionless_slave_at_rest():
