@@ -97,3 +97,27 @@ def test_synthetic_three_modes_recovers_the_asked_one():
         f, z, _ = modes[k - 1]
         assert res.omega_n / (2 * math.pi) == pytest.approx(f, rel=2e-3)
         assert res.zeta == pytest.approx(z, rel=0.05)
+
+
+def test_every_result_says_how_well_its_decay_fit_explains_the_data():
+    from magclamp import ClampParameters
+    from magclamp.synth import synth_impact
+
+    p = ClampParameters(mass=0.67, stiffness=14967.0, damping=0.909)
+    test = synth_impact(p, noise=0.01, seed=3)
+    res = identify(
+        test.recording,
+        0.67,
+        hammer="hammer",
+        sensitivity=test.accel_sensitivity,
+        hammer_sensitivity=test.hammer_sensitivity,
+    )
+    # noise of 1 % of the peak on a decay A e^(-sigma t) sin(...) over T: the residual's
+    # share is 1e-4 / mean(e^(-2 sigma t)) / 2 = 1e-4 * 4 sigma T / (1 - e^(-2 sigma T))
+    h = res.hits[0]
+    span = float(h.t[-1] - h.t[h.start])
+    sigma = p.zeta * p.omega_n
+    expected = 1e-4 * 4 * sigma * span / (1 - math.exp(-2 * sigma * span))
+    assert 1 - res.r_squared == pytest.approx(expected, rel=0.2)
+    assert res.as_dict()["r_squared"] == res.r_squared
+    assert _identify(DATA / "hit_1.csv").r_squared > 0.8

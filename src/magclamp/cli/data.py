@@ -122,6 +122,7 @@ def cmd_identify(a: argparse.Namespace) -> str:
         row("damping", "damping", "N s/m"),
         row("friction force", "friction_force", "N"),
         ("decay", res.decay, ""),
+        ("fit R^2", res.r_squared, ""),
         ("method", res.method, ""),
         ("reason", res.reason, ""),
         ("hits", str(len(res.hits)), ""),

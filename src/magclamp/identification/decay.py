@@ -55,6 +55,13 @@ class DecayCurves:
     decay_end: float | None
     estimate: Estimate
 
+    @property
+    def r_squared(self) -> float:
+        """How much of the measured decay the fit explains, ``1 - SS_res / SS_tot``."""
+        a = self.acceleration[self.start : self.start + self.fit.size]
+        ss = float(np.sum((a - a.mean()) ** 2))
+        return 1.0 - float(np.sum((a - self.fit[: a.size]) ** 2)) / ss if ss > 0 else 0.0
+
 
 def decay_curves(res: IdentificationResult, hit: int = 0) -> DecayCurves:
     """The curves of hit number ``hit`` (0: the first) of an identification.

@@ -90,6 +90,13 @@ class IdentificationResult:
     integration: Integration | None
     source: str = ""
 
+    @property
+    def r_squared(self) -> float:
+        """R^2 of the decay fit of the first hit: how much of the measured decay it explains."""
+        from .decay import decay_curves
+
+        return decay_curves(self).r_squared
+
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready dict in SI (``magclamp identify --json``)."""
 
@@ -123,6 +130,7 @@ class IdentificationResult:
             decay=self.decay,
             method=self.method,
             reason=self.reason,
+            r_squared=self.r_squared,
             confidence_intervals={k: list(v) for k, v in self.intervals.items()},
             hits=hits,
             warnings=list(self.warnings),
@@ -503,6 +511,12 @@ def identify(
                 res = run(ws, note)
         else:
             _name_other_modes(res, windows[0])
+    fit = res.r_squared
+    if fit < 0.8:
+        res.warnings.append(
+            f"the decay fit explains only {max(fit, 0.0):.0%} of the measured decay (R^2 = "
+            f"{fit:.3f}): the parameters are doubtful."
+        )
     if res.zeta < 0:
         raise RecordingError(
             f"{rec.source}: the fitted decay grows (zeta = {res.zeta:.3g}): no damping can "
