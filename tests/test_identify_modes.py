@@ -121,3 +121,20 @@ def test_every_result_says_how_well_its_decay_fit_explains_the_data():
     assert 1 - res.r_squared == pytest.approx(expected, rel=0.2)
     assert res.as_dict()["r_squared"] == res.r_squared
     assert _identify(DATA / "hit_1.csv").r_squared > 0.8
+
+
+@pytest.mark.parametrize("release", [0.0, 0.3])
+def test_a_release_test_without_hammer_is_identified_like_an_impact(release):
+    # a pluck: the slave let go at `release` (held still before, or from the first
+    # sample), an analytic damped free vibration with 0.5 % noise
+    fs, f, z = 5000.0, 24.0, 0.005
+    t = np.arange(int(4 * fs)) / fs
+    tau = np.clip(t - release, 0, None)
+    w = 2 * math.pi * f
+    acc = -(w**2) * 1e-3 * np.exp(-z * w * tau) * np.cos(w * math.sqrt(1 - z * z) * tau)
+    acc = np.where(t >= release, acc, 0.0)
+    acc += 0.005 * w**2 * 1e-3 * np.random.default_rng(1).standard_normal(t.size)
+    rec = Recording(t, {"slave": acc}, {"slave": "m/s^2"}, "release test")
+    res = identify(rec, 0.67)
+    assert res.omega_n / (2 * math.pi) == pytest.approx(f, rel=2e-3)
+    assert res.zeta == pytest.approx(z, rel=0.05)

@@ -74,7 +74,7 @@ def cmd_identify(a: argparse.Namespace) -> str:
                 )
             except MagclampError as exc:
                 out.append({"file": str(f), "error": str(exc)})
-                rows.append([f.name, "-", "-", "-", "-", "-", str(exc)[:40]])
+                rows.append([f.name, "-", "-", "-", "-", "-", "error (below)"])
                 continue
             d = r.as_dict()
             d["file"] = str(f)
@@ -84,11 +84,13 @@ def cmd_identify(a: argparse.Namespace) -> str:
             )
         if a.json:
             return to_json({"files": out})
-        return grid_table(
+        errors = [f"{Path(d['file']).name}: {d['error']}" for d in out if "error" in d]
+        text = grid_table(
             f"{path}: one row per recording",
             ["file", "omega_n rad/s", "zeta", "K N/m", "C N s/m", "F_k N", "decay"],
             rows,
         )
+        return text + "".join(f"\nerror: {e}" for e in errors)  # each whole, per file
     res = identify(
         read_recording(path, fs=fs),
         mass,

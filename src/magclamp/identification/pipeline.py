@@ -243,7 +243,11 @@ def hit_windows(
         aw = remove_baseline(acceleration[a_start:a_end], imp.index - a_start)
         start = imp.end_index - a_start + int(guard * fs)
         pre = aw[: imp.index - a_start]
-        ring = float(np.sqrt(np.mean(pre**2))) / max(float(np.max(np.abs(aw))), 1e-300)
+        ring = (  # nothing before a release at the first sample: no ringing to judge
+            float(np.sqrt(np.mean(pre**2))) / max(float(np.max(np.abs(aw))), 1e-300)
+            if pre.size
+            else 0.0
+        )
         notes = []
         if pre.size and ring > 0.02:
             notes.append(

@@ -39,9 +39,13 @@ def pulse_extent(
 
 
 def remove_baseline(x: NDArray[np.float64], n_pre: int) -> NDArray[np.float64]:
-    """Subtract the mean of the first ``n_pre`` samples (the pre-trigger) from ``x``."""
+    """Subtract the mean of the first ``n_pre`` samples (the pre-trigger) from ``x``.
+
+    Without a pre-trigger (a release at the first sample) the baseline is the median of
+    the last tenth of the record, where the decay has died down.
+    """
     if n_pre < 1:
-        return x - x[0]
+        return x - float(np.median(x[-max(8, x.size // 10) :]))
     return x - float(np.mean(x[:n_pre]))
 
 
