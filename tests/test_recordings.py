@@ -207,3 +207,20 @@ def test_uff_channels_on_different_time_bases_are_refused(tmp_path):
     _uff(tmp_path / "b.uff", sets)
     with pytest.raises(RecordingError, match="own time base"):
         read_recording(tmp_path / "b.uff")
+
+
+def test_tdms_channel_of_text_is_refused_in_one_line(tmp_path):
+    # issue 10: a TDMS channel of strings was an internal error
+    nptdms = pytest.importorskip("nptdms")
+    path = tmp_path / "s.tdms"
+    with nptdms.TdmsWriter(str(path)) as w:
+        w.write_segment(
+            [
+                nptdms.ChannelObject(
+                    "g", "slave", np.arange(10.0), properties={"wf_increment": 1e-3}
+                ),
+                nptdms.ChannelObject("g", "note", np.array(["a"] * 10)),
+            ]
+        )
+    with pytest.raises(RecordingError, match="'note' holds text"):
+        read_recording(path)

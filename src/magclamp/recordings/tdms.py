@@ -34,7 +34,13 @@ def read_tdms(path: Path, *, fs: float | None = None) -> Recording:
     dt = None
     for g in f.groups():
         for c in g.channels():
-            x = np.asarray(c[:], dtype=np.float64)  # no copy when stored as float64
+            raw = np.asarray(c[:])
+            if not (np.issubdtype(raw.dtype, np.number) or raw.dtype == np.bool_):
+                what = "text" if raw.dtype.kind in "OUS" else str(raw.dtype)
+                raise RecordingError(f"{src}: channel {c.name!r} holds {what}, not samples.")
+            if np.iscomplexobj(raw):
+                raise RecordingError(f"{src}: channel {c.name!r} is complex, not a time signal.")
+            x = raw.astype(np.float64, copy=False)  # no copy when stored as float64
             key = c.name if c.name not in chans else f"{g.name}/{c.name}"
             chans[key] = x
             units[key] = str(c.properties.get("unit_string", "")).strip()
