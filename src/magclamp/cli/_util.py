@@ -195,3 +195,31 @@ def check_outputs(a: argparse.Namespace) -> None:
         if real in seen:
             raise InputError(f"{flag} and --{seen[real]} name the same file {p}.")
         seen[real] = key
+
+
+def read_params_json(path: str) -> dict[str, float]:
+    """Clamp parameters from the JSON of ``magclamp identify`` or ``parameters --json``.
+
+    Returns the numbers by name (``mass``, ``stiffness``, ``damping`` at least).
+    """
+    import json
+
+    try:
+        d = json.loads(Path(path).read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise InputError(f"{path}: no such file.") from None
+    except (OSError, ValueError) as exc:
+        raise InputError(f"{path}: cannot read parameter JSON ({exc}).") from None
+    if isinstance(d, dict) and isinstance(d.get("parameters"), dict):
+        d = d["parameters"]  # what `magclamp parameters --json` writes
+    out = (
+        {k: float(v) for k, v in d.items() if isinstance(v, int | float)}
+        if isinstance(d, dict)
+        else {}
+    )
+    if not {"mass", "stiffness", "damping"} <= set(out):
+        raise InputError(
+            f"{path}: not the JSON of magclamp identify or parameters (needs mass, "
+            "stiffness, damping)."
+        )
+    return out

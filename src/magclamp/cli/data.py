@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 from typing import Any
@@ -19,6 +18,7 @@ from ._util import (
     params_args,
     params_from,
     progress,
+    read_params_json,
     sensitivities,
     table,
     to_json,
@@ -218,30 +218,16 @@ def _validation_params(a: argparse.Namespace) -> Any:
     if a.params is not None:
         from ..parameters import ClampParameters
 
-        try:
-            d = json.loads(Path(a.params).read_text())
-        except (OSError, ValueError) as exc:
-            raise InputError(f"{a.params}: cannot read identification JSON ({exc}).") from None
-        if isinstance(d, dict) and isinstance(d.get("parameters"), dict):
-            d = d["parameters"]  # what `magclamp parameters --json` writes
-        try:
-            mass = parse_quantity(a.mass, "mass", "--mass") if a.mass else float(d["mass"])
-            fk = (
-                parse_quantity(a.friction, "force", "--friction")
-                if a.friction != "0"
-                else float(d.get("friction_force", 0.0))
-            )
-            return ClampParameters(
-                mass=mass,
-                stiffness=float(d["stiffness"]),
-                damping=float(d["damping"]),
-                friction_force=fk,
-            )
-        except (KeyError, TypeError):
-            raise InputError(
-                f"{a.params}: not the JSON of magclamp identify or parameters (needs mass, "
-                "stiffness, damping)."
-            ) from None
+        d = read_params_json(a.params)
+        mass = parse_quantity(a.mass, "mass", "--mass") if a.mass else d["mass"]
+        fk = (
+            parse_quantity(a.friction, "force", "--friction")
+            if a.friction != "0"
+            else d.get("friction_force", 0.0)
+        )
+        return ClampParameters(
+            mass=mass, stiffness=d["stiffness"], damping=d["damping"], friction_force=fk
+        )
     if a.gap is not None:
         from ..magnets import paper_gap_parameters
 

@@ -4,14 +4,13 @@ from __future__ import annotations
 
 import argparse
 import io
-import json
 import math
 from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
 from ..units import parse_quantity
-from ._util import common, table, to_json
+from ._util import common, read_params_json, table, to_json
 from .planar import geometry_args, panel_args, planar_params
 
 
@@ -23,22 +22,14 @@ def _params(a: argparse.Namespace) -> tuple[Any, dict[str, str]]:
         raise InputError("give the panel (--panel 3mm) or a parameter file (--params FILE).")
     clamp = None
     if a.params is not None:
-        try:
-            d = json.loads(Path(a.params).read_text(encoding="utf-8"))
-            p = d.get("parameters", d)
-            clamp = ClampParameters(
-                mass=float(p["mass"]),
-                stiffness=float(p["stiffness"]),
-                damping=float(p["damping"]),
-                friction_force=float(p["friction_force"]),
-                static_friction_force=p.get("static_friction_force"),
-            )
-        except FileNotFoundError:
-            raise InputError(f"{a.params}: no such file.") from None
-        except (OSError, ValueError, KeyError, TypeError, AttributeError) as exc:
-            raise InputError(
-                f"{a.params}: not the JSON of `magclamp parameters --json` ({exc})."
-            ) from None
+        p = read_params_json(a.params)
+        clamp = ClampParameters(
+            mass=p["mass"],
+            stiffness=p["stiffness"],
+            damping=p["damping"],
+            friction_force=p.get("friction_force", 0.0),
+            static_friction_force=p.get("static_friction_force"),
+        )
     if a.model == "1d":
         if clamp is not None:
             return clamp, {"parameters": str(a.params)}
@@ -74,12 +65,6 @@ def cmd_follow(a: argparse.Namespace) -> str:
     )
     params, sources = _params(a)
     tol = parse_quantity(a.tolerance, "length", "--tolerance") if a.tolerance else None
-    outputs = [Path(p) for p in (a.out, a.plot) if p is not None]
-    if len(set(outputs)) < len(outputs) or Path(a.path) in outputs:
-        raise InputError("--out, --plot and the path must be three different files.")
-    for o in outputs:
-        if not (o.parent if str(o.parent) else Path(".")).is_dir():
-            raise InputError(f"{o}: folder {o.parent} does not exist.")
     res = follow(
         path,
         params,
@@ -96,7 +81,7 @@ def cmd_follow(a: argparse.Namespace) -> str:
     payloads: list[tuple[Path, bytes]] = []
     if a.out is not None:
         tr, sim = res.trajectory, res.simulation
-        slave = sim.pose if hasattr(sim, "pose") else _slave_1d(res)
+        slave = res.slave_pose
         buf = io.StringIO()
         np.savetxt(
             buf,
@@ -143,17 +128,6 @@ def cmd_follow(a: argparse.Namespace) -> str:
     if not d["converged"]:
         rows.append(("warning", "the simulation hit a limit or a friction solve failed", ""))
     return table(rows)
-
-
-def _slave_1d(res: Any) -> Any:
-    import numpy as np
-
-    tr, sim = res.trajectory, res.simulation
-    d = tr.pose[:, :2] - tr.pose[0, :2]
-    far = d[np.argmax(np.hypot(d[:, 0], d[:, 1]))]
-    u = far / np.hypot(*far)
-    xy = tr.pose[0, :2] + np.outer(sim.r2, u)
-    return np.column_stack([xy, np.zeros(tr.t.size)])
 
 
 def register(sub: Any) -> None:

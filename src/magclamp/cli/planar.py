@@ -225,7 +225,6 @@ def cmd_simulate_planar(a: argparse.Namespace) -> str:
     params, _ = planar_params(a)
     motion = planar_master(a)
     res = simulate_planar(params, motion.t, motion.pose)
-    outputs = [Path(p) for p in (a.out, a.plot) if p is not None]
     payloads: list[tuple[Path, bytes]] = []
     if a.out is not None:
         buf = io.StringIO()
@@ -242,11 +241,7 @@ def cmd_simulate_planar(a: argparse.Namespace) -> str:
         from ..report.figures import planar_figure, png_bytes
 
         payloads.append((Path(a.plot), png_bytes(planar_figure(res, title=motion.description))))
-    if len(set(outputs)) < len(outputs):
-        raise InputError("--out and --plot name the same file.")
-    for path in outputs:  # refuse before writing anything: no file without the other
-        if not (path.parent if str(path.parent) else Path(".")).is_dir():
-            raise InputError(f"{path}: folder {path.parent} does not exist.")
+    # the output names were checked before any work (cli.main: check_outputs)
     for path, data in payloads:
         write_atomic(path, data)
     summ = res.summary()

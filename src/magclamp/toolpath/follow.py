@@ -56,6 +56,8 @@ class FollowResult:
         ``mu_s N / K``, m.
     feed : float or None
         The feed the program ran at (None: its own F words).
+    direction : ndarray or None
+        The 1-D model's line (unit vector); None for the planar model.
     """
 
     trajectory: Trajectory
@@ -67,6 +69,18 @@ class FollowResult:
     max_feed_note: str
     dead_band: float
     feed: float | None
+    direction: NDArray[np.float64] | None = None
+
+    @property
+    def slave_pose(self) -> NDArray[np.float64]:
+        """The slave's pose (n, 3) in the plane, the 1-D slave placed on its line."""
+        sim = self.simulation
+        if isinstance(sim, PlanarResult):
+            return sim.pose
+        assert self.direction is not None
+        p0 = self.trajectory.pose[0, :2]
+        xy = p0 + np.outer(sim.r2, self.direction)
+        return np.column_stack([xy, np.zeros(xy.shape[0])])
 
     @property
     def max_error(self) -> float:
@@ -175,26 +189,34 @@ class FollowResult:
         return d
 
 
+def _line_direction(points: NDArray[np.float64], source: str) -> NDArray[np.float64]:
+    """The one direction all ``points`` lie along; refused for anything else."""
+    d = points - points[0]
+    far = d[np.argmax(np.hypot(d[:, 0], d[:, 1]))]
+    n = math.hypot(*far)
+    if n == 0:
+        raise InputError(f"{source}: the path does not move.")
+    u = far / n
+    off = np.abs(d[:, 0] * u[1] - d[:, 1] * u[0])
+    if off.max() > 1e-9:
+        raise InputError(
+            f"{source}: the 1-D model follows motion along one line only (this path "
+            f"leaves it by {off.max() * 1e3:.3g} mm); use the planar model."
+        )
+    return u
+
+
 def _direction_1d(path: Toolpath) -> NDArray[np.float64]:
-    """The one direction of a straight path; refused for anything else."""
-    pts = np.array(
-        [p for m in path if not isinstance(m, Dwell) for p in (m.start, m.end)], dtype=float
-    )
+    """The one direction of a straight program (no arcs)."""
     if any(isinstance(m, Arc) for m in path):
         raise InputError(
             f"{path.source}: the 1-D model follows straight paths only (this one has "
             "arcs); use the planar model."
         )
-    d = pts - pts[0]
-    far = d[np.argmax(np.hypot(d[:, 0], d[:, 1]))]
-    u = far / math.hypot(*far)
-    off = np.abs(d[:, 0] * u[1] - d[:, 1] * u[0])
-    if off.max() > 1e-9:
-        raise InputError(
-            f"{path.source}: the 1-D model follows moves along one line only (this path "
-            f"leaves it by {off.max() * 1e3:.3g} mm); use the planar model."
-        )
-    return u
+    pts = np.array(
+        [p for m in path if not isinstance(m, Dwell) for p in (m.start, m.end)], dtype=float
+    )
+    return _line_direction(pts, path.source)
 
 
 def _simulate(
@@ -265,7 +287,7 @@ def follow(
                 f"{path.source}: a time-stamped trajectory keeps its own timing; drop the feed."
             )
         tr = path
-        u = None if model == "planar" else _trajectory_direction(tr)
+        u = None if model == "planar" else _line_direction(tr.pose[:, :2], tr.source)
     else:
         tr = plan(path, feed=feed, **law)  # type: ignore[arg-type]
         u = None if model == "planar" else _direction_1d(path)
@@ -283,25 +305,11 @@ def follow(
         else:
             max_feed, note = _max_feed(path, params, u, law, tolerance, feed)
             max_feed = None if max_feed is None else float(max_feed)
-    return FollowResult(tr, model, sim, err, tolerance, max_feed, note, dead, feed)
+    return FollowResult(tr, model, sim, err, tolerance, max_feed, note, dead, feed, u)
 
 
 def _dead_1d(p: ClampParameters) -> float:
     return p.static_friction / p.stiffness
-
-
-def _trajectory_direction(tr: Trajectory) -> NDArray[np.float64]:
-    d = tr.pose[:, :2] - tr.pose[0, :2]
-    far = d[np.argmax(np.hypot(d[:, 0], d[:, 1]))]
-    n = math.hypot(*far)
-    if n == 0:
-        raise InputError(f"{tr.source}: the trajectory does not move.")
-    u = far / n
-    if np.abs(d[:, 0] * u[1] - d[:, 1] * u[0]).max() > 1e-9:
-        raise InputError(
-            f"{tr.source}: the 1-D model follows motion along one line only; use the planar model."
-        )
-    return u
 
 
 def _errors_at(
