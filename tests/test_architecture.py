@@ -27,6 +27,7 @@ FLOORS: dict[str, int] = {
             "parameters",
             "metrics",
             "paper",
+            "parallel",
         ],
         0,
     ),

@@ -261,3 +261,16 @@ def test_static_stiffness_eq8():
     d = static_stiffness(43.51, 3e-3, 0.67)  # the paper: 14503 N/m, omega_n = 147.13 rad/s
     assert d["stiffness"] == pytest.approx(14503.33, abs=0.01)
     assert d["omega_n"] == pytest.approx(147.13, abs=0.005)
+
+
+def test_hits_analysed_in_worker_processes_give_the_serial_result():
+    # a round trip between two ways of running the same analysis: every estimate, interval
+    # and warning bit for bit, in the order of the hits
+    p = ClampParameters(mass=MASS, stiffness=14967.0, damping=0.909, friction_force=0.05)
+    test = synth_impact(p, noise=0.01, seed=4, hits=4, duration=1.5, double_hit=0.05)
+    one = _identify(test, workers=1)
+    two = _identify(test, workers=2)
+    assert [h.estimate for h in one.hits] == [h.estimate for h in two.hits]
+    assert [h.impact for h in one.hits] == [h.impact for h in two.hits]
+    assert one.warnings == two.warnings and one.intervals == two.intervals
+    assert one.as_dict() == two.as_dict()

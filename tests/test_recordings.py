@@ -224,3 +224,63 @@ def test_tdms_channel_of_text_is_refused_in_one_line(tmp_path):
         )
     with pytest.raises(RecordingError, match="'note' holds text"):
         read_recording(path)
+
+
+def _cell_by_cell(text: str) -> dict[str, list[float]]:
+    """An independent reading: the standard library's csv module, one float() a cell."""
+    import csv
+    import io
+
+    rows = [r for r in csv.reader(io.StringIO(text)) if any(c.strip() for c in r)]
+    return {h: [float(r[j]) for r in rows[1:]] for j, h in enumerate(rows[0])}
+
+
+def test_csv_read_in_blocks_equals_the_cell_by_cell_reading(tmp_path, monkeypatch):
+    # blocks of ~200 characters: the 1 000 rows cross a block boundary dozens of times,
+    # with blank lines, quoted cells and CRLF endings on the way
+    import magclamp.recordings.delimited as delimited
+
+    monkeypatch.setattr(delimited, "BLOCK_CHARS", 200)
+    rng = np.random.default_rng(7)
+    lines = ["time,a,b"]
+    for i in range(1000):
+        a, b = (float(v) for v in rng.normal(size=2) * 10.0 ** rng.integers(-6, 6, size=2))
+        cell = f'"{a!r}"' if i % 97 == 0 else repr(a)
+        lines.append(f"{i * 1e-4!r},{cell},{b!r}")
+        if i % 131 == 0:
+            lines.append("")
+    text = "\r\n".join(lines) + "\r\n"
+    p = tmp_path / "r.csv"
+    p.write_bytes(text.encode())
+    rec = read_recording(p)
+    ref = _cell_by_cell(text)
+    assert rec.t.tolist() == ref["time"]  # the same floats, bit for bit
+    assert rec.channels["a"].tolist() == ref["a"]
+    assert rec.channels["b"].tolist() == ref["b"]
+
+
+@pytest.mark.parametrize(
+    ("body", "message"),
+    [
+        ("0,1\n0.1,2\n0.2,x\n", "row 4, column 'a': 'x' is not a number"),
+        ("0,1\n0.1,2\n\n0.1,3\n", "time not strictly increasing at row 5"),
+        ("0,1\n0.1,2\n0.2,inf\n", "row 4, column 'a': 'inf' is not finite"),
+        ("0,1\n0.1,2,3\n", "row 3 has 3 cells, the header 2"),
+    ],
+)
+def test_csv_errors_name_the_line_of_the_file_in_any_block(tmp_path, monkeypatch, body, message):
+    # the line as an editor numbers it (the header is line 1, blank lines count), found
+    # again by the careful reader after the fast one gave up on its block
+    import magclamp.recordings.delimited as delimited
+
+    monkeypatch.setattr(delimited, "BLOCK_CHARS", 8)
+    p = tmp_path / "bad.csv"
+    p.write_text("time,a\n" + body)
+    with pytest.raises(RecordingError, match=message):
+        read_recording(p)
+
+
+def test_channel_in_si_is_handed_out_read_only_not_copied():
+    rec = Recording(np.arange(4.0), {"a": np.ones(4)}, {"a": ""}, "x")
+    _, a = channel_si(rec, "a", "acceleration", check_clipping=False)
+    assert np.shares_memory(a, rec.channels["a"]) and not a.flags.writeable

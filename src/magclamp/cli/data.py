@@ -91,14 +91,16 @@ def cmd_identify(a: argparse.Namespace) -> str:
             rows,
         )
         return text + "".join(f"\nerror: {e}" for e in errors)  # each whole, per file
+    show = not a.quiet and sys.stderr.isatty()  # bars for a long file, quiet in a pipe
     res = identify(
-        read_recording(path, fs=fs),
+        read_recording(path, fs=fs, progress=show),
         mass,
         channel=a.channel,
         hammer=a.hammer,
         sensitivity=sens,
         hammer_sensitivity=hsens,
         method=a.method,
+        progress=show,
         **modal,
     )
     if a.plot is not None:

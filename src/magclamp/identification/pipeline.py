@@ -407,6 +407,8 @@ def identify(
     guard: float = 3e-3,
     mode: int | None = None,
     band: tuple[float, float] | None = None,
+    progress: bool = False,
+    workers: int | None = None,
 ) -> IdentificationResult:
     """Identify natural frequency, damping, stiffness and friction from impact tests.
 
@@ -436,6 +438,12 @@ def identify(
         Which mode to identify, 1-based by frequency, when the recording has several.
     band : (float, float), optional
         Or the band (Hz) that holds it.
+    progress : bool
+        A progress bar over the hits on stderr (tqdm).
+    workers : int, optional
+        Local processes that analyse the hits of a long recording side by side (default
+        one a core for the friction-aware methods from :data:`PARALLEL_HITS` hits on;
+        1: here, one after the other). The results are the same either way.
 
     Returns
     -------
@@ -462,24 +470,15 @@ def identify(
         _, force = channel_si(
             rec, hammer, "force", sensitivity=hammer_sensitivity, check_clipping=False
         )
-        force -= float(np.mean(force[: max(8, int(pre_trigger * rec.fs))]))  # our copy
+        force = force - float(np.mean(force[: max(8, int(pre_trigger * rec.fs))]))
     impacts = locate_impacts(rec, acc, force, pre_trigger=pre_trigger)
     windows = hit_windows(rec, acc, force, impacts, pre_trigger=pre_trigger, guard=guard)
 
     def run(ws: list[HitWindow], extra: list[str]) -> IdentificationResult:
-        hits, notes = [], list(extra)
         share = 0.5 if extra else 0.05  # extra: the mode isolated by a band-pass
-        for w in ws:
-            hit, hit_notes = analyse_hit(
-                w,
-                m,
-                method=method,
-                integration=integration,
-                source=rec.source,
-                friction_share=share,
-            )
-            hits.append(hit)
-            notes += hit_notes
+        kw = {"method": method, "integration": integration, "source": rec.source}
+        hits, notes = _analyse_all(ws, m, share, kw, progress=progress, workers=workers)
+        notes = list(extra) + notes
         return combine_hits(
             hits, m, method=method, warnings=notes, integration=integration, source=rec.source
         )
@@ -532,6 +531,74 @@ def identify(
             f"beyond what {rec.fs:g} Hz sampling can hold."
         )
     return res
+
+
+#: From this many hits on, ``"auto"`` and ``"all"`` analyse them in several processes.
+PARALLEL_HITS = 16
+
+_FORKED: tuple[list[HitWindow], float, float, dict[str, Any]] | None = None
+
+
+def _analyse_forked(i: int) -> tuple[Estimate, dict[str, Estimate | str], list[str]]:
+    """One hit in a forked worker: the windows were inherited, only the answer travels."""
+    assert _FORKED is not None
+    ws, mass, share, kw = _FORKED
+    hit, notes = analyse_hit(ws[i], mass, friction_share=share, **kw)
+    return hit.estimate, hit.others, notes
+
+
+def _analyse_all(
+    ws: list[HitWindow],
+    mass: float,
+    share: float,
+    kw: dict[str, Any],
+    *,
+    progress: bool,
+    workers: int | None,
+) -> tuple[list[HitResult], list[str]]:
+    """Every hit through :func:`analyse_hit`, in order, here or in forked processes.
+
+    Workers are forked (the windows inherited, not pickled) while that is safe
+    (:func:`magclamp.parallel.start_method`); each returns its estimates and notes, and
+    the hit is assembled here around the parent's own arrays.
+    """
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    from threadpoolctl import threadpool_limits
+    from tqdm import tqdm
+
+    from ..parallel import cpu_count, start_method
+
+    global _FORKED
+    slow = kw["method"] in ("auto", "all")
+    if workers is None:
+        workers = cpu_count() if slow and len(ws) >= PARALLEL_HITS else 1
+    n = min(max(int(workers), 1), len(ws))
+    bar = tqdm(total=len(ws), desc="hits", unit="hit", disable=not progress, leave=False)
+    answers: list[tuple[Estimate, dict[str, Estimate | str], list[str]]] = []
+    # one BLAS thread: the fits' tall Jacobians (a window by 6) ran 1.6x slower with
+    # OpenBLAS's threads than with one, and forked workers inherit the limit
+    with bar, threadpool_limits(limits=1, user_api="blas"):
+        if n > 1 and start_method() == "fork":
+            _FORKED = (ws, mass, share, kw)
+            try:
+                with ProcessPoolExecutor(n, mp_context=mp.get_context("fork")) as pool:
+                    for a in pool.map(_analyse_forked, range(len(ws)), chunksize=2):
+                        answers.append(a)
+                        bar.update()
+            finally:
+                _FORKED = None
+        else:
+            for w in ws:
+                hit, notes = analyse_hit(w, mass, friction_share=share, **kw)
+                answers.append((hit.estimate, hit.others, notes))
+                bar.update()
+    hits, notes = [], []
+    for w, (est, others, hit_notes) in zip(ws, answers, strict=True):
+        hits.append(HitResult(w.impact, est, others, w.t, w.acceleration, w.start))
+        notes += hit_notes
+    return hits, notes
 
 
 def _name_other_modes(res: IdentificationResult, w: HitWindow) -> None:

@@ -113,9 +113,9 @@ def find_impacts(
     """
     n_pre = max(8, force.size // 20)
     sigma = float(np.std(force[:n_pre]))
-    peak_all = float(np.max(np.abs(force)))
+    peak_all = max(float(np.max(force)), -float(np.min(force)))  # no |force| copy of an hour
     level = threshold if threshold is not None else max(8 * sigma, 0.05 * peak_all)
-    above = np.abs(force) > level
+    above = (force > level) | (force < -level)
     if peak_all == 0.0 or not above.any():
         raise RecordingError("no impact found on the hammer channel.")
     edges = np.flatnonzero(np.diff(np.r_[False, above, False].astype(np.int8)))

@@ -220,6 +220,7 @@ def channel_si(
     Returns
     -------
     name, samples : str, ndarray
+        A new array, or a read-only view of the channel when it is in SI already.
     """
     import pint
 
@@ -233,8 +234,9 @@ def channel_si(
                 f"{rec.source}: channel {key!r} is in {unit!r}, not volts; drop the sensitivity."
             )
         out = x / sensitivity
-    elif not unit:
-        out = x.copy()
+    elif not unit:  # SI already: the samples themselves, read-only (no copy of an hour)
+        out = x.view()
+        out.flags.writeable = False
     elif unit.lower() in ("v", "volt", "volts"):
         raise RecordingError(f"{rec.source}: channel {key!r} is in volts; give its sensitivity.")
     else:

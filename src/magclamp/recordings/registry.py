@@ -34,11 +34,13 @@ class Format:
     suffixes: tuple[str, ...]
     reader: Reader
     writer: Writer | None = None
+    #: The reader takes ``progress=`` (a bar while it reads a long file).
+    shows_progress: bool = False
 
 
 #: Every format magclamp reads, in the order error messages list them.
 FORMATS: tuple[Format, ...] = (
-    Format("CSV", (".csv",), read_csv, write_csv),
+    Format("CSV", (".csv",), read_csv, write_csv, shows_progress=True),
     Format("NI TDMS", (".tdms",), read_tdms, write_tdms),
     Format("UFF 58", (".uff", ".unv"), read_uff, write_uff),
     Format("MATLAB", (".mat",), read_mat, write_mat),
@@ -61,7 +63,9 @@ def format_for(path: Path) -> Format | None:
     return next((f for f in FORMATS if ext in f.suffixes), None)
 
 
-def read_recording(path: Path | str, *, fs: float | None = None) -> Recording:
+def read_recording(
+    path: Path | str, *, fs: float | None = None, progress: bool = False
+) -> Recording:
     """Read a recording, the format chosen by the file's extension.
 
     Parameters
@@ -71,6 +75,8 @@ def read_recording(path: Path | str, *, fs: float | None = None) -> Recording:
         ``.lvm``).
     fs : float, optional
         Sample rate in Hz, for files without a time base.
+    progress : bool
+        A progress bar on stderr while a long text file is read (CSV).
 
     Returns
     -------
@@ -95,6 +101,8 @@ def read_recording(path: Path | str, *, fs: float | None = None) -> Recording:
         raise RecordingError(
             f"{p}: unknown format {p.suffix.lower()!r}; expected {', '.join(SUFFIXES)}."
         )
+    if fmt.shows_progress:
+        return fmt.reader(p, fs=fs, progress=progress)
     return fmt.reader(p, fs=fs)
 
 

@@ -3,7 +3,7 @@
 :func:`read_spec` checks a specification before any work; :func:`run` evaluates its cases
 serially, in local processes or on a Dask cluster, with the same batches and the same
 results; the results go to zarr (resumable) or netCDF. Needs the ``distributed`` extra
-(xarray, zarr, dask, distributed, netCDF4, tqdm).
+(xarray, zarr, dask, distributed, netCDF4).
 """
 
 from __future__ import annotations

@@ -23,11 +23,12 @@ from numpy.typing import NDArray
 
 from .. import __version__
 from ..errors import InputError
+from ..parallel import start_method
 from ..units import SI_UNITS
 from .cases import evaluate
 from .spec import SweepSpec, _kind_of
 
-__all__ = ["ENGINES", "Batch", "batches", "run", "start_method"]
+__all__ = ["ENGINES", "Batch", "batches", "run"]
 
 ENGINES = ("serial", "processes", "dask")
 SPAWN_HINT = (
@@ -151,26 +152,6 @@ def _serial(spec: SweepSpec, todo: list[Batch], workers: int) -> Iterator[tuple[
         yield b, evaluate(spec, b.indices)
 
 
-def start_method() -> str:
-    """``"fork"`` while numba's threading layer is not running here, else ``"spawn"``.
-
-    Forked workers inherit the imported modules and compiled kernels (no start-up cost),
-    but forking after the OpenMP or workqueue layer has started is unsafe; spawned
-    workers start a fresh interpreter (and need the caller's ``__main__`` guard).
-    """
-    import multiprocessing as mp
-
-    import numba
-
-    if "fork" not in mp.get_all_start_methods():
-        return "spawn"
-    try:
-        numba.threading_layer()
-    except ValueError:  # "Threading layer is not initialized"
-        return "fork"
-    return "spawn"
-
-
 def _processes(spec: SweepSpec, todo: list[Batch], workers: int) -> Iterator[tuple[Batch, dict]]:
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -281,8 +262,9 @@ def run(
     Notes
     -----
     Local worker processes are forked while numba's threading layer has not started in
-    this process (:func:`start_method`), else spawned, as Dask's always are: a script
-    running the ``processes`` or ``dask`` engine should guard its entry point with
+    this process (:func:`magclamp.parallel.start_method`), else spawned, as Dask's
+    always are: a script running the ``processes`` or ``dask`` engine should guard its
+    entry point with
     ``if __name__ == "__main__":``.
     """
     import xarray as xr
