@@ -1,8 +1,13 @@
-"""Identification of one hour of two-channel 10 kHz data (36 M samples a channel).
+"""Identification of long recordings: an hour of TDMS and 2 000 s of CSV, both at 10 kHz.
 
 A synthetic TDMS recording of 900 hammer hits (one every 4 s) is written once; a child
 process then reads and identifies it, printing its wall time and peak memory (RSS) beside
 the size of the data, so the figure covers reading and analysis only.
+
+Then a CSV of 2e7 rows (time, hammer, slave; 500 hits) as ``write_csv`` formats it:
+``magclamp identify`` on it (the friction-aware ``auto``, every hit) against what a user
+would otherwise write, ``numpy.loadtxt`` and ``pandas.read_csv`` of the whole file, each
+in a child of its own for its peak memory.
 """
 
 from __future__ import annotations
@@ -47,6 +52,86 @@ test = synth_impact(p, duration=4.0, hits=900, noise=0.01, seed=1)
 write_recording(test.recording, Path(sys.argv[1]))
 print(json.dumps({"samples": int(test.recording.t.size), "omega_n": p.omega_n}))
 """
+
+
+CSV_WRITER = r"""
+import json, sys
+import numpy as np
+from magclamp import ClampParameters
+from magclamp.synth import synth_impact
+p = ClampParameters(mass=0.67, stiffness=14967.0, damping=0.909)
+rec = synth_impact(p, duration=4.0, hits=int(sys.argv[2]), noise=0.01, seed=1).recording
+names = list(rec.channels)
+with open(sys.argv[1], "w") as fh:  # write_csv's layout, a million rows at a time
+    fh.write(",".join(["time"] + [f"{k} [{rec.units[k]}]" for k in names]) + "\n")
+    for i in range(0, rec.t.size, 1_000_000):
+        cols = [rec.t[i : i + 1_000_000]] + [rec.channels[k][i : i + 1_000_000] for k in names]
+        np.savetxt(fh, np.column_stack(cols), delimiter=",", fmt="%.9g")
+print(json.dumps({"samples": int(rec.t.size)}))
+"""
+
+CSV_CHILD = r"""
+import json, resource, sys, time
+how, path = sys.argv[1], sys.argv[2]
+t0 = time.perf_counter()
+if how == "magclamp":
+    from magclamp.identification import identify
+    from magclamp.recordings import read_recording
+    rec = read_recording(path)
+    t_read = time.perf_counter() - t0
+    res = identify(rec, 0.67, hammer="hammer", channel="slave",
+                   sensitivity=10e-3 / 9.80665, hammer_sensitivity=0.23e-3)
+    out = {"hits": len(res.hits), "omega_n": res.omega_n}
+elif how == "loadtxt":
+    import numpy as np
+    data = np.loadtxt(path, delimiter=",", skiprows=1)
+    t_read = time.perf_counter() - t0
+    out = {"rows": int(data.shape[0])}
+else:
+    import pandas as pd
+    data = pd.read_csv(path).to_numpy()
+    t_read = time.perf_counter() - t0
+    out = {"rows": int(data.shape[0])}
+out.update(read=t_read, wall=time.perf_counter() - t0,
+           peak_rss=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024)
+print(json.dumps(out))
+"""
+
+
+def child(code: str, *args: str) -> dict:
+    out = subprocess.run(
+        [sys.executable, "-c", code, *args], capture_output=True, text=True, check=True
+    )
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def bench_csv(tmp: Path, hits: int = 500) -> None:
+    path = tmp / "long.csv"
+    t0 = time.perf_counter()
+    n = child(CSV_WRITER, str(path), str(hits))["samples"]
+    size = path.stat().st_size
+    samples = 3 * n * 8  # time and two channels as float64
+    print(
+        f"CSV of {n} rows, {size / 2**20:.0f} MiB of text, {samples / 2**20:.0f} MiB as "
+        f"float64 (written in {time.perf_counter() - t0:.1f} s)"
+    )
+    r = child(CSV_CHILD, "magclamp", str(path))
+    print(
+        f"  magclamp identify (auto, {r['hits']} hits): wall {r['wall']:.1f} s (read "
+        f"{r['read']:.1f} s), peak memory {r['peak_rss'] / 2**20:.0f} MiB = "
+        f"{r['peak_rss'] / size:.2f}x the file, {r['peak_rss'] / samples:.2f}x its samples"
+    )
+    for how in ("loadtxt", "pandas"):
+        try:
+            p = child(CSV_CHILD, how, str(path))
+        except subprocess.CalledProcessError as exc:
+            print(f"  {how}: failed ({exc.stderr.strip().splitlines()[-1]})")
+            continue
+        print(
+            f"  {how} of the whole file: read {p['read']:.1f} s = {p['read'] / r['read']:.2f}x "
+            f"magclamp's read, peak memory {p['peak_rss'] / 2**20:.0f} MiB = "
+            f"{p['peak_rss'] / r['peak_rss']:.2f}x magclamp's read and identification"
+        )
 
 
 def run(path: Path, method: str, nhits: int = 0) -> dict:
@@ -98,3 +183,5 @@ def main() -> None:
 
 if __name__ == "__main__":
     main()
+    with tempfile.TemporaryDirectory() as d:
+        bench_csv(Path(d))

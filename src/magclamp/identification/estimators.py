@@ -200,10 +200,20 @@ def hilbert(
             if np.any(np.diff(sel) > 1)
             else sel
         )
-    if sel.size < 32:
-        raise RecordingError("the decay is too short for a Hilbert envelope.")
+    cycles = float((t[sel[-1]] - t[sel[0]]) * f0) if sel.size else 0.0
+    if sel.size < 32 or cycles < 3:
+        raise RecordingError(
+            f"the decay is too short for a Hilbert envelope ({cycles:.1f} cycles above a "
+            "tenth of its peak; it needs 3): a frictional stop? Use --method auto."
+        )
     (slope, _), cs = np.polyfit(t[sel], np.log(env[sel]), 1, cov=True)
     (wd, _), cw = np.polyfit(t[sel], ph[sel], 1, cov=True)
+    if not 0.8 < wd / (2 * math.pi * f0) < 1.25:  # the band-pass keeps 0.6-1.4 f0
+        raise RecordingError(
+            f"the Hilbert phase turns at {wd / (2 * math.pi):.4g} Hz, outside the band "
+            f"around the spectrum's peak at {f0:.4g} Hz: the signal is not one decaying "
+            "sinusoid. Use --method auto."
+        )
     # the samples are correlated over about one period: inflate the variances
     corr = (f0 * (t[1] - t[0])) ** -1
     cov = np.diag([cw[0, 0], cs[0, 0]]) * corr
