@@ -70,6 +70,20 @@ class ClampParameters:
         if self.static_friction_force is not None:
             # None stays None ("equal to the kinetic"), so with_(friction_force=...) follows
             object.__setattr__(self, "static_friction_force", fs)
+        # each value may be finite while what they make is not (1e-235 kg on 1e73 N/m):
+        # refuse rather than hand out an infinite frequency or a damping ratio of 0/0
+        if not (0.0 < k * m < math.inf and 0.0 < k / m < math.inf):
+            raise ParameterError(
+                f"mass {m!r} kg and stiffness {k!r} N/m give no finite natural frequency "
+                "or damping ratio; check their units."
+            )
+        derived = (self.omega_n, self.zeta, self.dead_band, self.breakaway_amplitude)
+        if not all(math.isfinite(v) for v in derived):
+            raise ParameterError(
+                f"these parameters give a non-finite frequency, damping ratio or dead band "
+                f"(omega_n {derived[0]!r}, zeta {derived[1]!r}, F_k/K {derived[2]!r}); check "
+                "their units."
+            )
 
     @property
     def static_friction(self) -> float:

@@ -174,6 +174,7 @@ def synth_hand(
     noise: float = 0.01,
     sensitivity: float = 10e-3 / STANDARD_GRAVITY,
     seed: int = 0,
+    integrator: str = "kernel",
 ) -> HandTest:
     """Synthesise the paper's validation test: the master pushed and pulled by hand.
 
@@ -193,12 +194,18 @@ def synth_hand(
         V per m/s^2 of both accelerometers (default 10 mV/g).
     seed : int
         Seed of the motion and the noise.
+    integrator : {"kernel", "reference"}
+        Who moves the slave: the exact stick-slip kernel (default, milliseconds), or the
+        independent event-driven ``solve_ivp`` integrator (seconds), for evidence that
+        a model explains a recording that its own code did not make.
 
     Returns
     -------
     HandTest
         Channels ``master`` and ``slave`` in volts, and the true displacements.
     """
+    if integrator not in ("kernel", "reference"):
+        raise InputError(f"`integrator` must be 'kernel' or 'reference'; got {integrator!r}.")
     from scipy import signal
 
     from .slave.motions import hand_motion
@@ -211,8 +218,23 @@ def synth_hand(
     r1 *= amplitude / float(np.max(np.abs(r1)))
     v1 = np.gradient(r1, mm.t)  # the motion is smooth at fs: central differences suffice
     a1 = np.gradient(v1, mm.t)
-    res = simulate(params, mm.t, r1, "coulomb")
-    a2 = res.acceleration(v1)
+    if integrator == "kernel":
+        res = simulate(params, mm.t, r1, "coulomb")
+        r2, a2 = res.r2, res.acceleration(v1)
+    else:
+        from .slave._reference import simulate_reference
+
+        ref = simulate_reference(params, mm.t, r1, rtol=1e-10, atol=1e-13)
+        assert ref.modes is not None
+        r2 = ref.r2
+        # Newton's law at each sample: the spring, the damper and the friction of the
+        # state the integrator reached there; a stuck slave moves with the master
+        slip = (
+            params.stiffness * (r1 - r2)
+            + params.damping * (v1 - ref.v2)
+            - ref.modes * params.friction_force
+        ) / params.mass
+        a2 = np.where(ref.modes == 0, a1, slip)
     rng = np.random.default_rng(seed + 1)
 
     def sensor(a: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -225,4 +247,4 @@ def synth_hand(
         {"master": "V", "slave": "V"},
         "synthetic hand-driven test",
     )
-    return HandTest(rec, params, sensitivity, r1, res.r2)
+    return HandTest(rec, params, sensitivity, r1, r2)

@@ -470,7 +470,9 @@ def identify(
         _, force = channel_si(
             rec, hammer, "force", sensitivity=hammer_sensitivity, check_clipping=False
         )
-        force = force - float(np.mean(force[: max(8, int(pre_trigger * rec.fs))]))
+        base = float(np.mean(force[: max(8, int(pre_trigger * rec.fs))]))
+        # in place on our own copy (volts converted); a view of the file's channel is new
+        force = np.subtract(force, base, out=force if force.flags.writeable else None)
     impacts = locate_impacts(rec, acc, force, pre_trigger=pre_trigger)
     windows = hit_windows(rec, acc, force, impacts, pre_trigger=pre_trigger, guard=guard)
 

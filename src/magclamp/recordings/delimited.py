@@ -160,7 +160,8 @@ def _read(fh: io.TextIOWrapper, src: str, fs: float | None, progress: bool) -> R
             lines = fh.readlines(BLOCK_CHARS)
             if not lines:
                 break
-            bar.update(sum(map(len, lines)))
+            done = fh.buffer.tell()  # bytes taken from the file so far (O(1))
+            bar.update(done - bar.n)
             start = line_no + 1
             line_no += len(lines)
             if delim != ",":
@@ -180,7 +181,7 @@ def _read(fh: io.TextIOWrapper, src: str, fs: float | None, progress: bool) -> R
                     )
                 last_t = float(tt[-1])
             if cols is None:  # the capacity from the first block's line length
-                per_line = max(1.0, sum(map(len, lines)) / max(arr.shape[0], 1))
+                per_line = max(1.0, done / max(line_no, 1))
                 cols = _Columns(len(names), int(size / per_line * 1.05) + 16)
             cols.append(arr)
     data = cols.finish() if cols is not None else [np.empty(0) for _ in names]

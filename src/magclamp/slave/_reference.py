@@ -27,6 +27,8 @@ class ReferenceResult:
     stuck: NDArray[np.bool_]
     event_times: NDArray[np.float64]
     event_kinds: NDArray[np.int8]
+    #: The state at each sample: 0 stuck, +1 or -1 slipping forward or back.
+    modes: NDArray[np.int8] | None = None
 
 
 def simulate_reference(
@@ -49,7 +51,7 @@ def simulate_reference(
     fk, fs = params.friction_force, params.static_friction
     x, v = float(r1[0]), 0.0
     mode = 0
-    xs, vs, st = [x], [v], [True]
+    xs, vs, st, md = [x], [v], [True], [0]
     ev_t: list[float] = []
     ev_k: list[int] = []
     for i in range(t.size - 1):
@@ -124,6 +126,7 @@ def simulate_reference(
         xs.append(x)
         vs.append(v)
         st.append(mode == 0)
+        md.append(mode)
     return ReferenceResult(
         np.asarray(t, float),
         np.array(xs),
@@ -131,4 +134,5 @@ def simulate_reference(
         np.array(st),
         np.array(ev_t),
         np.array(ev_k, dtype=np.int8),
+        np.array(md, dtype=np.int8),
     )

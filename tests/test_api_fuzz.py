@@ -1,0 +1,328 @@
+"""Fuzzing the Python API (issue 10): every input is answered or refused, never mistaken.
+
+Each property draws inputs a user could hand over, sensible or not, and demands one of two
+outcomes: a result whose numbers are finite and consistent, or a
+:class:`~magclamp.errors.MagclampError` (an ``InputError``: the CLI turns it into one line
+and exit status 2). Any other exception (``ZeroDivisionError``, ``IndexError``, numpy's
+warnings, which the test run turns into errors) is a bug the fuzzer reports with its
+smallest example. The oracles are the API's own contracts: the refusal type, finiteness,
+a quantity's round trip through its unit, and a bad byte never reaching a result.
+
+Found by it and mended: ``ClampParameters(mass=2e-235, stiffness=2e-235)`` was accepted and
+its damping ratio raised ZeroDivisionError (now refused, as is an infinite frequency).
+Run with ``--hypothesis-show-statistics`` to see the share of answers and refusals.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, assume, event, given, settings
+from hypothesis import strategies as st
+
+from magclamp import ClampParameters, simulate, steady_state
+from magclamp.errors import InputError, MagclampError
+from magclamp.recordings import SUFFIXES, read_recording
+from magclamp.sweep import parse_spec
+from magclamp.toolpath import parse_gcode
+from magclamp.units import parse_quantity
+
+FUZZ = settings(
+    max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+
+# any float a user or a bad file could produce: signs, zero, denormals, huge, nan, inf
+any_float = st.floats(allow_nan=True, allow_infinity=True, width=64)
+plausible = st.floats(1e-6, 1e6)
+
+UNITS = {  # kind -> (unit text, SI per unit): the round trip's expected factor
+    "length": [("m", 1.0), ("mm", 1e-3), ("um", 1e-6), ("in", 0.0254)],
+    "mass": [("kg", 1.0), ("g", 1e-3), ("lb", 0.45359237)],
+    "force": [("N", 1.0), ("kN", 1e3), ("lbf", 4.4482216152605)],
+    "frequency": [("Hz", 1.0), ("kHz", 1e3), ("rpm", 1 / 60)],
+    "time": [("s", 1.0), ("ms", 1e-3), ("min", 60.0)],
+}
+
+
+quantity_text = st.one_of(
+    st.text(max_size=30),
+    st.builds(  # what people type: signs, exponents, commas, spaces, any unit of any kind
+        lambda x, sep, u: f"{x}{sep}{u}",
+        st.one_of(
+            st.floats(allow_nan=True, allow_infinity=True).map(repr),
+            st.sampled_from(["2,54", "1e400", "-0", ".5", "1e-400", "3.", "1_000"]),
+        ),
+        st.sampled_from(["", " ", "  "]),
+        st.sampled_from(
+            [u for us in UNITS.values() for u, _ in us]
+            + ["", "N/m", "rad/s", "g", "m/min", "degC", "kg**9**9", "%"]
+        ),
+    ),
+)
+
+
+@FUZZ
+@given(quantity_text, st.sampled_from(sorted(UNITS)))
+def test_any_quantity_text_is_read_or_refused_in_one_input_error(text, kind):
+    try:
+        v = parse_quantity(text, kind, "--x")
+    except InputError as exc:
+        event("refused")
+        assert "\n" not in str(exc) and str(exc)
+        return
+    event("read")
+    assert isinstance(v, float) and math.isfinite(v)
+
+
+@FUZZ
+@given(
+    st.floats(1e-9, 1e9),
+    st.sampled_from([(k, u, f) for k, us in UNITS.items() for u, f in us]),
+)
+def test_a_number_with_its_unit_round_trips_to_si(x, kind_unit):
+    # the oracle: the unit's definition (NIST SP 811 factors), not the parser's code
+    kind, unit, factor = kind_unit
+    v = parse_quantity(f"{x!r}{unit}", kind, "--x")
+    assert v == pytest.approx(x * factor, rel=1e-12)
+
+
+@FUZZ
+@given(any_float, any_float, any_float, any_float)
+def test_clamp_parameters_are_valid_or_refused(m, k, c, fk):
+    try:
+        p = ClampParameters(mass=m, stiffness=k, damping=c, friction_force=fk)
+    except InputError:
+        event("refused")
+        return
+    event("valid")
+    for v in (p.mass, p.stiffness, p.damping, p.friction_force, p.omega_n, p.zeta):
+        assert math.isfinite(v) and v >= 0
+    assert p.mass > 0 and p.stiffness > 0
+
+
+@FUZZ
+@given(
+    plausible,
+    plausible,
+    st.floats(0.0, 1e3),
+    st.floats(0.0, 1e3),
+    st.integers(2, 400),
+    st.floats(1e-6, 10.0),
+    st.floats(-1e3, 1e3),
+    st.sampled_from(["coulomb", "linear", "equivalent"]),
+)
+def test_simulate_answers_finitely_or_refuses(m, k, c, fk, n, dt, amp, model):
+    try:
+        p = ClampParameters(mass=m, stiffness=k, damping=c, friction_force=fk)
+    except InputError:
+        return
+    t = np.arange(n) * dt
+    r1 = amp * np.sin(2 * np.pi * t / (t[-1] + dt))
+    try:
+        res = simulate(p, t, r1, model, amplitude=abs(amp) + 1e-3, frequency=1 / (n * dt))
+    except MagclampError:
+        event("refused")
+        return
+    event("simulated")
+    assert res.t.shape == (n,) and res.r2.shape == (n,)
+    assert np.isfinite(res.r2).all() and np.isfinite(res.v2).all()
+
+
+@FUZZ
+@given(st.integers(0, 4), st.floats(0.0, 1e300), st.sampled_from(["nan", "inf", "dup", "back"]))
+def test_simulate_refuses_a_broken_time_grid(i, x, how):
+    p = ClampParameters(mass=0.67, stiffness=14967.0, damping=0.909, friction_force=1.0)
+    t = np.linspace(0.0, 0.01, 6)
+    t[i + 1] = {"nan": math.nan, "inf": math.inf, "dup": t[i], "back": t[i] - 1e-3 - x}[how]
+    with pytest.raises(InputError):
+        simulate(p, t, np.zeros(6))
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.floats(1e-9, 1e9), st.floats(1e-12, 1e12), st.floats(0.0, 100.0))
+def test_steady_state_answers_finitely_or_refuses(amplitude, frequency, fk):
+    p = ClampParameters(mass=0.67, stiffness=14967.0, damping=0.909, friction_force=fk)
+    try:
+        s = steady_state(p, amplitude, frequency, simulate=False)
+    except MagclampError:
+        event("refused")
+        return
+    event(f"answered: {s.regime}")
+    d = s.as_dict()
+    assert isinstance(s.converged, bool)
+    for key in ("amplitude_exact", "amplitude_equivalent", "phase_equivalent", "max_lag"):
+        v = d[key]
+        assert v is None or math.isfinite(v), (key, v)
+
+
+@FUZZ
+@given(st.binary(max_size=400), st.sampled_from(sorted(SUFFIXES)))
+def test_any_bytes_are_a_recording_or_refused_in_one_line(tmp_path_factory, data, suffix):
+    path = tmp_path_factory.mktemp("fuzz") / f"r{suffix}"
+    path.write_bytes(data)
+    try:
+        rec = read_recording(path, fs=1000.0)
+    except InputError as exc:  # RecordingError is one
+        event("refused")
+        assert "\n" not in str(exc).strip()
+        assert path.read_bytes() == data  # the input left as it was
+        return
+    assert np.isfinite(rec.t).all() and (np.diff(rec.t) > 0).all()
+    assert all(np.isfinite(x).all() and x.size == rec.t.size for x in rec.channels.values())
+
+
+csv_cell = st.one_of(
+    st.floats(-1e6, 1e6).map(repr),
+    st.floats(allow_nan=True, allow_infinity=True).map(repr),
+    st.sampled_from(["", " ", "1,5", "x", "1e999", "-0", '"2"', "0x1", "1_0", " 3 "]),
+)
+csv_row = st.one_of(
+    st.tuples(st.floats(0, 1e3).map(repr), csv_cell).map(list),
+    st.lists(csv_cell, min_size=1, max_size=3),
+)
+
+
+@FUZZ
+@given(
+    st.one_of(
+        st.lists(csv_row, max_size=8),
+        # mostly well-formed rows, the time sorted: what reaches the channel checks
+        st.lists(st.tuples(st.floats(0, 1e3), csv_cell), min_size=2, max_size=8).map(
+            lambda rs: [[repr(t), c] for t, c in sorted(rs)]
+        ),
+    )
+)
+def test_any_csv_table_is_read_exactly_or_refused(tmp_path_factory, rows):
+    path = tmp_path_factory.mktemp("fuzz") / "r.csv"
+    text = "time,a\n" + "".join(",".join(r) + "\n" for r in rows)
+    path.write_text(text)
+    try:
+        rec = read_recording(path)
+    except InputError:
+        event("refused")
+        return
+    event("read")
+    # the oracle: Python's own float() of every kept cell, in the file's order
+    kept = [r for r in rows if any(c.strip() for c in r)]
+    assume(all(len(r) == 2 for r in kept))
+    assert rec.t.tolist() == [float(r[0].strip('"')) for r in kept]
+    assert rec.channels["a"].tolist() == [float(r[1].strip('"')) for r in kept]
+
+
+gcode_word = st.builds(
+    lambda letter, value: f"{letter}{value}",
+    st.sampled_from(list("GXYZIJRFNMSTP")),
+    st.one_of(st.integers(-5, 100).map(str), st.floats(-1e4, 1e4).map(lambda v: f"{v:.3f}")),
+)
+
+
+@FUZZ
+@given(st.lists(st.lists(gcode_word, max_size=5).map(" ".join), max_size=12))
+def test_any_gcode_is_a_toolpath_or_refused_naming_the_line(lines):
+    text = "\n".join(["G21 G90 F1000", *lines])
+    try:
+        tp = parse_gcode(text, source="fuzz.nc")
+    except InputError as exc:
+        event("refused")
+        assert str(exc).startswith("fuzz.nc:") and "\n" not in str(exc)
+        return
+    event("parsed")
+    assert math.isfinite(tp.length) and tp.length >= 0
+
+
+VALID_SPEC = {
+    "clamp": {
+        "mass": "0.67kg",
+        "stiffness": "14967N/m",
+        "damping": "0.909",
+        "friction_force": "11.3N",
+    },
+    "motion": {
+        "kind": "sine",
+        "amplitude": "2mm",
+        "frequency": "5Hz",
+        "duration": "0.2s",
+        "fs": "2kHz",
+    },
+    "sweep": {"frequency": ["2Hz", "5Hz"]},
+    "output": {"metrics": ["max_lag"]},
+}
+spec_value = st.one_of(
+    st.text(max_size=8),
+    st.integers(-3, 5),
+    st.sampled_from(["0s", "-2mm", "5", "1e9Hz", "kg", "2N", "sine", "path", "nope"]),
+    st.lists(st.sampled_from(["2Hz", "5Hz", "x", "", "-1Hz"]), max_size=3),
+)
+
+
+@FUZZ
+@given(
+    st.sampled_from(sorted(VALID_SPEC)),
+    st.sampled_from(["mass", "kind", "frequency", "amplitude", "metrics", "duration", "x"]),
+    st.one_of(st.none(), spec_value),
+)
+def test_a_valid_spec_with_one_key_changed_is_valid_or_refused_naming_it(section, key, value):
+    import copy
+
+    spec = copy.deepcopy(VALID_SPEC)
+    if value is None:
+        spec[section].pop(key, None)
+    else:
+        spec[section][key] = value
+    _spec_outcome(spec, key)
+
+
+def _toml(spec):
+    def toml(v):
+        if isinstance(v, str):
+            return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        if isinstance(v, list):
+            return "[" + ", ".join(toml(x) for x in v) + "]"
+        return str(v)
+
+    return "".join(
+        f"[{sec}]\n" + "".join(f"{k} = {toml(v)}\n" for k, v in body.items())
+        for sec, body in spec.items()
+    )
+
+
+def _spec_outcome(spec, key=None):
+    import tomllib
+
+    text = _toml(spec)
+    try:
+        tomllib.loads(text)
+    except tomllib.TOMLDecodeError:
+        assume(False)  # our own TOML writer's miss (control characters), not the spec's
+    try:
+        s = parse_spec(text)
+    except InputError as exc:
+        event("refused")
+        assert "\n" not in str(exc)
+        if key is not None:  # the one key changed is what the refusal names
+            assert key in str(exc), (key, str(exc))
+        return
+    event("valid")
+    assert s.n_cases >= 1
+
+
+@FUZZ
+@given(
+    st.dictionaries(
+        st.sampled_from(["clamp", "motion", "sweep", "random", "output", "bogus"]),
+        st.dictionaries(
+            st.sampled_from(["mass", "kind", "frequency", "n", "amplitude", "metrics", "x"]),
+            st.one_of(
+                st.text(max_size=8),
+                st.integers(-3, 5),
+                st.lists(st.sampled_from(["2Hz", "5Hz", "x", ""]), max_size=3),
+            ),
+            max_size=4,
+        ),
+        max_size=5,
+    )
+)
+def test_any_sweep_spec_is_valid_or_refused_before_work(spec):
+    _spec_outcome(spec)
