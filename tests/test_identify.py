@@ -9,7 +9,7 @@ import pytest
 import scipy.io
 
 from magclamp import ClampParameters, paper
-from magclamp.errors import RecordingError
+from magclamp.errors import InputError, RecordingError
 from magclamp.identification import Integration, identify, integrate, static_stiffness
 from magclamp.recordings import channel_si, parse_sensitivity, read_recording, write_recording
 from magclamp.synth import synth_impact
@@ -49,7 +49,9 @@ def test_round_trip_with_coulomb_friction(row):
     p = ClampParameters(
         mass=MASS, stiffness=row.stiffness, damping=row.damping, friction_force=0.3
     )
-    res = _identify(synth_impact(p, noise=0.01, seed=5, peak_force=200.0))
+    # the decay made by the independent solve_ivp integrator: decay-fit fits the kernel's
+    # free decay, so a recording of the kernel's own would be no evidence
+    res = _identify(synth_impact(p, noise=0.01, seed=5, peak_force=200.0, integrator="reference"))
     assert res.decay in ("mixed", "coulomb")
     assert res.friction_force == pytest.approx(0.3, rel=0.10)
     assert res.omega_n == pytest.approx(p.omega_n, rel=1e-3)
@@ -62,7 +64,9 @@ def test_plate_in_place_decay_of_about_one_cycle():
     # within about a cycle, no clean sinusoid, and the log decrement fails; the
     # friction-aware fit must not (measured: F_k 11.39 N, K within 0.3 %)
     p = ClampParameters(mass=MASS, stiffness=14966.0, damping=0.909, friction_force=11.3)
-    test = synth_impact(p, noise=0.01, seed=2, peak_force=500.0, full_scale=5.0)
+    test = synth_impact(
+        p, noise=0.01, seed=2, peak_force=500.0, full_scale=5.0, integrator="reference"
+    )
     res = _identify(test)
     assert res.decay in ("coulomb", "mixed")
     assert res.friction_force == pytest.approx(11.3, rel=0.03)
@@ -78,7 +82,7 @@ def test_plate_in_place_decay_of_about_one_cycle():
 
 def test_pure_coulomb_decay_is_recognised():
     p = ClampParameters(mass=MASS, stiffness=14967.0, damping=0.0, friction_force=0.3)
-    res = _identify(synth_impact(p, noise=0.01, seed=2, peak_force=200.0))
+    res = _identify(synth_impact(p, noise=0.01, seed=2, peak_force=200.0, integrator="reference"))
     assert res.decay == "coulomb"
     assert res.friction_force == pytest.approx(0.3, rel=0.05)
 
@@ -265,6 +269,19 @@ def test_static_stiffness_eq8():
     d = static_stiffness(43.51, 3e-3, 0.67)  # the paper: 14503 N/m, omega_n = 147.13 rad/s
     assert d["stiffness"] == pytest.approx(14503.33, abs=0.01)
     assert d["omega_n"] == pytest.approx(147.13, abs=0.005)
+
+
+def test_synthetic_tests_from_the_reference_integrator_are_the_kernels():
+    # the kernel and the independent solve_ivp integrator make the same impact test to
+    # below the ADC's step (16 bits on +-5 V); a typo in an integrator name is refused
+    p = ClampParameters(mass=MASS, stiffness=14966.0, damping=0.909, friction_force=11.3)
+    a, b = (
+        synth_impact(p, seed=2, peak_force=500.0, full_scale=5.0, integrator=i)
+        for i in ("kernel", "reference")
+    )
+    assert np.array_equal(a.recording.channels["slave"], b.recording.channels["slave"])
+    with pytest.raises(InputError, match="integrator"):
+        synth_impact(p, integrator="rk4")
 
 
 def test_hits_analysed_in_worker_processes_give_the_serial_result():

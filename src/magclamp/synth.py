@@ -46,6 +46,36 @@ class ImpactTest:
     hit_times: list[float]
 
 
+def _slave_motion(
+    params: ClampParameters,
+    t: NDArray[np.float64],
+    r1: NDArray[np.float64],
+    v1: NDArray[np.float64],
+    force: NDArray[np.float64] | None,
+    integrator: str,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The slave's displacement and acceleration, by the kernel or the reference."""
+    if integrator not in ("kernel", "reference"):
+        raise InputError(f"`integrator` must be 'kernel' or 'reference'; got {integrator!r}.")
+    if integrator == "kernel":
+        res = simulate(params, t, r1, "coulomb", force=force)
+        return res.r2, res.acceleration(v1, force)
+    from .slave._reference import simulate_reference
+
+    ref = simulate_reference(params, t, r1, rtol=1e-10, atol=1e-13, force=force)
+    assert ref.modes is not None
+    # Newton's law at each sample: the spring, the damper, the push and the friction of
+    # the state the integrator reached there; a stuck slave rests on the panel
+    push = 0.0 if force is None else force
+    slip = (
+        params.stiffness * (r1 - ref.r2)
+        + params.damping * (v1 - ref.v2)
+        + push
+        - ref.modes * params.friction_force
+    ) / params.mass
+    return ref.r2, np.where(ref.modes == 0, 0.0, slip)
+
+
 def synth_impact(
     params: ClampParameters,
     *,
@@ -63,6 +93,7 @@ def synth_impact(
     double_hit: float | None = None,
     hits: int = 1,
     seed: int = 0,
+    integrator: str = "kernel",
 ) -> ImpactTest:
     """Synthesise an impact-hammer test of the slave with the master held still.
 
@@ -92,6 +123,10 @@ def synth_impact(
         Number of hits, one record length apart.
     seed : int
         Seed of the noise.
+    integrator : {"kernel", "reference"}
+        Who moves the slave: the exact stick-slip kernel (default), or the independent
+        event-driven ``solve_ivp`` integrator, for evidence that an estimator built on
+        the kernel recovers a decay that the kernel did not make.
 
     Returns
     -------
@@ -126,8 +161,7 @@ def synth_impact(
             ph = (t[lo:hi] - start) / w
             force[lo:hi] += np.where((ph >= 0) & (ph <= 1), amp * np.sin(math.pi * ph), 0.0)
     zeros = np.zeros(n)
-    res = simulate(params, t, zeros, "coulomb", force=force)
-    acc = res.acceleration(zeros, force)
+    acc = _slave_motion(params, t, zeros, zeros, force, integrator)[1]
     rng = np.random.default_rng(seed)
     lsb = 2.0 * full_scale / 2**bits
 
@@ -204,8 +238,6 @@ def synth_hand(
     HandTest
         Channels ``master`` and ``slave`` in volts, and the true displacements.
     """
-    if integrator not in ("kernel", "reference"):
-        raise InputError(f"`integrator` must be 'kernel' or 'reference'; got {integrator!r}.")
     from scipy import signal
 
     from .slave.motions import hand_motion
@@ -218,23 +250,7 @@ def synth_hand(
     r1 *= amplitude / float(np.max(np.abs(r1)))
     v1 = np.gradient(r1, mm.t)  # the motion is smooth at fs: central differences suffice
     a1 = np.gradient(v1, mm.t)
-    if integrator == "kernel":
-        res = simulate(params, mm.t, r1, "coulomb")
-        r2, a2 = res.r2, res.acceleration(v1)
-    else:
-        from .slave._reference import simulate_reference
-
-        ref = simulate_reference(params, mm.t, r1, rtol=1e-10, atol=1e-13)
-        assert ref.modes is not None
-        r2 = ref.r2
-        # Newton's law at each sample: the spring, the damper and the friction of the
-        # state the integrator reached there; a stuck slave moves with the master
-        slip = (
-            params.stiffness * (r1 - r2)
-            + params.damping * (v1 - ref.v2)
-            - ref.modes * params.friction_force
-        ) / params.mass
-        a2 = np.where(ref.modes == 0, a1, slip)
+    r2, a2 = _slave_motion(params, mm.t, r1, v1, None, integrator)
     rng = np.random.default_rng(seed + 1)
 
     def sensor(a: NDArray[np.float64]) -> NDArray[np.float64]:

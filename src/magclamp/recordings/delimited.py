@@ -160,7 +160,7 @@ def _read(fh: io.TextIOWrapper, src: str, fs: float | None, progress: bool) -> R
             lines = fh.readlines(BLOCK_CHARS)
             if not lines:
                 break
-            done = fh.buffer.tell()  # bytes taken from the file so far (O(1))
+            done = fh.buffer.tell()  # type: ignore[attr-defined]  # bytes read so far, O(1)
             bar.update(done - bar.n)
             start = line_no + 1
             line_no += len(lines)

@@ -39,13 +39,15 @@ def simulate_reference(
     rtol: float = 1e-12,
     atol: float = 1e-15,
     method: str = "DOP853",
+    force: NDArray[np.float64] | None = None,
 ) -> ReferenceResult:
     """Event-driven stick-slip simulation, one ``solve_ivp`` call per slip piece.
 
-    The master is linear between samples, so each sample interval is integrated on its
-    own (the right-hand side is smooth inside it). Slip ends where the velocity crosses
-    zero (a terminal event); a stick ends where ``|K (u - x) + C u'|`` reaches ``F_s``
-    (found with ``brentq``).
+    The master (and an external ``force`` on the slave, in N, when given) is linear
+    between samples, so each sample interval is integrated on its own (the right-hand
+    side is smooth inside it). Slip ends where the velocity crosses zero (a terminal
+    event); a stick ends where ``|K (u - x) + C u' + F|`` reaches ``F_s`` (found with
+    ``brentq``).
     """
     m, k, c = params.mass, params.stiffness, params.damping
     fk, fs = params.friction_force, params.static_friction
@@ -58,24 +60,31 @@ def simulate_reference(
         t0, t1 = float(t[i]), float(t[i + 1])
         s = (r1[i + 1] - r1[i]) / (t1 - t0)
         u0 = float(r1[i])
+        p0 = 0.0 if force is None else float(force[i])
+        ps = 0.0 if force is None else (float(force[i + 1]) - p0) / (t1 - t0)
 
-        def force(tt: float, xx: float, u0: float = u0, t0: float = t0, s: float = s) -> float:
-            return k * (u0 + s * (tt - t0) - xx) + c * s
+        def push(tt: float, p0: float = p0, ps: float = ps, t0: float = t0) -> float:
+            return p0 + ps * (tt - t0)
+
+        def holding(
+            tt: float, xx: float, u0: float = u0, t0: float = t0, s: float = s
+        ) -> float:  # what friction must hold while the slave rests
+            return k * (u0 + s * (tt - t0) - xx) + c * s + push(tt)
 
         tc = t0
         while tc < t1:
             if mode == 0:
-                f0 = force(tc, x)
+                f0 = holding(tc, x)
                 if abs(f0) > fs:
                     mode = 1 if f0 > 0 else -1
                 else:
-                    f1 = force(t1, x)
+                    f1 = holding(t1, x)
                     if abs(f1) <= fs:
                         tc = t1
                         break
                     target = fs if f1 > 0 else -fs
                     tc = brentq(
-                        lambda tt, tg=target, xx=x: force(tt, xx) - tg,
+                        lambda tt, tg=target, xx=x: holding(tt, xx) - tg,
                         tc,
                         t1,
                         xtol=1e-15,
@@ -97,7 +106,7 @@ def simulate_reference(
                 s: float = s,
             ) -> list[float]:
                 u = u0 + s * (tt - t0)
-                return [y[1], (k * (u - y[0]) + c * (s - y[1]) - sigma * fk) / m]
+                return [y[1], (k * (u - y[0]) + c * (s - y[1]) + push(tt) - sigma * fk) / m]
 
             def stop(tt: float, y: NDArray[np.float64]) -> float:
                 return float(y[1])
@@ -111,7 +120,7 @@ def simulate_reference(
                 tc = float(sol.t_events[0][0])
                 x = float(sol.y_events[0][0][0])
                 v = 0.0
-                f = force(tc, x)
+                f = holding(tc, x)
                 if abs(f) <= fs:
                     mode = 0
                 else:
