@@ -113,6 +113,13 @@ def test_paper_method_is_applied_as_printed():
     assert est.omega_d == pytest.approx(math.sqrt(4 * math.pi**2 + d**2) / period, rel=1e-12)
     assert est.omega_n == pytest.approx(est.omega_d / math.sqrt(1 - est.zeta**2), rel=1e-12)
     assert est.stiffness == pytest.approx(est.omega_n**2 * MASS, rel=1e-12)
+    # and against the clamp that made the recording, not the printed equations: at
+    # zeta = 0.05 the procedure lands high by the extra 1/sqrt(1 - zeta^2) = 1.00125
+    heavy = p.with_(damping=0.05 * 2 * math.sqrt(p.stiffness * MASS))
+    rec = synth_impact(heavy, noise=0.0, seed=0, peak_force=200.0)
+    high = _identify(rec, method="paper").omega_n
+    assert high == pytest.approx(heavy.omega_n / math.sqrt(1 - 0.05**2), rel=3e-4)
+    assert high != pytest.approx(heavy.omega_n, rel=8e-4)
 
 
 def test_several_hits_and_warnings():

@@ -50,17 +50,32 @@ def test_equivalent_zero_reduces_to_eq3(clamp):
         assert complex(g7(s)) == pytest.approx(complex(g3(s)), rel=1e-15)
 
 
-def test_textbook_amplitude_is_inmans_formula_without_viscous_damping():
-    # Inman: X = sqrt(Y^2 - (4F/(pi K))^2) / |1 - r^2| for zeta = 0.
+def test_textbook_amplitude_and_equivalent_damping_from_their_definitions():
+    # Not the formulas re-typed: the amplitude must satisfy harmonic balance with zeta = 0,
+    # X^2 (1 - r^2)^2 + b^2 = Y^2 with b = 4 F/(pi K) (the fundamental of the friction
+    # square wave, Inman), and the equivalent damper must dissipate, by quadrature over
+    # one cycle of X sin(w t), the work of the friction it replaces (4 F X, rubbed back
+    # and forth over 2 X twice)
+    from scipy.integrate import quad
+
     p = ClampParameters(mass=0.67, stiffness=14967.0, damping=0.0, friction_force=11.3)
     for y, f in [(2e-3, 2.0), (5e-3, 10.0), (3e-3, 40.0)]:
-        r = 2 * math.pi * f / p.omega_n
-        b = 4 * 11.3 / (math.pi * 14967.0)
-        x = math.sqrt(y * y - b * b) / abs(1 - r * r)
+        w = 2 * math.pi * f
+        r = w / p.omega_n
+        b = 4 * 11.3 / (math.pi * 14967.0)  # the square wave's first Fourier coefficient
         lf = linearised_friction(p, y, f)
-        assert lf.slave_amplitude == pytest.approx(x, rel=1e-13)
-        # Eq. (4)
-        assert lf.equivalent_damping == pytest.approx(4 * 11.3 / (math.pi * 2 * math.pi * f * x))
+        x = lf.slave_amplitude
+        assert x**2 * (1 - r * r) ** 2 + b * b == pytest.approx(y * y, rel=1e-12)
+        period = 1 / f
+
+        def speed(t, x=x, w=w):
+            return x * w * math.cos(w * t)
+
+        friction_work, _ = quad(lambda t: 11.3 * abs(speed(t)), 0, period, limit=200)
+        assert friction_work == pytest.approx(4 * 11.3 * x, rel=1e-9)
+        c_eq = lf.equivalent_damping
+        damper_work, _ = quad(lambda t, c=c_eq: c * speed(t) ** 2, 0, period, limit=200)
+        assert damper_work == pytest.approx(friction_work, rel=1e-9)
 
 
 def test_textbook_amplitude_solves_the_quadratic_with_viscous_damping(clamp):

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -30,13 +32,12 @@ def test_dominant_component_nonuniform_and_constant():
 def test_r_squared_and_nrmse_definitions():
     m = np.array([1.0, 2.0, 3.0, 4.0])
     s = np.array([1.1, 1.9, 3.2, 3.8])
-    ss_res = np.sum((m - s) ** 2)
-    ss_tot = np.sum((m - m.mean()) ** 2)
-    assert r_squared(m, s) == pytest.approx(1 - ss_res / ss_tot, rel=1e-15)
-    rmse = np.sqrt(np.mean((m - s) ** 2))
-    assert nrmse(m, s) == pytest.approx(rmse / 3.0, rel=1e-15)
-    assert nrmse(m, s, normalization="std") == pytest.approx(rmse / np.std(m))
-    assert nrmse(m, s, normalization="rms") == pytest.approx(rmse / np.sqrt(np.mean(m**2)))
+    # worked by hand: residuals -0.1, 0.1, -0.2, 0.2 give SS_res = 0.1 and a mean square
+    # error of 0.025; about the mean 2.5, SS_tot = 5, the variance 1.25, the mean square 7.5
+    assert r_squared(m, s) == pytest.approx(1 - 0.1 / 5, rel=1e-14)
+    assert nrmse(m, s) == pytest.approx(math.sqrt(0.025) / 3.0, rel=1e-14)  # range 4 - 1
+    assert nrmse(m, s, normalization="std") == pytest.approx(math.sqrt(0.025 / 1.25), rel=1e-14)
+    assert nrmse(m, s, normalization="rms") == pytest.approx(math.sqrt(0.025 / 7.5), rel=1e-14)
 
 
 def test_metric_errors():
