@@ -7,10 +7,16 @@ include starting their workers, as a `magclamp sweep` run pays it (local process
 forked, Dask's LocalCluster spawns its own); "dask, running cluster" is a second run on
 a cluster already up (warm workers): the engine's own overhead. Issue 12's goal: within
 10 % with 2 workers.
+
+The machine's own floor is printed beside it: the two halves of the grid run serially in
+two independent Python processes started together, no engine at all. On a virtual
+machine two busy cores are not twice one (shared caches, a hypervisor); the overhead an
+engine can remove is what lies above that floor.
 """
 
 from __future__ import annotations
 
+import subprocess
 import sys
 import time
 
@@ -37,6 +43,36 @@ batch = 64
 """
 
 
+HALF = r"""
+import sys, time
+from magclamp.sweep import parse_spec, run
+spec = parse_spec(sys.argv[1])
+run(parse_spec(sys.argv[1].replace("num = 20", "num = 1")), engine="serial", progress=False)
+time.sleep(max(0.0, float(sys.argv[2]) - time.time()))  # both start together
+t0 = time.time()
+run(spec, engine="serial", progress=False)
+print(t0, time.time())
+"""
+
+
+def floor() -> float:
+    """Wall time of the two grid halves in two plain processes, started together."""
+    whole = 'start = "1Hz", stop = "40Hz", num = 40'
+    halves = [
+        SPEC.replace(whole, f'start = "{a}Hz", stop = "{b}Hz", num = 20')
+        for a, b in ((1, 20), (21, 40))
+    ]
+    at = time.time() + 8.0
+    procs = [
+        subprocess.Popen(
+            [sys.executable, "-c", HALF, h, str(at)], stdout=subprocess.PIPE, text=True
+        )
+        for h in halves
+    ]
+    spans = [tuple(map(float, p.communicate()[0].split())) for p in procs]
+    return max(b for _, b in spans) - min(a for a, _ in spans)
+
+
 def main() -> None:
     spec = parse_spec(SPEC)
     workers = 2
@@ -60,6 +96,7 @@ def main() -> None:
         t0 = time.perf_counter()
         run(spec, engine="dask", scheduler=cluster.scheduler_address, progress=False)
         times["dask, running cluster"] = time.perf_counter() - t0
+    machine = floor()
     n = spec.n_cases
     ideal = times["serial"] / workers
     print(
@@ -70,6 +107,11 @@ def main() -> None:
             "" if engine == "serial" else f"   overhead {dt / ideal - 1:+6.1%} vs serial/{workers}"
         )
         print(f"  {engine:<22} {dt:7.2f} s   {n / dt:8.0f} cases/s{over}")
+    print(
+        f"  machine floor (two plain processes, half the grid each) {machine:.2f} s = "
+        f"{machine / ideal - 1:+.1%} vs serial/{workers}; above it: "
+        + ", ".join(f"{e} {times[e] / machine - 1:+.1%}" for e in times if e != "serial")
+    )
     sys.stdout.flush()
 
 

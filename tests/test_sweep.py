@@ -65,6 +65,18 @@ def test_every_engine_gives_the_same_dataset(engine, serial):
     assert same(ds, serial) and ds.attrs == serial.attrs
 
 
+def test_dask_tasks_of_several_batches_give_the_same_dataset(serial):
+    # one case a batch: 12 batches, three a task for 1 worker (sweep.run._groups), each
+    # written back to its own region
+    from magclamp.sweep.run import _groups, batches
+
+    spec = parse_spec(SPEC.replace("batch = 3", "batch = 1"))
+    sizes = [len(g) for g in _groups(batches(spec), 1)]
+    assert sum(sizes) == spec.n_cases and max(sizes) == 3
+    ds = run(spec, engine="dask", workers=1, progress=False)
+    assert same(ds, serial)
+
+
 def test_a_sweep_value_is_the_direct_simulate_call(serial):
     c = ClampParameters(0.67, 14967.0, 0.909, 12.0)
     m = sine(2e-3, 20.0, 0.5, 1e4)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import os
 
-__all__ = ["cpu_count", "start_method"]
+__all__ = ["cpu_count", "keep_dynamic_heap", "start_method"]
 
 
 def start_method() -> str:
@@ -33,3 +33,34 @@ def cpu_count() -> int:
         return len(os.sched_getaffinity(0))
     except AttributeError:  # not on Linux
         return os.cpu_count() or 1
+
+
+_HEAP_SET = False
+
+
+def keep_dynamic_heap() -> None:
+    """Undo a worker's fixed glibc heap thresholds, once per process (Linux only).
+
+    Dask's nannies start workers with ``MALLOC_TRIM_THRESHOLD_=65536``; any explicit
+    threshold turns off glibc's dynamic mmap threshold, so every array of a case (160 kB
+    at 2 s and 10 kHz) is mmapped and faulted in afresh, and the cases ran 1.9x slower.
+    Setting the thresholds here (trim at 128 MiB, mmap above 16 MiB) restores the
+    reuse of freed memory on any cluster, including one started by someone else.
+    """
+    global _HEAP_SET
+    if _HEAP_SET:
+        return
+    _HEAP_SET = True
+    import ctypes
+    import ctypes.util
+    import sys
+
+    if not sys.platform.startswith("linux"):
+        return
+    try:
+        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6")
+        m_trim_threshold, m_mmap_threshold = -1, -3  # from glibc's malloc.h
+        libc.mallopt(m_trim_threshold, 128 * 2**20)
+        libc.mallopt(m_mmap_threshold, 16 * 2**20)
+    except (OSError, AttributeError):  # not glibc (musl): nothing to undo
+        return

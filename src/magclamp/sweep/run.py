@@ -23,7 +23,7 @@ from numpy.typing import NDArray
 
 from .. import __version__
 from ..errors import InputError
-from ..parallel import start_method
+from ..parallel import keep_dynamic_heap, start_method
 from ..units import SI_UNITS
 from .cases import evaluate
 from .spec import SweepSpec, _kind_of
@@ -132,11 +132,34 @@ def empty_dataset(spec: SweepSpec) -> Any:
 
 
 def _evaluate_task(spec: SweepSpec, indices: NDArray[np.int64]) -> dict[str, NDArray[Any]]:
-    """A worker's task: one numba thread, the batch evaluated."""
+    """A worker's task: one numba thread, glibc's heap reused, the batch evaluated."""
     import numba
 
+    keep_dynamic_heap()
     numba.set_num_threads(1)
     return evaluate(spec, indices)
+
+
+#: A Dask task carries at most this many batches (the unit of output and of --resume).
+MAX_GROUP = 16
+
+
+def _groups(todo: list[Batch], workers: int) -> list[list[Batch]]:
+    """Batches in Dask tasks: about four a worker, a task at most :data:`MAX_GROUP`.
+
+    Each task costs the scheduler and the client CPU time on the cores the cases need
+    (on two cores 2 000 cases ran 31 % over the ideal in 40 tasks, 16 % in 8); four a
+    worker keep the last ones short enough to balance.
+    """
+    size = min(max(len(todo) // (4 * max(workers, 1)), 1), MAX_GROUP)
+    return [todo[i : i + size] for i in range(0, len(todo), size)]
+
+
+def _evaluate_group(
+    spec: SweepSpec, groups: list[NDArray[np.int64]]
+) -> list[dict[str, NDArray[Any]]]:
+    """A worker's task: several batches, each evaluated as :func:`_evaluate_task` does."""
+    return [_evaluate_task(spec, indices) for indices in groups]
 
 
 def _init_worker() -> None:
@@ -180,10 +203,11 @@ def _dask(
 
     cluster = None
     if scheduler is None:
-        # Dask's workers get MALLOC_TRIM_THRESHOLD_=65536 by default; an explicit glibc
-        # threshold turns off the dynamic mmap threshold, so every array of a case
-        # (160 kB at 2 s, 10 kHz) is mmapped and faulted in afresh: the cases ran 1.9x
-        # slower. Our workers keep glibc's heap (trim at 128 MiB, mmap above 16 MiB).
+        # Dask's workers get MALLOC_TRIM_THRESHOLD_=65536 by default, which made the
+        # cases 1.9x slower (see keep_dynamic_heap, which each task also calls, for a
+        # cluster started elsewhere). On our own cluster, which shares this machine's
+        # cores with the client and the scheduler, the workers' 10 ms stack profiler
+        # and the 1 ms GIL monitor are turned off: they took CPU from the cases
         environ = {
             "MALLOC_TRIM_THRESHOLD_": 134217728,
             "MALLOC_MMAP_THRESHOLD_": 16777216,
@@ -191,7 +215,12 @@ def _dask(
             "MKL_NUM_THREADS": 1,
             "OPENBLAS_NUM_THREADS": 1,
         }
-        settings: dict[str, Any] = {"distributed.nanny.pre-spawn-environ": environ}
+        settings: dict[str, Any] = {
+            "distributed.nanny.pre-spawn-environ": environ,
+            "distributed.worker.profile.enabled": False,
+            "distributed.admin.system-monitor.gil.enabled": False,
+            "distributed.admin.system-monitor.interval": "2s",
+        }
         if start_method() == "fork":  # as the local processes: no interpreter start-up
             settings["distributed.worker.multiprocessing-method"] = "fork"
         with dask.config.set(settings):
@@ -210,9 +239,13 @@ def _dask(
             raise InputError(f"--scheduler {scheduler}: cannot connect ({exc}).") from None
     try:
         shared = client.scatter(spec, broadcast=True)
-        futs = {client.submit(_evaluate_task, shared, b.indices, pure=False): b for b in todo}
+        groups = _groups(todo, workers)
+        futs = {
+            client.submit(_evaluate_group, shared, [b.indices for b in g], pure=False): g
+            for g in groups
+        }
         for f, res in as_completed(list(futs), with_results=True):
-            yield futs[f], res
+            yield from zip(futs[f], res, strict=True)
     finally:
         client.close()
         if cluster is not None:
