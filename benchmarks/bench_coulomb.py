@@ -3,7 +3,9 @@
 1. solve_ivp with events on the analytic sine master (its best case: a smooth input, one
    integration per slip piece, dense output at 10 kHz), at the tolerance that gives the
    same accuracy as magclamp; both errors measured against magclamp at 1 MHz sampling.
-   magclamp's error here is the linear interpolation of the sine at 10 kHz.
+   magclamp's error here is the linear interpolation of the sine at 10 kHz. RK45 at
+   its default tolerances comes first: what a user writes first, 1e-3 of the amplitude
+   off. Times are the best of repeated calls (20 of magclamp's, 3 of solve_ivp's).
 1b. The problem magclamp solves, a sampled master linear between samples (a recording):
    solve_ivp must restart at every sample (magclamp._reference, the test reference).
 2. 60 s of stick-slip at 10 kHz against scipy.signal.lfilter of a second-order filter of
@@ -34,7 +36,7 @@ def master(t):
     return Y * np.sin(2 * np.pi * F * t)
 
 
-def ivp_smooth(p, t_out, rtol):
+def ivp_smooth(p, t_out, rtol, method="DOP853"):
     """solve_ivp with events on the analytic sine, integrating slip pieces only."""
     m, k, c, fk, fs = p.mass, p.stiffness, p.damping, p.friction_force, p.static_friction
     w = 2 * np.pi * F
@@ -79,7 +81,7 @@ def ivp_smooth(p, t_out, rtol):
             rhs,
             (tc, tend),
             [x, v],
-            method="DOP853",
+            method=method,
             rtol=rtol,
             atol=rtol * 1e-3,
             events=stop,
@@ -96,10 +98,14 @@ def ivp_smooth(p, t_out, rtol):
     return out
 
 
-def timed(fn):
-    t0 = time.perf_counter()
-    r = fn()
-    return time.perf_counter() - t0, r
+def timed(fn, repeat=1):
+    """Best wall time of ``repeat`` calls (as timeit reports it) and the last result."""
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        r = fn()
+        best = min(best, time.perf_counter() - t0)
+    return best, r
 
 
 def part1():
@@ -108,17 +114,20 @@ def part1():
     fine_t = np.arange(round(dur * 1e6) + 1) / 1e6
     truth = simulate(P, fine_t, master(fine_t)).r2[::100]  # linear-interp error ~1e-11
     simulate(P, t, master(t))
-    t_ours, res = timed(lambda: simulate(P, t, master(t)))
+    t_ours, res = timed(lambda: simulate(P, t, master(t)), repeat=20)
     err_ours = np.max(np.abs(res.r2 - truth)) / Y
     print(f"1. solve_ivp with events vs magclamp, {dur:g} s of stick-slip, output at 10 kHz")
     print(
         f"   magclamp.simulate(model='coulomb')  {t_ours * 1e3:8.2f} ms   error {err_ours:.1e} Y"
     )
-    for rtol in (1e-6, 1e-8, 1e-10):
-        t_ivp, y_ivp = timed(lambda rtol=rtol: ivp_smooth(P, t, rtol))
+    # RK45 at its defaults (rtol 1e-3, atol 1e-6) first: what a user writes first
+    for method, rtol in (("RK45", 1e-3), ("DOP853", 1e-6), ("DOP853", 1e-8), ("DOP853", 1e-10)):
+        t_ivp, y_ivp = timed(
+            lambda rtol=rtol, method=method: ivp_smooth(P, t, rtol, method), repeat=3
+        )
         err = np.max(np.abs(y_ivp - truth)) / Y
         print(
-            f"   solve_ivp DOP853 rtol={rtol:.0e}         {t_ivp * 1e3:8.1f} ms   "
+            f"   solve_ivp {method:<6} rtol={rtol:.0e}         {t_ivp * 1e3:8.1f} ms   "
             f"error {err:.1e} Y   ratio {t_ivp / t_ours:8.0f}x"
         )
 
@@ -130,7 +139,7 @@ def part1b():
     t = np.arange(round(dur * 10_000) + 1) / 10_000.0
     u = master(t)
     simulate(P, t, u)
-    t_ours, res = timed(lambda: simulate(P, t, u))
+    t_ours, res = timed(lambda: simulate(P, t, u), repeat=20)
     truth = simulate_reference(P, t, u, rtol=1e-13, atol=1e-16).r2
     print(f"1b. the same on a sampled master (a recording, linear between samples), {dur:g} s")
     print(
