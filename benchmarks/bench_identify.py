@@ -74,7 +74,12 @@ CSV_CHILD = r"""
 import json, resource, sys, time
 how, path = sys.argv[1], sys.argv[2]
 t0 = time.perf_counter()
-if how == "magclamp":
+if how == "magclamp-read":
+    from magclamp.recordings import read_recording
+    rec = read_recording(path)
+    t_read = time.perf_counter() - t0
+    out = {"rows": int(rec.t.size)}
+elif how == "magclamp":
     from magclamp.identification import identify
     from magclamp.recordings import read_recording
     rec = read_recording(path)
@@ -121,6 +126,11 @@ def bench_csv(tmp: Path, hits: int = 500) -> None:
         f"{r['read']:.1f} s), peak memory {r['peak_rss'] / 2**20:.0f} MiB = "
         f"{r['peak_rss'] / size:.2f}x the file, {r['peak_rss'] / samples:.2f}x its samples"
     )
+    rd = child(CSV_CHILD, "magclamp-read", str(path))
+    print(
+        f"  magclamp read_recording alone: {rd['read']:.1f} s, peak memory "
+        f"{rd['peak_rss'] / 2**20:.0f} MiB = {rd['peak_rss'] / samples:.2f}x its samples"
+    )
     for how in ("loadtxt", "pandas"):
         try:
             p = child(CSV_CHILD, how, str(path))
@@ -128,9 +138,9 @@ def bench_csv(tmp: Path, hits: int = 500) -> None:
             print(f"  {how}: failed ({exc.stderr.strip().splitlines()[-1]})")
             continue
         print(
-            f"  {how} of the whole file: read {p['read']:.1f} s = {p['read'] / r['read']:.2f}x "
+            f"  {how} of the whole file: read {p['read']:.1f} s = {p['read'] / rd['read']:.2f}x "
             f"magclamp's read, peak memory {p['peak_rss'] / 2**20:.0f} MiB = "
-            f"{p['peak_rss'] / r['peak_rss']:.2f}x magclamp's read and identification"
+            f"{p['peak_rss'] / rd['peak_rss']:.2f}x magclamp's read"
         )
 
 

@@ -3,8 +3,8 @@
 The spec sweeps frequency x friction (40 x 50 cases) of the paper's clamp under a 2 mm
 sine; each engine runs the same batches (64 cases each). The overhead is the engine's
 time against the ideal, the serial time divided by the workers. "processes" and "dask"
-include starting their workers, as a `magclamp sweep` run pays it (local processes are
-forked, Dask's LocalCluster spawns its own); "dask, running cluster" is a second run on
+include starting their workers, as a `magclamp sweep` run pays it (local processes and
+Dask's LocalCluster workers are forked); "dask, running cluster" is a second run on
 a cluster already up (warm workers): the engine's own overhead. Issue 12's goal: within
 10 % with 2 workers.
 
@@ -43,6 +43,8 @@ batch = 64
 """
 
 
+REPEAT = 3
+
 HALF = r"""
 import sys, time
 from magclamp.sweep import parse_spec, run
@@ -62,7 +64,7 @@ def floor() -> float:
         SPEC.replace(whole, f'start = "{a}Hz", stop = "{b}Hz", num = 20')
         for a, b in ((1, 20), (21, 40))
     ]
-    at = time.time() + 8.0
+    at = time.time() + 5.0
     procs = [
         subprocess.Popen(
             [sys.executable, "-c", HALF, h, str(at)], stdout=subprocess.PIPE, text=True
@@ -77,12 +79,16 @@ def main() -> None:
     spec = parse_spec(SPEC)
     workers = 2
     run(parse_spec(SPEC.replace("num = 40", "num = 1")), engine="serial", progress=False)
-    times = {}
-    for engine in ("serial", "processes", "dask"):
-        t0 = time.perf_counter()
-        ds = run(spec, engine=engine, workers=workers, progress=False)
-        times[engine] = time.perf_counter() - t0
-        assert bool(ds["done"].all())
+    # the best of REPEAT runs each: on a shared virtual machine one run of a serial sweep
+    # took anywhere from 1.38 to 1.69 s within the hour
+    times: dict[str, float] = {}
+    for _ in range(REPEAT):
+        for engine in ("serial", "processes", "dask"):
+            t0 = time.perf_counter()
+            ds = run(spec, engine=engine, workers=workers, progress=False)
+            dt = time.perf_counter() - t0
+            times[engine] = min(times.get(engine, dt), dt)
+            assert bool(ds["done"].all())
     import logging
 
     from distributed import LocalCluster
@@ -93,14 +99,18 @@ def main() -> None:
         silence_logs=logging.ERROR,
     ) as cluster:  # fmt: skip
         run(spec, engine="dask", scheduler=cluster.scheduler_address, progress=False)
-        t0 = time.perf_counter()
-        run(spec, engine="dask", scheduler=cluster.scheduler_address, progress=False)
-        times["dask, running cluster"] = time.perf_counter() - t0
-    machine = floor()
+        key = "dask, running cluster"
+        for _ in range(REPEAT):
+            t0 = time.perf_counter()
+            run(spec, engine="dask", scheduler=cluster.scheduler_address, progress=False)
+            dt = time.perf_counter() - t0
+            times[key] = min(times.get(key, dt), dt)
+    machine = min(floor() for _ in range(REPEAT))
     n = spec.n_cases
     ideal = times["serial"] / workers
     print(
-        f"sweep: {n} cases of 2 s at 10 kHz (sine, stick-slip), batches of 64, {workers} workers"
+        f"sweep: {n} cases of 2 s at 10 kHz (sine, stick-slip), batches of 64, {workers} "
+        f"workers, best of {REPEAT}"
     )
     for engine, dt in times.items():
         over = (
