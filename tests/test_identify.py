@@ -293,12 +293,28 @@ def test_synthetic_tests_from_the_reference_integrator_are_the_kernels():
 
 def test_hits_analysed_in_worker_processes_give_the_serial_result():
     # a round trip between two ways of running the same analysis: every estimate, interval
-    # and warning bit for bit, in the order of the hits
-    p = ClampParameters(mass=MASS, stiffness=14967.0, damping=0.909, friction_force=0.05)
-    test = synth_impact(p, noise=0.01, seed=4, hits=4, duration=1.5, double_hit=0.05)
-    one = _identify(test, workers=1)
-    two = _identify(test, workers=2)
-    assert [h.estimate for h in one.hits] == [h.estimate for h in two.hits]
-    assert [h.impact for h in one.hits] == [h.impact for h in two.hits]
-    assert one.warnings == two.warnings and one.intervals == two.intervals
-    assert one.as_dict() == two.as_dict()
+    # and warning bit for bit, in the order of the hits. In a fresh interpreter: this one
+    # may have started numba's threads (simulate_batch), and then identify stays serial
+    import json
+    import subprocess
+    import sys
+
+    code = """
+import json
+from magclamp import ClampParameters, paper
+from magclamp.identification import identify
+from magclamp.parallel import start_method
+from magclamp.synth import synth_impact
+p = ClampParameters(mass=paper.MASS, stiffness=14967.0, damping=0.909, friction_force=0.05)
+t = synth_impact(p, noise=0.01, seed=4, hits=4, duration=1.5, double_hit=0.05)
+kw = dict(hammer="hammer", sensitivity=t.accel_sensitivity,
+          hammer_sensitivity=t.hammer_sensitivity)
+assert start_method() == "fork"
+one, two = (identify(t.recording, paper.MASS, workers=w, **kw) for w in (1, 2))
+print(json.dumps([one.as_dict(), two.as_dict()]))
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    one, two = json.loads(out.stdout)
+    assert len(one["hits"]) == 4 and any("double hit" in w for w in one["warnings"])
+    assert one == two

@@ -8,17 +8,23 @@ start a fresh interpreter (and need the caller's ``__main__`` guard).
 from __future__ import annotations
 
 import os
+from typing import Any
 
-__all__ = ["cpu_count", "keep_dynamic_heap", "start_method"]
+__all__ = ["cpu_count", "keep_dynamic_heap", "progress_bar", "start_method"]
 
 
 def start_method() -> str:
-    """``"fork"`` while numba's threading layer is not running here, else ``"spawn"``."""
+    """``"fork"`` while this process runs one thread and no numba threads, else ``"spawn"``.
+
+    A fork copies only the calling thread: a lock another thread held (numba's pool,
+    a progress bar's monitor, a client's event loop) stays locked in the child forever.
+    """
     import multiprocessing as mp
+    import threading
 
     import numba
 
-    if "fork" not in mp.get_all_start_methods():
+    if "fork" not in mp.get_all_start_methods() or threading.active_count() > 1:
         return "spawn"
     try:
         numba.threading_layer()
@@ -64,3 +70,23 @@ def keep_dynamic_heap() -> None:
         libc.mallopt(m_mmap_threshold, 16 * 2**20)
     except (OSError, AttributeError):  # not glibc (musl): nothing to undo
         return
+
+
+def progress_bar(**kwargs: Any) -> Any:
+    """A tqdm bar on stderr without tqdm's monitor thread, so that a fork stays safe.
+
+    tqdm starts one monitor thread for all its bars; with it running,
+    :func:`start_method` would have to spawn workers. The monitor only thins the updates
+    of stalled bars, which ours, updated per batch or hit, do not need.
+
+    Parameters
+    ----------
+    **kwargs
+        As for ``tqdm.tqdm`` (``total``, ``desc``, ``unit``, ``disable`` ...).
+    """
+    from tqdm import tqdm
+
+    class _Bar(tqdm):  # type: ignore[type-arg,misc]
+        monitor_interval = 0  # on this subclass only: the user's own bars keep theirs
+
+    return _Bar(**kwargs)

@@ -568,34 +568,41 @@ def _analyse_all(
     from concurrent.futures import ProcessPoolExecutor
 
     from threadpoolctl import threadpool_limits
-    from tqdm import tqdm
 
-    from ..parallel import cpu_count, start_method
+    from ..parallel import cpu_count, progress_bar, start_method
 
     global _FORKED
     slow = kw["method"] in ("auto", "all")
     if workers is None:
         workers = cpu_count() if slow and len(ws) >= PARALLEL_HITS else 1
     n = min(max(int(workers), 1), len(ws))
-    bar = tqdm(total=len(ws), desc="hits", unit="hit", disable=not progress, leave=False)
     answers: list[tuple[Estimate, dict[str, Estimate | str], list[str]]] = []
+
+    def bar() -> Any:  # made after the fork: its monitor thread must not be copied
+        return progress_bar(
+            total=len(ws), desc="hits", unit="hit", disable=not progress, leave=False
+        )
+
     # one BLAS thread: the fits' tall Jacobians (a window by 6) ran 1.6x slower with
     # OpenBLAS's threads than with one, and forked workers inherit the limit
-    with bar, threadpool_limits(limits=1, user_api="blas"):
+    with threadpool_limits(limits=1, user_api="blas"):
         if n > 1 and start_method() == "fork":
             _FORKED = (ws, mass, share, kw)
             try:
                 with ProcessPoolExecutor(n, mp_context=mp.get_context("fork")) as pool:
-                    for a in pool.map(_analyse_forked, range(len(ws)), chunksize=2):
-                        answers.append(a)
-                        bar.update()
+                    done = pool.map(_analyse_forked, range(len(ws)), chunksize=2)
+                    with bar() as b:
+                        for a in done:
+                            answers.append(a)
+                            b.update()
             finally:
                 _FORKED = None
-        else:
-            for w in ws:
-                hit, notes = analyse_hit(w, mass, friction_share=share, **kw)
-                answers.append((hit.estimate, hit.others, notes))
-                bar.update()
+        else:  # one process (asked, or forking is not safe here: see start_method)
+            with bar() as b:
+                for w in ws:
+                    hit, notes = analyse_hit(w, mass, friction_share=share, **kw)
+                    answers.append((hit.estimate, hit.others, notes))
+                    b.update()
     hits, notes = [], []
     for w, (est, others, hit_notes) in zip(ws, answers, strict=True):
         hits.append(HitResult(w.impact, est, others, w.t, w.acceleration, w.start))

@@ -146,9 +146,9 @@ def _read(fh: io.TextIOWrapper, src: str, fs: float | None, progress: bool) -> R
     it = names.index("time") if has_time else -1
     cols: _Columns | None = None
     last_t = -math.inf
-    from tqdm import tqdm
+    from ..parallel import progress_bar
 
-    with tqdm(
+    with progress_bar(
         total=size,
         unit="B",
         unit_scale=True,

@@ -23,7 +23,7 @@ from numpy.typing import NDArray
 
 from .. import __version__
 from ..errors import InputError
-from ..parallel import keep_dynamic_heap, start_method
+from ..parallel import keep_dynamic_heap, progress_bar, start_method
 from ..units import SI_UNITS
 from .cases import evaluate
 from .spec import SweepSpec, _kind_of
@@ -338,10 +338,14 @@ def run(
     if todo:
         evaluate(spec, todo[0].indices[:1])  # compile (and cache) before workers start
     show = sys.stderr.isatty() if progress is None else progress
-    from tqdm import tqdm
-
-    bar = tqdm(total=len(all_batches), initial=len(all_batches) - len(todo), disable=not show,
-               file=sys.stderr, unit="batch", desc="sweep")  # fmt: skip
+    bar = progress_bar(
+        total=len(all_batches),
+        initial=len(all_batches) - len(todo),
+        disable=not show,
+        file=sys.stderr,
+        unit="batch",
+        desc="sweep",
+    )
     if engine == "serial":
         stream = _serial(spec, todo, nw)
     elif engine == "processes":
