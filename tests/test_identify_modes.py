@@ -138,3 +138,40 @@ def test_a_release_test_without_hammer_is_identified_like_an_impact(release):
     res = identify(rec, 0.67)
     assert res.omega_n / (2 * math.pi) == pytest.approx(f, rel=2e-3)
     assert res.zeta == pytest.approx(z, rel=0.05)
+
+
+SHM = DATA.parent / "shm-impact" / "Test_002_trimmed.lvm"
+
+
+def test_measured_lvm_side_channels_of_five_samples_are_left_out_and_named():
+    # the header declares 10 240 samples for the accelerations and 5 for the impedance
+    # columns written beside them: the whole file was refused for their empty cells
+    rec = read_recording(SHM)
+    assert list(rec.channels) == ["Acceleration_0", "Acceleration_1"]
+    assert rec.t.size == 10240 and rec.fs == pytest.approx(51200.0, rel=1e-5)
+    assert rec.units == {"Acceleration_0": "m/s^2", "Acceleration_1": "m/s^2"}
+    assert sorted(rec.left_out) == ["Untitled", "Untitled 1", "Untitled 2", "Untitled 3"]
+    with pytest.raises(RecordingError, match="'Untitled' holds 5 samples, not the 10240"):
+        rec.channel("Untitled")
+
+
+def test_measured_pcb_shock_rings_near_its_zero_crossing_rate_and_says_it_beats():
+    # a real shock test, no hammer: the board's ring, not the sensor's drift (a 4 Hz peak
+    # with two cycles in the record was "mode 1", and a negative frequency crashed the
+    # R^2). The oracle, a time-domain count independent of the fit: zero crossings over
+    # the first 10 ms after the shock give 4501 Hz (over shorter windows 4.2-4.9 kHz: two
+    # close modes beat, so the fit must say it is doubtful)
+    rec = read_recording(SHM)
+    a, t = rec.channels["Acceleration_1"], rec.t
+    tp = t[np.argmax(np.abs(a))]
+    m = (t > tp + 0.5e-3) & (t < tp + 10e-3)
+    x = a[m] - a[m].mean()
+    s = np.signbit(x)
+    i = np.flatnonzero(s[1:] != s[:-1])
+    tc = t[m][i] - x[i] * (t[m][i + 1] - t[m][i]) / (x[i + 1] - x[i])
+    f_zero = (tc.size - 1) / 2 / (tc[-1] - tc[0])
+    res = identify(rec, 0.1, channel="Acceleration_1")
+    assert res.omega_d / (2 * math.pi) == pytest.approx(f_zero, rel=0.01)
+    assert 0 < res.zeta < 0.05 and res.r_squared < 0.8
+    assert any("explains only" in w for w in res.warnings)
+    assert any("6259 Hz" in w or "6260 Hz" in w for w in res.warnings)  # the other mode

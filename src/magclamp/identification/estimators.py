@@ -246,11 +246,16 @@ def nls(
         x0 = np.array([first.omega_d, first.zeta * first.omega_n])
     except RecordingError:  # too few clean peaks (a short, frictional decay): rough start
         x0 = np.array([2 * math.pi * _decay_frequency(t, a), 1.0])
+    # a start that grows (peaks of a beating decay) leads the search to a growing fit:
+    # start from a decay instead, 1 % of critical damping
+    if x0[1] <= 0:
+        x0[1] = 0.01 * abs(x0[0])
     sol = optimize.least_squares(
         lambda p: damped_sinusoid(tt, a, p[1], p[0])[1], x0, x_scale=np.abs(x0) + 1e-3, method="lm"
     )
     check_fit(sol, "damped-sinusoid decay")
-    wd, sigma = (float(v) for v in sol.x)
+    # the model is the same for -omega_d (q changes sign): report the positive frequency
+    wd, sigma = abs(float(sol.x[0])), float(sol.x[1])
     coef, res = damped_sinusoid(tt, a, sigma, wd)
     e = np.exp(-sigma * tt)
     cw, sw = np.cos(wd * tt), np.sin(wd * tt)
@@ -475,7 +480,7 @@ def decay_fit(
     if min(fits["coulomb"][0], fits["mixed"][0]) < fits["viscous"][0] - 10:
         best = "mixed" if fits["mixed"][0] < fits["coulomb"][0] - 10 else "coulomb"
     _, th, cov, dof = fits[best]
-    wn, zeta, beta = th[0], th[1], th[2]
+    wn, zeta, beta = abs(th[0]), th[1], th[2]  # only wn^2 enters the model
     wd, sigma, cov2 = _damped(wn, zeta, cov[:2, :2])
     q = float(stats.t.ppf(0.975, max(dof, 1)))
     fk = beta * mass

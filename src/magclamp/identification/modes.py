@@ -25,6 +25,9 @@ RELATIVE_HEIGHT = 0.10
 RELATIVE_PROMINENCE = 0.5
 #: Peaks closer than this (relative) to a stronger one are its side lobes, not modes.
 LOBE = 0.12
+#: A mode rings at least this many cycles in the window; slower peaks are the drift and
+#: rigid-body motion of a shock test (a measured PCB test showed one at 4 Hz in 0.9 s).
+MIN_CYCLES = 10.0
 
 
 @dataclass(frozen=True)
@@ -101,8 +104,8 @@ def find_modes(
     -------
     tuple of Mode
         By frequency; peaks of at least ``relative_height`` of the largest whose
-        prominence is at least half their height, between three cycles of the
-        window and 45 % of the sample rate, leaving out peaks within 12 % of a stronger one
+        prominence is at least half their height, between :data:`MIN_CYCLES` cycles of
+        the window and 45 % of the sample rate, leaving out peaks within 12 % of a stronger one
         (side lobes; modes that close are not resolved) and integer multiples of a lower
         peak (within 1.5 %: the harmonics of a dry-friction decay; a true mode there is
         missed).
@@ -120,7 +123,7 @@ def find_modes(
         mag = np.where(usable, spec / np.maximum(fspec, 1e-300), 0.0)
     else:
         mag = spec
-    lo = 3.0 / (a.size / fs)
+    lo = MIN_CYCLES / (a.size / fs)
     ok = (freq > lo) & (freq < 0.45 * fs)
     mag = np.where(ok, mag, 0.0)
     if mag.max() <= 0:

@@ -509,8 +509,12 @@ def identify(
         with np.errstate(over="ignore", invalid="ignore"):  # a fit of mixed modes may diverge
             res = run(windows, [])
         nyquist = res.omega_n / (2 * math.pi) > 0.45 * rec.fs
-        if res.zeta < 0 or nyquist:
-            # a fit of several modes at once: fit the lowest, alone
+        w0 = windows[0]
+        span = float(w0.t[-1] - w0.t[w0.start])
+        crawl = res.omega_d / (2 * math.pi) * span < 3  # drift, not a ringing mode
+        if res.zeta < 0 or nyquist or crawl or _above_the_lowest_mode(res, w0):
+            # a fit of several modes at once, of drift, or of a higher mode than the
+            # lowest: fit the lowest mode, alone
             ws, note = isolated()
             if note:
                 res = run(ws, note)
@@ -610,6 +614,22 @@ def _analyse_all(
     return hits, notes
 
 
+def _above_the_lowest_mode(res: IdentificationResult, w: HitWindow) -> bool:
+    """Whether a viscous fit landed on a mode above the lowest clear one of the FRF.
+
+    A frictional fit is left alone: the spectrum of a decay that stops within cycles is
+    all side lobes, below its frequency as above it.
+    """
+    if res.decay != "viscous":
+        return False
+    try:
+        modes = find_modes(w.t, w.acceleration, w.force, start=w.start)
+    except RecordingError:
+        return False
+    f = res.omega_d / (2 * math.pi)
+    return any(m.frequency < 0.8 * f for m in modes)
+
+
 def _name_other_modes(res: IdentificationResult, w: HitWindow) -> None:
     """Warn when the recording holds other clear peaks than the mode fitted."""
     try:
@@ -620,7 +640,7 @@ def _name_other_modes(res: IdentificationResult, w: HitWindow) -> None:
     others = [m.frequency for m in modes if abs(m.frequency / f - 1) > 0.2]
     if others:
         res.warnings.append(
-            "the FRF has other peaks, at "
+            f"the {'FRF' if w.force is not None else 'spectrum'} has other peaks, at "
             + ", ".join(f"{x:.0f}" for x in others)
             + f" Hz; this fit is of the mode at {f:.0f} Hz (--mode N or --band picks another)."
         )

@@ -51,12 +51,17 @@ class Recording:
         Declared unit of each channel ("" where the file declares none: SI assumed).
     source : str
         Where it was read from.
+    left_out : dict of str to str
+        Channels the file holds that are not on this time base (a LabVIEW file's
+        side measurement of five samples), each with the reason.
     """
 
     t: NDArray[np.float64]
     channels: dict[str, NDArray[np.float64]] = field(default_factory=dict)
     units: dict[str, str] = field(default_factory=dict)
     source: str = ""
+    #: Channels of the file left out, with the reason (not on this time base).
+    left_out: dict[str, str] = field(default_factory=dict)
 
     @property
     def fs(self) -> float:
@@ -80,6 +85,8 @@ class Recording:
                     f"{', '.join(self.channels) or 'none'}."
                 )
             name = next(iter(self.channels))
+        if name in self.left_out:
+            raise RecordingError(f"{self.source}: channel {name!r} {self.left_out[name]}.")
         if name not in self.channels:
             raise RecordingError(
                 f"{self.source}: no channel {name!r}; it holds {', '.join(self.channels)}."
@@ -94,6 +101,7 @@ def checked(
     units: dict[str, str],
     *,
     time_checked: bool = False,
+    left_out: dict[str, str] | None = None,
 ) -> Recording:
     """The checks every reader shares; ``time_checked`` skips the time checks already done.
 
@@ -125,9 +133,9 @@ def checked(
         nf = np.flatnonzero(~np.isfinite(x))
         if nf.size:
             raise RecordingError(
-                f"{src}: channel {name!r}, sample {int(nf[0])}: {x[nf[0]]!r} is not finite."
+                f"{src}: channel {name!r}, sample {int(nf[0])}: {float(x[nf[0]])} is not finite."
             )
-    return Recording(t, chans, units, src)
+    return Recording(t, chans, units, src, dict(left_out or {}))
 
 
 def time_factor(src: str, unit: str) -> float:

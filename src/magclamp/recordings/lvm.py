@@ -66,6 +66,19 @@ def read_lvm(path: Path, *, fs: float | None = None) -> Recording:
         time_checked = True
     if len(set(names)) != len(names):
         raise RecordingError(f"{src}: channel names repeat: {names}.")
-    chans = {n: arr[:, j].copy() for j, n in enumerate(names)}
+    # the header's sample count of each channel: a side measurement written beside the
+    # signals (five impedance readings after a shock test) is not on their time base
+    counts = list(seg.get("Samples") or [])
+    left_out = {}
+    for j, n in enumerate(names):
+        c = counts[j] if j < len(counts) else None
+        if isinstance(c, (int, float)) and np.isfinite(c) and 0 <= c < arr.shape[0]:
+            left_out[n] = (
+                f"holds {int(c)} samples, not the {arr.shape[0]} of the time base: it was left out"
+            )
+    if left_out and len(left_out) == len(names):
+        raise RecordingError(f"{src}: no channel spans the time base ({arr.shape[0]} rows).")
+    chans = {n: arr[:, j].copy() for j, n in enumerate(names) if n not in left_out}
     units = {n: (labels[j] if j < len(labels) else "") for j, n in enumerate(names)}
-    return checked(src, t, chans, units, time_checked=time_checked)
+    units = {n: u for n, u in units.items() if n in chans}
+    return checked(src, t, chans, units, time_checked=time_checked, left_out=left_out)
