@@ -176,6 +176,26 @@ def test_mat_time_vector_of_any_name_and_refusals(tmp_path):
         read_recording(tmp_path / "c.mat")
 
 
+def test_the_time_column_or_variable_named_by_the_user(tmp_path):
+    # issue 10: --time NAME; two increasing vectors in one MAT file need it, and a CSV
+    # whose time column is called otherwise is read with it, its header unit honoured
+    from scipy import io
+
+    t = np.arange(100) / 1e3
+    io.savemat(tmp_path / "two.mat", {"clock": t, "ramp": 5 * t, "accel": np.sin(200 * t)})
+    rec = read_recording(tmp_path / "two.mat", time="clock")
+    np.testing.assert_array_equal(rec.t, t)
+    assert sorted(rec.channels) == ["accel", "ramp"]
+    (tmp_path / "z.csv").write_text("Zeit [ms],a\n0,1\n2,2\n4,3\n")
+    rec = read_recording(tmp_path / "z.csv", time="Zeit")
+    assert rec.t.tolist() == [0.0, 0.002, 0.004] and list(rec.channels) == ["a"]
+    with pytest.raises(RecordingError, match="no time column 'zeit'; it holds Zeit, a"):
+        read_recording(tmp_path / "z.csv", time="zeit")
+    write_recording(Recording(t, {"a": np.sin(t)}, {"a": ""}, "x"), tmp_path / "r.tdms")
+    with pytest.raises(RecordingError, match="carries its own time base"):
+        read_recording(tmp_path / "r.tdms", time="clock")
+
+
 def _uff(path, sets):
     pyuff = pytest.importorskip("pyuff")
     prepared = [

@@ -63,7 +63,7 @@ def cmd_identify(a: argparse.Namespace) -> str:
         for f in progress(files, a.quiet):
             try:
                 r = identify(
-                    read_recording(f, fs=fs),
+                    read_recording(f, fs=fs, time=a.time),
                     mass,
                     channel=a.channel,
                     hammer=a.hammer,
@@ -93,7 +93,7 @@ def cmd_identify(a: argparse.Namespace) -> str:
         return text + "".join(f"\nerror: {e}" for e in errors)  # each whole, per file
     show = not a.quiet and sys.stderr.isatty()  # bars for a long file, quiet in a pipe
     res = identify(
-        read_recording(path, fs=fs, progress=show),
+        read_recording(path, fs=fs, progress=show, time=a.time),
         mass,
         channel=a.channel,
         hammer=a.hammer,
@@ -250,8 +250,9 @@ def cmd_validate(a: argparse.Namespace) -> str:
     from ..identification import Integration
 
     integ = Integration(a.integration, parse_quantity(a.cutoff, "frequency", "--cutoff"))
+    fs = parse_quantity(a.fs, "frequency", "--fs") if a.fs else None
     res = validate(
-        read_recording(Path(a.file)),
+        read_recording(Path(a.file), fs=fs, time=a.time),
         params,
         master=a.master,
         slave=a.slave,
@@ -383,6 +384,7 @@ def register(sub: Any) -> None:
     s.add_argument("--mode", default=None, help="mode to identify, 1-based by frequency")
     s.add_argument("--band", default=None, help="or the band holding it, e.g. 800Hz:1000Hz")
     s.add_argument("--fs", default=None, help="sample rate for files without a time base")
+    s.add_argument("--time", default=None, help="time column (CSV) or variable (MAT) name")
     s.add_argument("--plot", default=None, help="PNG of the decay, fit and peaks (Fig. 10)")
     common(s)
     s.set_defaults(func=cmd_identify)
@@ -411,6 +413,8 @@ def register(sub: Any) -> None:
     s.add_argument("--master", default="master", help="master accelerometer channel")
     s.add_argument("--slave", default="slave", help="slave accelerometer channel")
     s.add_argument("--sensitivity", default=None, help="accelerometers, e.g. 10mV/g")
+    s.add_argument("--fs", default=None, help="sample rate for files without a time base")
+    s.add_argument("--time", default=None, help="time column (CSV) or variable (MAT) name")
     s.add_argument("--mass", default=None, help="slave mass (kg)")
     s.add_argument("--stiffness", default=None, help="lateral stiffness (N/m)")
     s.add_argument("--damping", default=None, help="viscous damping (N s/m)")

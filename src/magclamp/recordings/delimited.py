@@ -99,7 +99,9 @@ def _fast(lines: list[str], delim: str, ncols: int) -> NDArray[np.float64] | Non
     return arr
 
 
-def read_csv(path: Path, *, fs: float | None = None, progress: bool = False) -> Recording:
+def read_csv(
+    path: Path, *, fs: float | None = None, progress: bool = False, time: str | None = None
+) -> Recording:
     """Read a CSV recording (see the module docstring); errors name the row and column.
 
     Parameters
@@ -107,21 +109,25 @@ def read_csv(path: Path, *, fs: float | None = None, progress: bool = False) -> 
     path : Path
         The file.
     fs : float, optional
-        Sample rate in Hz, when the file has no ``time`` column.
+        Sample rate in Hz, when the file has no time column.
     progress : bool
         A progress bar (tqdm) on stderr while the file is read.
+    time : str, optional
+        The name of the time column (default ``time``); its header unit is honoured.
     """
     src = str(path)
     try:
         with open(path, newline="", encoding="utf-8-sig") as fh:  # a BOM is dropped
-            return _read(fh, src, fs, progress)
+            return _read(fh, src, fs, progress, time)
     except FileNotFoundError:
         raise RecordingError(f"{src}: no such file.") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise RecordingError(f"{src}: cannot read as CSV text ({exc}).") from None
 
 
-def _read(fh: io.TextIOWrapper, src: str, fs: float | None, progress: bool) -> Recording:
+def _read(
+    fh: io.TextIOWrapper, src: str, fs: float | None, progress: bool, time: str | None
+) -> Recording:
     size = os.fstat(fh.fileno()).st_size
     line_no, first = 0, ""
     for first in fh:  # the header: the first line that is not blank
@@ -142,8 +148,11 @@ def _read(fh: io.TextIOWrapper, src: str, fs: float | None, progress: bool) -> R
         units[m["name"]] = (m["unit"] or m["punit"] or "").strip()
     if len(set(names)) != len(names):
         raise RecordingError(f"{src}: header row must name every column once; got {names}.")
-    has_time = "time" in names
-    it = names.index("time") if has_time else -1
+    tname = "time" if time is None else time
+    if time is not None and time not in names:
+        raise RecordingError(f"{src}: no time column {time!r}; it holds {', '.join(names)}.")
+    has_time = tname in names
+    it = names.index(tname) if has_time else -1
     cols: _Columns | None = None
     last_t = -math.inf
     from ..parallel import progress_bar
@@ -190,13 +199,13 @@ def _read(fh: io.TextIOWrapper, src: str, fs: float | None, progress: bool) -> R
         raise RecordingError(f"{src}: needs at least 2 samples; got {n}.")
     chans = dict(zip(names, data, strict=True))
     if has_time:
-        t = chans.pop("time")
-        factor = time_factor(src, units.get("time", ""))
+        t = chans.pop(tname)
+        factor = time_factor(src, units.get(tname, ""))
         if factor != 1.0:
             t *= factor
     else:
         t = time_base(src, n, fs, "'time' column")
-    units.pop("time", None)
+    units.pop(tname, None)
     return checked(src, t, chans, units, time_checked=True)  # rows checked above
 
 

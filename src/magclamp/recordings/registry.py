@@ -36,14 +36,16 @@ class Format:
     writer: Writer | None = None
     #: The reader takes ``progress=`` (a bar while it reads a long file).
     shows_progress: bool = False
+    #: The reader takes ``time=``, the name of the time column or variable.
+    names_time: bool = False
 
 
 #: Every format magclamp reads, in the order error messages list them.
 FORMATS: tuple[Format, ...] = (
-    Format("CSV", (".csv",), read_csv, write_csv, shows_progress=True),
+    Format("CSV", (".csv",), read_csv, write_csv, shows_progress=True, names_time=True),
     Format("NI TDMS", (".tdms",), read_tdms, write_tdms),
     Format("UFF 58", (".uff", ".unv"), read_uff, write_uff),
-    Format("MATLAB", (".mat",), read_mat, write_mat),
+    Format("MATLAB", (".mat",), read_mat, write_mat, names_time=True),
     Format("LabVIEW LVM", (".lvm",), read_lvm),
 )
 
@@ -64,7 +66,11 @@ def format_for(path: Path) -> Format | None:
 
 
 def read_recording(
-    path: Path | str, *, fs: float | None = None, progress: bool = False
+    path: Path | str,
+    *,
+    fs: float | None = None,
+    progress: bool = False,
+    time: str | None = None,
 ) -> Recording:
     """Read a recording, the format chosen by the file's extension.
 
@@ -77,6 +83,8 @@ def read_recording(
         Sample rate in Hz, for files without a time base.
     progress : bool
         A progress bar on stderr while a long text file is read (CSV).
+    time : str, optional
+        The name of the time column (CSV) or variable (MAT) when it is not ``time``.
 
     Returns
     -------
@@ -101,9 +109,17 @@ def read_recording(
         raise RecordingError(
             f"{p}: unknown format {p.suffix.lower()!r}; expected {', '.join(SUFFIXES)}."
         )
+    kw: dict[str, object] = {"fs": fs}
     if fmt.shows_progress:
-        return fmt.reader(p, fs=fs, progress=progress)
-    return fmt.reader(p, fs=fs)
+        kw["progress"] = progress
+    if time is not None:
+        if not fmt.names_time:
+            raise RecordingError(
+                f"{p}: --time names the time column of a CSV or MAT file; a {fmt.name} "
+                "file carries its own time base."
+            )
+        kw["time"] = time
+    return fmt.reader(p, **kw)
 
 
 def write_recording(rec: Recording, path: Path) -> None:
