@@ -3,6 +3,8 @@ and LabVIEW LVM files read as LabVIEW writes them."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -304,3 +306,36 @@ def test_channel_in_si_is_handed_out_read_only_not_copied():
     rec = Recording(np.arange(4.0), {"a": np.ones(4)}, {"a": ""}, "x")
     _, a = channel_si(rec, "a", "acceleration", check_clipping=False)
     assert np.shares_memory(a, rec.channels["a"]) and not a.flags.writeable
+
+
+def test_text_exports_with_commented_headers_and_white_space(tmp_path):
+    # numpy.savetxt's layout, and a logger's German one (tabs, decimal commas), as .txt
+    t = np.arange(5) / 1e3
+    np.savetxt(tmp_path / "a.txt", np.column_stack([t, t**2]), header="time (s), accel (g)")
+    rec = read_recording(tmp_path / "a.txt")
+    np.testing.assert_array_equal(rec.t, t)
+    np.testing.assert_array_equal(rec.channels["accel"], t**2)
+    assert rec.units == {"accel": "g"}
+    (tmp_path / "b.dat").write_text("time [ms]\tslave\n0\t1,5\n1\t2,5\n")
+    rec = read_recording(tmp_path / "b.dat")
+    assert rec.t.tolist() == [0.0, 0.001] and rec.channels["slave"].tolist() == [1.5, 2.5]
+    (tmp_path / "c.txt").write_text("# time a\n0 1\n1 x\n")
+    with pytest.raises(RecordingError, match="row 3, column 'a': 'x' is not a number"):
+        read_recording(tmp_path / "c.txt")
+
+
+def test_measured_text_export_of_a_saturated_sensor_is_read_then_refused_as_clipped():
+    # tests/data/shm-impact/acc_pcb_a0.txt, unchanged: the reader takes its layout, and
+    # the clipping check finds the flat top that numpy sees in the file itself
+    from magclamp.identification import identify
+
+    path = Path(__file__).parent / "data" / "shm-impact" / "acc_pcb_a0.txt"
+    raw = np.loadtxt(path)  # the independent reading
+    rec = read_recording(path)
+    np.testing.assert_array_equal(rec.t, raw[:, 0])
+    np.testing.assert_array_equal(rec.channels["acceleration"], raw[:, 1])
+    assert rec.units == {"acceleration": "g"} and rec.fs == pytest.approx(50e3, rel=1e-9)
+    top = raw[:, 1].max()
+    assert np.count_nonzero(raw[:, 1] == top) == 4
+    with pytest.raises(RecordingError, match=r"clipped .*4 samples stuck at 546\.555"):
+        identify(rec, 0.1)

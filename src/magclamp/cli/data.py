@@ -57,7 +57,7 @@ def cmd_identify(a: argparse.Namespace) -> str:
     if path.is_dir():
         files = sorted(p for p in path.iterdir() if p.suffix.lower() in SUFFIXES)
         if not files:
-            raise InputError(f"{path}: no recordings (.csv, .tdms, .uff, .unv, .mat) in folder.")
+            raise InputError(f"{path}: no recordings ({', '.join(SUFFIXES)}) in folder.")
         rows: list[list[Any]] = []
         out: list[dict[str, Any]] = []
         for f in progress(files, a.quiet):
@@ -374,7 +374,7 @@ def _synth_parser(kinds: Any, name: str, text: str, duration: str) -> argparse.A
 def register(sub: Any) -> None:
     """Add these commands to the ``magclamp`` subparsers."""
     s = sub.add_parser("identify", help="identify stiffness, damping, friction from impacts")
-    s.add_argument("file", help="recording (.csv, .tdms, .uff, .mat) or a folder of them")
+    s.add_argument("file", help="recording (CSV, TDMS, UFF, MAT, LVM, text) or a folder of them")
     s.add_argument("--mass", required=True, help="slave mass (kg)")
     s.add_argument("--channel", default=None, help="accelerometer channel")
     s.add_argument("--hammer", default=None, help="hammer force channel")

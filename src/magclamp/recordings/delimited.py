@@ -55,12 +55,19 @@ class _Columns:
         return self.data
 
 
+def _split(lines: list[str], delim: str | None) -> list[list[str]]:
+    """Cells of each line: the csv module's, or runs of white space (``delim`` None)."""
+    if delim is None:
+        return [ln.split() for ln in lines]
+    return list(csv.reader(lines, delimiter=delim))
+
+
 def _cells(
-    src: str, lines: list[str], first: int, names: list[str], delim: str
+    src: str, lines: list[str], first: int, names: list[str], delim: str | None
 ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
     """A block read cell by cell: its values and line numbers, or the error at fault."""
     rows, where = [], []
-    for k, r in enumerate(csv.reader(lines, delimiter=delim)):
+    for k, r in enumerate(_split(lines, delim)):
         if not any(c.strip() for c in r):
             continue  # a blank line, or one of empty cells
         line = first + k
@@ -84,7 +91,7 @@ def _cells(
     return np.array(rows, dtype=float).reshape(-1, len(names)), np.array(where, dtype=np.int64)
 
 
-def _fast(lines: list[str], delim: str, ncols: int) -> NDArray[np.float64] | None:
+def _fast(lines: list[str], delim: str | None, ncols: int) -> NDArray[np.float64] | None:
     """A block by numpy's C reader, or None when it needs the careful reader."""
     try:
         with warnings.catch_warnings():
@@ -138,9 +145,26 @@ def _read(
         raise RecordingError(f"{src}: empty file.")
     # a semicolon or tab between header cells: the European layout, where a comma is the
     # decimal mark
-    delim = ";" if first.count(";") > first.count(",") else "\t" if "\t" in first else ","
+    sep = ";" if first.count(";") > first.count(",") else "\t" if "\t" in first else ","
+    delim: str | None = sep
+    pending = fh.readlines(BLOCK_CHARS)  # the first block: its data lines settle the layout
+    sample = next((ln for ln in pending if ln.strip()), "")
+    if first.lstrip().startswith("#") or (sample and sep not in sample):
+        # a text export (numpy.savetxt, a logger's .txt): a commented header and columns
+        # apart by white space, or by whichever delimiter the data lines show
+        head = first.lstrip().lstrip("#")
+        delim = next((d for d in ("\t", ";", ",") if d in sample), None)
+        comma_decimal = delim is None and "," in sample
+        if delim is not None and delim in head:
+            cells = next(csv.reader([head], delimiter=delim))
+        else:  # the header's names apart by commas or wide gaps, or by any white space
+            cells = re.split(r",|\s{2,}|\t" if "," in head else r"\s+", head)
+        header = [c.strip() for c in cells if c.strip()]
+    else:
+        comma_decimal = sep != ","
+        header = next(csv.reader([first], delimiter=sep))
     names, units = [], {}
-    for h in next(csv.reader([first], delimiter=delim)):
+    for h in header:
         m = _HEAD.match(h)
         if not m:
             raise RecordingError(f"{src}: cannot read header cell {h!r}.")
@@ -166,14 +190,14 @@ def _read(
         leave=False,
     ) as bar:
         while True:
-            lines = fh.readlines(BLOCK_CHARS)
+            lines, pending = (pending or fh.readlines(BLOCK_CHARS)), []
             if not lines:
                 break
             done = fh.buffer.tell()  # type: ignore[attr-defined]  # bytes read so far, O(1)
             bar.update(done - bar.n)
             start = line_no + 1
             line_no += len(lines)
-            if delim != ",":
+            if comma_decimal:
                 lines = [ln.replace(",", ".") for ln in lines]
             arr = _fast(lines, delim, len(names))
             where = None

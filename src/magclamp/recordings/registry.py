@@ -47,6 +47,8 @@ FORMATS: tuple[Format, ...] = (
     Format("UFF 58", (".uff", ".unv"), read_uff, write_uff),
     Format("MATLAB", (".mat",), read_mat, write_mat, names_time=True),
     Format("LabVIEW LVM", (".lvm",), read_lvm),
+    # text exports (numpy.savetxt, loggers): the CSV reader, delimiter from the data
+    Format("delimited text", (".txt", ".dat"), read_csv, shows_progress=True, names_time=True),
 )
 
 #: Every suffix a recording may have (lower case).
