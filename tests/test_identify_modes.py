@@ -162,16 +162,34 @@ def test_measured_pcb_shock_rings_near_its_zero_crossing_rate_and_says_it_beats(
     # the first 10 ms after the shock give 4501 Hz (over shorter windows 4.2-4.9 kHz: two
     # close modes beat, so the fit must say it is doubtful)
     rec = read_recording(SHM)
-    a, t = rec.channels["Acceleration_1"], rec.t
+    f_zero = _zero_crossing_rate(rec, "Acceleration_1")
+    res = identify(rec, 0.1, channel="Acceleration_1")
+    assert res.omega_d / (2 * math.pi) == pytest.approx(f_zero, rel=0.01)
+    assert 0 < res.zeta < 0.05 and res.r_squared < 0.8
+    assert any("explains only" in w for w in res.warnings)
+    assert any("6259 Hz" in w or "6260 Hz" in w for w in res.warnings)  # the other mode
+
+
+def _zero_crossing_rate(rec, channel):
+    """Ring frequency from zero crossings 0.5-10 ms after the shock (time domain)."""
+    a, t = rec.channels[channel], rec.t
     tp = t[np.argmax(np.abs(a))]
     m = (t > tp + 0.5e-3) & (t < tp + 10e-3)
     x = a[m] - a[m].mean()
     s = np.signbit(x)
     i = np.flatnonzero(s[1:] != s[:-1])
     tc = t[m][i] - x[i] * (t[m][i + 1] - t[m][i]) / (x[i + 1] - x[i])
-    f_zero = (tc.size - 1) / 2 / (tc[-1] - tc[0])
-    res = identify(rec, 0.1, channel="Acceleration_1")
+    return (tc.size - 1) / 2 / (tc[-1] - tc[0])
+
+
+def test_measured_fit_outside_its_isolated_band_is_refused_and_mode_2_is_the_ring():
+    # test 11 of the same series: the band of its weak lowest peak (2.6 kHz) gave a fit at
+    # 4127 Hz, reported as that mode; refused now, and the mode asked for instead lands
+    # within 1 % of the board's zero-crossing rate (4482 Hz; 4477 Hz in test 2)
+    rec = read_recording(SHM.with_name("Test_011_trimmed.lvm"))
+    with pytest.raises(RecordingError, match=r"isolated in 1319-3613 Hz landed at 4127 Hz"):
+        identify(rec, 0.1, channel="Acceleration_1")
+    res = identify(rec, 0.1, channel="Acceleration_1", mode=2)
+    f_zero = _zero_crossing_rate(rec, "Acceleration_1")
     assert res.omega_d / (2 * math.pi) == pytest.approx(f_zero, rel=0.01)
-    assert 0 < res.zeta < 0.05 and res.r_squared < 0.8
-    assert any("explains only" in w for w in res.warnings)
-    assert any("6259 Hz" in w or "6260 Hz" in w for w in res.warnings)  # the other mode
+    assert 0 < res.zeta < 0.05 and any("explains only" in w for w in res.warnings)

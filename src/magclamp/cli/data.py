@@ -84,7 +84,13 @@ def cmd_identify(a: argparse.Namespace) -> str:
             )
         if a.json:
             return to_json({"files": out})
-        errors = [f"{Path(d['file']).name}: {d['error']}" for d in out if "error" in d]
+        errors = [  # each whole, the file named once
+            d["error"]
+            if d["error"].startswith(d["file"])
+            else f"{Path(d['file']).name}: {d['error']}"
+            for d in out
+            if "error" in d
+        ]
         text = grid_table(
             f"{path}: one row per recording",
             ["file", "omega_n rad/s", "zeta", "K N/m", "C N s/m", "F_k N", "decay"],

@@ -476,16 +476,28 @@ def identify(
     impacts = locate_impacts(rec, acc, force, pre_trigger=pre_trigger)
     windows = hit_windows(rec, acc, force, impacts, pre_trigger=pre_trigger, guard=guard)
 
-    def run(ws: list[HitWindow], extra: list[str]) -> IdentificationResult:
+    def run(
+        ws: list[HitWindow], extra: list[str], within: tuple[float, float] | None = None
+    ) -> IdentificationResult:
         share = 0.5 if extra else 0.05  # extra: the mode isolated by a band-pass
         kw = {"method": method, "integration": integration, "source": rec.source}
         hits, notes = _analyse_all(ws, m, share, kw, progress=progress, workers=workers)
         notes = list(extra) + notes
-        return combine_hits(
+        res = combine_hits(
             hits, m, method=method, warnings=notes, integration=integration, source=rec.source
         )
+        f = res.omega_d / (2 * math.pi)
+        if within is not None and not within[0] <= f <= within[1]:
+            # the band-pass kept only this band: a fit outside it fitted what is left of
+            # another mode's leakage, not the mode
+            raise RecordingError(
+                f"{rec.source}: the fit of the mode isolated in {within[0]:.0f}-"
+                f"{within[1]:.0f} Hz landed at {f:.0f} Hz, outside it: that mode's decay is "
+                "too weak or too short to identify; choose another with --mode or --band."
+            )
+        return res
 
-    def isolated() -> tuple[list[HitWindow], list[str]]:
+    def isolated() -> tuple[list[HitWindow], list[str], tuple[float, float] | None]:
         w0 = windows[0]
         floor = 0.0 if band is not None else RELATIVE_HEIGHT  # in a band: any clear peak
         try:
@@ -496,12 +508,12 @@ def identify(
         except RecordingError as exc:
             raise RecordingError(f"{rec.source}: {exc}") from None
         if choice.band is None:
-            return windows, []
+            return windows, [], None
         ws = [
             replace(w, acceleration=isolate_mode(w.t, w.acceleration, choice.band))
             for w in windows
         ]
-        return ws, [choice.note]
+        return ws, [choice.note], choice.band
 
     if mode is not None or band is not None:
         res = run(*isolated())
@@ -515,9 +527,9 @@ def identify(
         if res.zeta < 0 or nyquist or crawl or _above_the_lowest_mode(res, w0):
             # a fit of several modes at once, of drift, or of a higher mode than the
             # lowest: fit the lowest mode, alone
-            ws, note = isolated()
+            ws, note, within = isolated()
             if note:
-                res = run(ws, note)
+                res = run(ws, note, within)
         else:
             _name_other_modes(res, windows[0])
     fit = res.r_squared
