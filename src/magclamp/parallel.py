@@ -7,6 +7,7 @@ start a fresh interpreter (and need the caller's ``__main__`` guard).
 
 from __future__ import annotations
 
+import functools
 import os
 from typing import Any
 
@@ -84,9 +85,15 @@ def progress_bar(**kwargs: Any) -> Any:
     **kwargs
         As for ``tqdm.tqdm`` (``total``, ``desc``, ``unit``, ``disable`` ...).
     """
+    return _bar_class()(**kwargs)
+
+
+@functools.cache
+def _bar_class() -> Any:
+    """The bar class without the monitor, made once (tqdm imported only when one is wanted)."""
     from tqdm import tqdm
 
     class _Bar(tqdm):  # type: ignore[type-arg,misc]
         monitor_interval = 0  # on this subclass only: the user's own bars keep theirs
 
-    return _Bar(**kwargs)
+    return _Bar

@@ -163,6 +163,27 @@ INPUT_OPTIONS = ("file", "master", "path", "params", "spec", "result")
 OUTPUT_OPTIONS = ("out", "plot")
 
 
+def csv_bytes(header: str, columns: Sequence[Any]) -> bytes:
+    """The time series a command writes with ``--out``: one header line, ``%.10g`` cells.
+
+    Parameters
+    ----------
+    header : str
+        Comma-separated column names.
+    columns : sequence of array_like
+        Columns (or blocks of columns) of equal length, stacked side by side.
+    """
+    import io
+
+    import numpy as np
+
+    buf = io.StringIO()
+    np.savetxt(
+        buf, np.column_stack(columns), delimiter=",", header=header, comments="", fmt="%.10g"
+    )
+    return buf.getvalue().encode()
+
+
 def check_outputs(a: argparse.Namespace) -> None:
     """Refuse before any work: empty names, folders, missing folders, an input overwritten."""
     import os

@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import argparse
-import io
 import math
 from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
 from ..units import parse_quantity
-from ._util import common, read_params_json, table, to_json
+from ._util import common, csv_bytes, read_params_json, table, to_json
 from .planar import geometry_args, panel_args, planar_params
 
 
@@ -49,8 +48,6 @@ def _params(a: argparse.Namespace) -> tuple[Any, dict[str, str]]:
 
 def cmd_follow(a: argparse.Namespace) -> str:
     """Run ``magclamp follow``."""
-    import numpy as np
-
     from ..atomic import write_atomic
     from ..toolpath import follow
     from ..toolpath.sources import read_path
@@ -82,18 +79,9 @@ def cmd_follow(a: argparse.Namespace) -> str:
     if a.out is not None:
         tr, sim = res.trajectory, res.simulation
         slave = res.slave_pose
-        buf = io.StringIO()
-        np.savetxt(
-            buf,
-            np.column_stack(
-                [tr.t, tr.pose[:, :2], slave[:, :2], slave[:, 2], res.error, sim.stuck, tr.line]
-            ),
-            delimiter=",",
-            header="time,master_x,master_y,x,y,theta,error,stuck,line",
-            comments="",
-            fmt="%.10g",
-        )
-        payloads.append((Path(a.out), buf.getvalue().encode()))
+        columns = [tr.t, tr.pose[:, :2], slave[:, :2], slave[:, 2], res.error, sim.stuck, tr.line]
+        header = "time,master_x,master_y,x,y,theta,error,stuck,line"
+        payloads.append((Path(a.out), csv_bytes(header, columns)))
     if a.plot is not None:
         from ..report.figures import follow_figure, png_bytes
 

@@ -11,6 +11,7 @@ from ..slave import MODELS
 from ..units import parse_quantity
 from ._util import (
     common,
+    csv_bytes,
     grid_table,
     params_args,
     params_from,
@@ -146,20 +147,10 @@ def cmd_simulate(a: argparse.Namespace) -> str:
         params, mm.t, mm.r1, a.model, amplitude=eq.get("amplitude"), frequency=eq.get("frequency")
     )
     if a.out is not None:
-        import io as _io
-
-        import numpy as np
-
-        buf = _io.StringIO()
-        np.savetxt(
-            buf,
-            np.column_stack([res.t, res.r1, res.r2, res.v2, res.stuck]),
-            delimiter=",",
-            header="time,r1,r2,v2,stuck",
-            comments="",
-            fmt="%.10g",
+        write_atomic(
+            Path(a.out),
+            csv_bytes("time,r1,r2,v2,stuck", [res.t, res.r1, res.r2, res.v2, res.stuck]),
         )
-        write_atomic(Path(a.out), buf.getvalue().encode())
     if a.plot is not None:
         from ..report.figures import save_figure, simulation_figure
 

@@ -9,7 +9,7 @@ from typing import Any
 
 from ..errors import InputError
 from ..units import parse_quantity
-from ._util import table, to_json
+from ._util import csv_bytes, table, to_json
 
 MOTIONS = (
     "line:LENGTH@SPEED[,ANGLE], circle:RADIUS@FREQ, sine:AMP@FREQ[,ANGLE], rotation:ANGLE@FREQ"
@@ -159,13 +159,24 @@ def planar_params(a: argparse.Namespace, clamp: Any = None) -> tuple[Any, dict[s
     return p, {"parameters": "given on the command line or in the parameter file"}
 
 
+#: The built-in masters of ``--master KIND:HEAD@SECOND[,ANGLE]``: each is the function of
+#: that name in ``planar.motions``, with the quantity and name of HEAD and of SECOND, and
+#: whether it takes a direction ANGLE.
+_BUILT_IN = {
+    "line": ("length", "length", "velocity", "speed", True),
+    "circle": ("length", "radius", "frequency", "frequency", False),
+    "sine": ("length", "amplitude", "frequency", "frequency", True),
+    "rotation": ("angle", "angle", "frequency", "frequency", False),
+}
+
+
 def planar_master(a: argparse.Namespace) -> Any:
     """The master pose: a file with x, y[, theta], or a built-in motion."""
     from ..planar import motions
 
     spec = a.master
     kind, _, rest = spec.partition(":")
-    if kind not in ("line", "circle", "sine", "rotation"):
+    if kind not in _BUILT_IN:
         return motions.read_planar_motion(
             Path(spec), fs=parse_quantity(a.fs, "frequency", "--fs") if a.fs else None
         )
@@ -177,46 +188,23 @@ def planar_master(a: argparse.Namespace) -> Any:
     second, _, angle = tail.partition(",")
     if not sep or not head or not second:
         raise InputError(f"--master {spec!r}: expected one of {MOTIONS}.")
-    direction = parse_quantity(angle, "angle", "--master angle") if angle else 0.0
-    if kind == "line":
-        return motions.line(
-            parse_quantity(head, "length", "--master length"),
-            parse_quantity(second, "velocity", "--master speed"),
-            dur,
-            fs,
-            direction=direction,
-        )
-    if angle and kind in ("circle", "rotation"):
+    head_kind, head_name, second_kind, second_name, directed = _BUILT_IN[kind]
+    if angle and not directed:
         raise InputError(f"--master {kind}: takes no direction; got {spec!r}.")
-    if kind == "circle":
-        return motions.circle(
-            parse_quantity(head, "length", "--master radius"),
-            parse_quantity(second, "frequency", "--master frequency"),
-            dur,
-            fs,
-        )
-    if kind == "sine":
-        return motions.sine(
-            parse_quantity(head, "length", "--master amplitude"),
-            parse_quantity(second, "frequency", "--master frequency"),
-            dur,
-            fs,
-            direction=direction,
-        )
-    return motions.rotation(
-        parse_quantity(head, "angle", "--master angle"),
-        parse_quantity(second, "frequency", "--master frequency"),
+    kw = {}
+    if directed:
+        kw["direction"] = parse_quantity(angle, "angle", "--master angle") if angle else 0.0
+    return getattr(motions, kind)(
+        parse_quantity(head, head_kind, f"--master {head_name}"),
+        parse_quantity(second, second_kind, f"--master {second_name}"),
         dur,
         fs,
+        **kw,
     )
 
 
 def cmd_simulate_planar(a: argparse.Namespace) -> str:
     """Run ``magclamp simulate --planar``."""
-    import io
-
-    import numpy as np
-
     from ..atomic import write_atomic
     from ..planar import simulate_planar
 
@@ -227,16 +215,9 @@ def cmd_simulate_planar(a: argparse.Namespace) -> str:
     res = simulate_planar(params, motion.t, motion.pose)
     payloads: list[tuple[Path, bytes]] = []
     if a.out is not None:
-        buf = io.StringIO()
-        np.savetxt(
-            buf,
-            np.column_stack([res.t, res.pose, res.stuck]),
-            delimiter=",",
-            header="time,x,y,theta,stuck",
-            comments="",
-            fmt="%.10g",
+        payloads.append(
+            (Path(a.out), csv_bytes("time,x,y,theta,stuck", [res.t, res.pose, res.stuck]))
         )
-        payloads.append((Path(a.out), buf.getvalue().encode()))
     if a.plot is not None:
         from ..report.figures import planar_figure, png_bytes
 

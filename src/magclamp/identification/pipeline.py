@@ -21,7 +21,7 @@ from ..errors import InputError, RecordingError
 from ..recordings import Recording, channel_si
 from . import estimators
 from .estimators import Estimate
-from .modes import RELATIVE_HEIGHT, choose_mode, find_modes, isolate_mode
+from .modes import RELATIVE_HEIGHT, Mode, choose_mode, find_modes, isolate_mode
 from .signals import Impact, Integration, find_impacts, pulse_extent, remove_baseline
 
 __all__ = [
@@ -497,13 +497,17 @@ def identify(
             )
         return res
 
-    def isolated() -> tuple[list[HitWindow], list[str], tuple[float, float] | None]:
-        w0 = windows[0]
+    w0 = windows[0]
+
+    def isolated(
+        found: tuple[Mode, ...] | None = None,
+    ) -> tuple[list[HitWindow], list[str], tuple[float, float] | None]:
         floor = 0.0 if band is not None else RELATIVE_HEIGHT  # in a band: any clear peak
         try:
-            found = find_modes(
-                w0.t, w0.acceleration, w0.force, start=w0.start, relative_height=floor
-            )
+            if found is None:
+                found = find_modes(
+                    w0.t, w0.acceleration, w0.force, start=w0.start, relative_height=floor
+                )
             choice = choose_mode(found, mode=mode, band=band)
         except RecordingError as exc:
             raise RecordingError(f"{rec.source}: {exc}") from None
@@ -521,17 +525,22 @@ def identify(
         with np.errstate(over="ignore", invalid="ignore"):  # a fit of mixed modes may diverge
             res = run(windows, [])
         nyquist = res.omega_n / (2 * math.pi) > 0.45 * rec.fs
-        w0 = windows[0]
         span = float(w0.t[-1] - w0.t[w0.start])
         crawl = res.omega_d / (2 * math.pi) * span < 3  # drift, not a ringing mode
-        if res.zeta < 0 or nyquist or crawl or _above_the_lowest_mode(res, w0):
+        try:  # the first hit's modes, found once for the checks, the choice and the note
+            modes: tuple[Mode, ...] | None = find_modes(
+                w0.t, w0.acceleration, w0.force, start=w0.start
+            )
+        except RecordingError:
+            modes = None
+        if res.zeta < 0 or nyquist or crawl or _above_the_lowest_mode(res, modes):
             # a fit of several modes at once, of drift, or of a higher mode than the
             # lowest: fit the lowest mode, alone
-            ws, note, within = isolated()
+            ws, note, within = isolated(modes)
             if note:
                 res = run(ws, note, within)
-        else:
-            _name_other_modes(res, windows[0])
+        elif modes is not None:
+            _name_other_modes(res, modes, "FRF" if w0.force is not None else "spectrum")
     fit = res.r_squared
     if fit < 0.8:
         res.warnings.append(
@@ -626,33 +635,25 @@ def _analyse_all(
     return hits, notes
 
 
-def _above_the_lowest_mode(res: IdentificationResult, w: HitWindow) -> bool:
+def _above_the_lowest_mode(res: IdentificationResult, modes: tuple[Mode, ...] | None) -> bool:
     """Whether a viscous fit landed on a mode above the lowest clear one of the FRF.
 
     A frictional fit is left alone: the spectrum of a decay that stops within cycles is
     all side lobes, below its frequency as above it.
     """
-    if res.decay != "viscous":
-        return False
-    try:
-        modes = find_modes(w.t, w.acceleration, w.force, start=w.start)
-    except RecordingError:
+    if res.decay != "viscous" or not modes:
         return False
     f = res.omega_d / (2 * math.pi)
     return any(m.frequency < 0.8 * f for m in modes)
 
 
-def _name_other_modes(res: IdentificationResult, w: HitWindow) -> None:
-    """Warn when the recording holds other clear peaks than the mode fitted."""
-    try:
-        modes = find_modes(w.t, w.acceleration, w.force, start=w.start)
-    except RecordingError:
-        return
+def _name_other_modes(res: IdentificationResult, modes: tuple[Mode, ...], where: str) -> None:
+    """Warn when the FRF (or spectrum, ``where``) holds other clear peaks than the fit's."""
     f = res.omega_d / (2 * math.pi)
     others = [m.frequency for m in modes if abs(m.frequency / f - 1) > 0.2]
     if others:
         res.warnings.append(
-            f"the {'FRF' if w.force is not None else 'spectrum'} has other peaks, at "
+            f"the {where} has other peaks, at "
             + ", ".join(f"{x:.0f}" for x in others)
             + f" Hz; this fit is of the mode at {f:.0f} Hz (--mode N or --band picks another)."
         )

@@ -219,6 +219,16 @@ def _axis(key: str, v: Any) -> NDArray[np.float64]:
     raise InputError(f"{name}: give a list of values or {{start, stop, num}}; got {v!r}.")
 
 
+def _numeric_key(section: str, key: str, if_text: str) -> None:
+    """Refuse a key of ``[section]`` that is text or that no clamp or motion has."""
+    if key in TEXT_KEYS:
+        raise InputError(f"[{section}] {key}: {if_text}.")
+    try:
+        _kind_of(key)
+    except KeyError:
+        raise InputError(f"[{section}] {key}: unknown key.") from None
+
+
 def _random(table: dict[str, Any]) -> dict[str, NDArray[np.float64]]:
     from scipy import stats
 
@@ -236,12 +246,7 @@ def _random(table: dict[str, Any]) -> dict[str, NDArray[np.float64]]:
         raise InputError("[random]: no key to sample.")
     keys = list(t)
     for k in keys:
-        if k in TEXT_KEYS:
-            raise InputError(f"[random] {k}: not a number to sample.")
-        try:
-            _kind_of(k)
-        except KeyError:
-            raise InputError(f"[random] {k}: unknown key.") from None
+        _numeric_key("random", k, "not a number to sample")
     if method == "mc":
         u = np.random.default_rng(seed).random((n, len(keys)))
     elif method == "sobol":
@@ -343,12 +348,7 @@ def parse_spec(text: str, *, source: str = "<spec>") -> SweepSpec:
         raise InputError(f"[motion] kind: one of {', '.join(KINDS)}; got {kind!r}.")
     axes = {}
     for k, v in doc.get("sweep", {}).items():
-        if k in TEXT_KEYS:
-            raise InputError(f"[sweep] {k}: cannot sweep text.")
-        try:
-            _kind_of(k)
-        except KeyError:
-            raise InputError(f"[sweep] {k}: unknown key.") from None
+        _numeric_key("sweep", k, "cannot sweep text")
         axes[k] = _axis(k, v)
     samples = _random(doc["random"]) if "random" in doc else {}
     both = set(axes) & set(samples)
