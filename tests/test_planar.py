@@ -17,6 +17,7 @@ from magclamp import ClampParameters, simulate
 from magclamp.errors import MagclampError, ParameterError
 from magclamp.planar import PlanarParameters, simulate_planar
 from magclamp.planar import _kernels as K
+from magclamp.planar import _limit as L
 from magclamp.planar import simulation as S
 from magclamp.slave._reference import simulate_reference
 
@@ -64,7 +65,7 @@ def quad_ls(eps, ro=1.0, ri=0.0):
 
 @pytest.mark.parametrize("eps", [0.05, 0.3, 0.6530, 0.999, 1.0, 1.7, 4.0, 30.0])
 def test_disc_limit_surface_closed_form_against_quadrature(eps):
-    f, m = K.disc_ls(eps)
+    f, m = L.disc_ls(eps)
     fq, mq = quad_ls(eps)
     assert f == pytest.approx(fq, rel=1e-7, abs=1e-9)
     assert m == pytest.approx(mq, rel=1e-7, abs=1e-9)
@@ -73,12 +74,12 @@ def test_disc_limit_surface_closed_form_against_quadrature(eps):
 @pytest.mark.parametrize("eps", [0.2, 1.5])
 def test_annulus_limit_surface_against_quadrature(eps):
     ratio = 0.5
-    f, m = K.ls_point(K.ANNULUS, eps, ratio, 0.0)
+    f, m = L.ls_point(L.ANNULUS, eps, ratio, 0.0)
     fq, mq = quad_ls(eps, 1.0, ratio)
     assert f == pytest.approx(fq, rel=1e-7)
     assert m == pytest.approx(mq, rel=1e-7)
     # pure spin: 2/3 (Ro^3 - Ri^3)/(Ro^2 - Ri^2) / Ro (the notes' annulus M_max)
-    assert K.ls_point(K.ANNULUS, 0.0, ratio, 0.0)[1] == pytest.approx(
+    assert L.ls_point(L.ANNULUS, 0.0, ratio, 0.0)[1] == pytest.approx(
         2 / 3 * (1 - ratio**3) / (1 - ratio**2), rel=1e-14
     )
 
@@ -106,7 +107,7 @@ def test_held_load_inside_the_static_surface_gives_exactly_zero_drift():
 def test_box_limits_are_wrong_the_combined_load_slips():
     # 0.9 mu_s N and 0.5 M_max,s are each within their own limit, but not together
     # (planar notes, section 2): the slave must move
-    assert not K.inside_ls(K.DISC, 0.9, 0.5 * 2 / 3, 1.0, 1.0, 0.0, 0.0)
+    assert not L.inside_ls(L.DISC, 0.9, 0.5 * 2 / 3, 1.0, 1.0, 0.0, 0.0)
     q0, r = _held(0.9, 0.5, seconds=0.5)
     assert np.abs(r.pose[-1] - q0).max() > 1e-5
     assert r.events.names()[0] == "release"
@@ -130,12 +131,14 @@ def test_one_dimensional_reduction_matches_the_exact_kernel_and_solve_ivp():
     amp = 0.5 * (one.r2.max() - one.r2.min())
     # y and theta stay exactly zero (symmetric contact)
     assert np.abs(r.pose[:, 1:]).max() == 0.0
-    # first-order scheme at 10 kHz: within 2e-4 of the amplitude of both oracles
+    # at the default step (1e-4 s): within 2e-4 of the amplitude of both oracles
     assert np.abs(r.pose[:, 0] - one.r2).max() < 2e-4 * amp
     assert np.abs(r.pose[:, 0] - ref.r2).max() < 2e-4 * amp
 
 
-def test_one_dimensional_reduction_converges_at_first_order():
+def test_one_dimensional_reduction_converges_at_second_order():
+    # events located in the step, slips by the midpoint rule: the error falls 4x per
+    # halving of the step (the exact 1-D kernel as the reference)
     t, s, master = _sine_x(seconds=1.0)
     one = simulate(ClampParameters(M, KR, C, FK), t, s, model="coulomb")
     errs = [
@@ -143,7 +146,7 @@ def test_one_dimensional_reduction_converges_at_first_order():
         for n in (1, 2, 4)
     ]
     order = [math.log2(errs[i] / errs[i + 1]) for i in range(2)]
-    assert all(0.7 < o < 1.4 for o in order), (errs, order)
+    assert all(1.8 < o < 2.2 for o in order), (errs, order)
 
 
 def test_rotation_only_reduction_is_the_1d_kernel_with_inertia_and_max_torque():
@@ -181,31 +184,27 @@ def test_circle_closed_form():
 def _free_disc(eps0, n=600001, dt=1e-6):
     w0 = 10.0
     t = np.arange(n) * dt
-    out = K.planar_kernel(
+    args = S.pack(
         t,
         np.zeros((n, 3)),
-        np.zeros((3, 3)),
-        np.zeros(3),
-        True,
-        1.0,
-        0.5 * R**2,
-        1.0,
-        1.0,
-        K.DISC,
-        R,
-        0.0,
-        0.0,
-        *S._NO_PADS,
-        *S._NO_MAGNETS,
-        np.zeros(2),
-        np.zeros(3),
-        np.array([eps0 * w0 * R, 0.0, w0]),
-        1,
-        0.0,
-        0.0,
-        10,
-        10**9,
+        stiffness=np.zeros((3, 3)),
+        damping=(0.0, 0.0, 0.0),
+        relative=True,
+        mass=1.0,
+        inertia=0.5 * R**2,
+        gravity=(0.0, 0.0),
+        kind=K.DISC,
+        friction=(1.0, 1.0),
+        radius=R,
+        ratio=0.0,
+        pads=None,
+        magnets=S._NO_MAGNETS,
+        substeps=1,
+        lost_at=(0.0, 0.0),
+        q0=np.zeros(3),
+        u0=np.array([eps0 * w0 * R, 0.0, w0]),
     )
+    out = K.planar_kernel(*args)
     vel = out[1]
     v, w = np.hypot(vel[:, 0], vel[:, 1]), np.abs(vel[:, 2])
     moving = np.flatnonzero((v > 0) & (w > 0))

@@ -16,7 +16,7 @@ from scipy import optimize
 from magclamp import ClampParameters, simulate
 from magclamp.errors import ParameterError
 from magclamp.planar import PlanarParameters, simulate_planar
-from magclamp.planar import _kernels as K
+from magclamp.planar import _pads as K
 
 M, KR, C, FK = 0.67, 14967.0, 0.909, 11.3
 INERTIA, KT, RP = 1.2e-3, 30.0, 0.04
@@ -41,6 +41,13 @@ def clamp(**kw):
 
 def _bt(f, rx, ry):
     return np.array([f[:, 0].sum(), f[:, 1].sum(), np.sum(rx * f[:, 1] - ry * f[:, 0])])
+
+
+def kernel_step(uf, w0, w2, h, c, rx, ry, warm=None):
+    """The kernel's pads step on its packed pad matrix (columns 3, 4, 5: arms, forces)."""
+    pads = np.zeros((c.size, 9))
+    pads[:, 3], pads[:, 4], pads[:, 5] = rx, ry, c
+    return K.pads_step(*uf, w0, w2, h, pads, 100, np.zeros(4) if warm is None else warm)
 
 
 def slsqp_step(uf, w, h, c, rx, ry):
@@ -80,7 +87,7 @@ def test_pads_step_is_the_minimiser_found_by_an_independent_solver():
     c = np.array([0.5, 0.3, 0.2]) * FK  # unequal shares
     for _ in range(150):
         uf = rng.normal(size=3) * [0.01, 0.01, 0.3] * rng.choice([0.05, 0.2, 1.0, 3.0])
-        ux, uy, uw, ok = K.pads_step(*uf, w[0], w[2], h, c, rx, ry, 100)
+        ux, uy, uw, ok = kernel_step(uf, w[0], w[2], h, c, rx, ry)
         u = np.array([ux, uy, uw])
         ref = slsqp_step(uf, w, h, c, rx, ry)
         assert ok
@@ -97,7 +104,7 @@ def _capacity_kernel(fd):
     lo, hi = 0.0, 2.0
     for _ in range(60):
         mid = 0.5 * (lo + hi)
-        u = K.pads_step(*(mid * fd), 1.0, 1.0, 1.0, c, rx, ry, 100)
+        u = kernel_step(mid * fd, 1.0, 1.0, 1.0, c, rx, ry)
         lo, hi = (mid, hi) if u[:3] == (0.0, 0.0, 0.0) else (lo, mid)
     return lo
 

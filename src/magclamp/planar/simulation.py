@@ -12,7 +12,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import InputError
 from ..slave.grid import check_time
-from . import _kernels
+from . import _kernels, _limit
 from .parameters import PlanarParameters
 
 __all__ = [
@@ -29,23 +29,21 @@ _KIND = {
     "ellipsoid": _kernels.ELLIPSOID,
     "pads": _kernels.PADS,
 }
-_NO_PADS = (np.zeros((0, 2)), np.zeros(0))
-_NO_MAGNETS = (
-    np.zeros((0, 2)),
-    np.zeros((0, 2)),
-    np.zeros((0, 0), dtype=np.int64),
-    1.0,
-    np.zeros((1, 2)),
-    np.zeros((1, 2)),
-    np.zeros((1, 2)),
-    np.zeros((1, 2)),
-    np.zeros((1, 2)),
-)
+_NO_MAGNETS = (None, None, 0.0)
 EVENT_NAMES = {
     _kernels.STOP: "stop",
     _kernels.RELEASE: "release",
     _kernels.LOST: "lost coupling",
     _kernels.SKIP: "rotational skip",
+}
+_REASONS = {
+    _kernels.EVENTS_FULL: "more events than the event store holds; later ones were not kept",
+    _kernels.STEP_LIMIT: "the step limit was reached; the samples after it are NaN",
+    _kernels.NOT_CONVERGED: "a friction step's solve did not converge (the best iterate was used)",
+    _kernels.NONFINITE: (
+        "the pose or velocity became non-finite (parameters far outside physical values?); "
+        "the samples after it are NaN"
+    ),
 }
 #: Limits that keep a call finite: steps per call and events stored.
 MAX_STEPS = 200_000_000
@@ -99,6 +97,8 @@ class PlanarResult:
     params : PlanarParameters
     substeps : int
         Time steps per sample interval.
+    reason : str
+        Why the run did not converge (empty when it did).
     """
 
     t: NDArray[np.float64]
@@ -115,6 +115,7 @@ class PlanarResult:
     converged: bool
     params: PlanarParameters
     substeps: int
+    reason: str = ""
 
     @property
     def error(self) -> NDArray[np.float64]:
@@ -162,6 +163,7 @@ class PlanarResult:
             "lost_coupling": self.lost_coupling,
             "residual_offset": self.residual_offset,
             "converged": self.converged,
+            "reason": self.reason,
             "events": self.events.as_list(),
         }
 
@@ -210,12 +212,13 @@ def simulate_planar(
     ``M q'' = W_mag - C (q' - P') + m g + W_fric`` with the friction wrench in the
     contact's limit surface (planar notes, sections 1-3); ``W_mag = -K (q - P)`` or, with
     ``params.magnets``, the sum of the pair forces at their actual offsets, the friction
-    limit then scaled by the attraction. Each step (Moreau's midpoint
-    scheme, damping implicit) solves the friction impulse exactly: when the wrench needed
-    to hold the slave lies in the static limit surface the slave does not move at all,
-    otherwise the twist after the step satisfies the maximum-dissipation condition of
-    the kinetic surface. The scheme is first order; the event times are those of the
-    steps.
+    limit then scaled by the attraction. The slave does not move at all while the wrench
+    needed to hold it lies in the static limit surface; the instant it leaves it (the
+    release) and the instant friction brings a sliding slave to rest (the stop) are
+    located within the step by bisection. While sliding, the pose advances by
+    Stormer-Verlet and the friction and damping act at the mean twist of the step
+    (implicit midpoint), the friction wrench solved exactly on the kinetic surface
+    (maximum dissipation): second order in the step.
 
     Examples
     --------
@@ -224,8 +227,10 @@ def simulate_planar(
     >>> t = np.arange(2001) / 1e4
     >>> master = np.column_stack([0.02 * t, np.zeros_like(t)])  # 20 mm/s along x
     >>> r = simulate_planar(p, t, master)
-    >>> r.events.names(), r.events.time  # held until K x = mu N: 0.02 t = 11.3 / 14967
-    (['release'], array([0.03775]))
+    >>> r.events.names(), r.events.time  # held until K x + c v = mu N (the damper pulls too)
+    (['release'], array([0.037689]))
+    >>> float((11.3 - 0.909 * 0.02) / 14967 / 0.02)  # the release located in its step
+    0.037689...
     >>> r.converged, float(np.abs(r.pose[:, 1:]).max())  # no sideways motion, no turn
     (True, 0.0)
     """
@@ -282,48 +287,104 @@ def _prepare(
     q0 = _as_pose("initial_pose", initial_pose, ma[0])
     u0 = _as_pose("initial_velocity", initial_velocity, np.zeros(3))
     r = p.contact_radius
-    ell_m = 2.0 / 3.0  # the ellipsoid takes the disc's M_max (planar notes, section 2)
     pads = (
         (np.array(p.pads, dtype=float), np.array(p.pad_shares, dtype=float))
         if p.contact == "pads"
-        else _NO_PADS
+        else None
     )
-    magnets = _NO_MAGNETS if p.magnets is None else p.magnets.kernel_args()
-    args = (
+    args = pack(
         ta,
-        np.ascontiguousarray(ma),
-        p.k_matrix,
-        np.array([p.damping, p.damping, p.rotational_damping]),
-        p.coupling == "relative",
-        float(p.mass),
-        float(p.inertia),
-        float(p.friction_force),
-        float(p.static_friction),
-        _KIND[p.contact],
-        float(r),
-        float(p.inner_radius / r),
-        ell_m,
-        *pads,
-        *magnets,
-        np.asarray(p.gravity, dtype=float),
-        q0,
-        u0,
-        nsub,
-        float(p.pull_out_offset or 0.0),
-        float(p.skip_angle or 0.0),
-        MAX_EVENTS,
-        MAX_STEPS,
+        ma,
+        stiffness=p.k_matrix,
+        damping=(p.damping, p.damping, p.rotational_damping),
+        relative=p.coupling == "relative",
+        mass=p.mass,
+        inertia=p.inertia,
+        gravity=p.gravity,
+        kind=_KIND[p.contact],
+        friction=(p.friction_force, p.static_friction),
+        radius=r,
+        ratio=p.inner_radius / r,
+        pads=pads,
+        magnets=_NO_MAGNETS if p.magnets is None else p.magnets.kernel_args(),
+        substeps=nsub,
+        lost_at=(p.pull_out_offset or 0.0, p.skip_angle or 0.0),
+        q0=q0,
+        u0=u0,
     )
     return _Case(ta, ma, p, nsub, args)
 
 
+def pack(
+    t: NDArray[np.float64],
+    master: NDArray[np.float64],
+    *,
+    stiffness: NDArray[np.float64],
+    damping: tuple[float, float, float],
+    relative: bool,
+    mass: float,
+    inertia: float,
+    gravity: tuple[float, float],
+    kind: int,
+    friction: tuple[float, float],
+    radius: float,
+    ratio: float,
+    pads: tuple[NDArray[np.float64], NDArray[np.float64]] | None,
+    magnets: tuple[NDArray[np.float64] | None, NDArray[np.float64] | None, float],
+    substeps: int,
+    lost_at: tuple[float, float],
+    q0: NDArray[np.float64],
+    u0: NDArray[np.float64],
+) -> tuple[Any, ...]:
+    """The compiled kernel's arguments from checked values (:mod:`._kernels`' layout)."""
+    K = _kernels
+    P = np.zeros(K.SIZE)
+    P[K.K0 : K.K0 + 9] = np.asarray(stiffness, dtype=float).ravel()
+    P[K.C0 : K.C0 + 3] = damping
+    P[K.RELATIVE] = float(relative)
+    P[K.MASS], P[K.INERTIA] = mass, inertia
+    P[K.GX], P[K.GY] = gravity
+    P[K.KIND] = kind
+    P[K.FK], P[K.FS] = friction
+    P[K.RADIUS], P[K.RATIO] = radius, ratio
+    P[K.ELL_M] = 2.0 / 3.0  # the ellipsoid takes the disc's M_max (planar notes, section 2)
+    P[K.NSUB] = substeps
+    P[K.PULL_OUT], P[K.SKIP_ANGLE] = lost_at
+    P[K.MAX_STEPS] = MAX_STEPS
+    pairs, tabs, ds = magnets
+    P[K.DS] = ds
+    P[K.QX : K.QX + 3] = q0
+    P[K.UX : K.UX + 3] = u0
+    pad_data = None
+    if pads is not None:
+        xy, shares = pads
+        pad_data = np.zeros((xy.shape[0], 9))
+        pad_data[:, :2] = xy
+        pad_data[:, 2] = shares
+    return (
+        t,
+        np.ascontiguousarray(master),
+        P,
+        _limit.disc_table(),
+        pad_data,
+        pairs,
+        tabs,
+        MAX_EVENTS,
+    )
+
+
 def _run(case: _Case) -> tuple[Any, ...]:
     """The compiled kernel on one case (releases the GIL: threads run side by side)."""
-    return tuple(_kernels.planar_kernel(*case.args))
+    args = list(case.args)
+    args[2] = args[2].copy()  # the kernel's state: each run its own
+    if args[4] is not None:
+        args[4] = args[4].copy()
+    return tuple(_kernels.planar_kernel(*args))
 
 
 def _finish(case: _Case, out: tuple[Any, ...]) -> PlanarResult:
-    pose, vel, stuck, energy, ev_t, ev_k, _, status = out
+    pose, vel, stuck, energy, ev, status = out
+    ev_t, ev_k = ev[:, 0], ev[:, 1].astype(np.int64)
     ta, ma, p, nsub = case.t, case.master, case.params, case.substeps
     lost = bool(np.isin(ev_k, (_kernels.LOST, _kernels.SKIP)).any())
     return PlanarResult(
@@ -341,6 +402,7 @@ def _finish(case: _Case, out: tuple[Any, ...]) -> PlanarResult:
         status == _kernels.OK,
         p,
         nsub,
+        _REASONS.get(int(status), ""),
     )
 
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -24,7 +25,7 @@ from ..errors import InputError
 from ..magnets import MagnetLayout
 from ..magnets._pair import pair_profiles
 from ..magnets.layout import MU0
-from . import _kernels
+from . import _magnet_kernels
 
 __all__ = ["MagnetWrench", "WrenchValue"]
 
@@ -151,19 +152,28 @@ class MagnetWrench:
             tabs[3, row] = np.r_[0.0, np.cumsum(cell)]
         return cls(layout, g, ds, tabs[0], tabs[1], tabs[2], tabs[4], tabs[3], ptype)
 
-    def kernel_args(self) -> tuple[object, ...]:
-        """``(wm, ws, ptype, ds, tf, tdf, tfz, tdz, tu)`` for the planar kernel."""
-        return (
-            np.array([m.position for m in self.layout.master], dtype=float),
-            np.array([m.position for m in self.layout.slave], dtype=float),
-            self.pair_type,
-            float(self.spacing),
-            self.force,
-            self.slope,
-            self.attraction,
-            self.attraction_slope,
-            self.potential,
+    def kernel_args(self) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
+        """``(pairs, tabs, ds)`` for the compiled kernels (:mod:`._magnet_kernels`)."""
+        return self._packed
+
+    @cached_property
+    def _packed(self) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
+        wm = [m.position for m in self.layout.master]
+        ws = [m.position for m in self.layout.slave]
+        pairs = np.array(
+            [
+                (wm[i][0], wm[i][1], ws[j][0], ws[j][1], float(self.pair_type[i, j]))
+                for j in range(len(ws))
+                for i in range(len(wm))
+            ],
+            dtype=float,
         )
+        tabs = np.ascontiguousarray(
+            np.stack(
+                [self.force, self.slope, self.attraction, self.attraction_slope, self.potential]
+            )
+        )
+        return pairs, tabs, float(self.spacing)
 
     def evaluate(self, offset: ArrayLike) -> WrenchValue:
         """The wrench on the slave at ``offset = (x, y, theta)`` from the master (m, rad).
@@ -179,8 +189,8 @@ class MagnetWrench:
         if q.shape != (3,) or not np.isfinite(q).all():
             raise InputError(f"`offset` must be finite (x, y[, theta]); got {offset!r}.")
         args = self.kernel_args()
-        r = _kernels.magnet_wrench(q[0], q[1], q[2], 0.0, 0.0, 0.0, *args)
-        r0 = _kernels.magnet_wrench(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, *args)
+        r = _magnet_kernels.magnet_wrench(q[0], q[1], q[2], 0.0, 0.0, 0.0, *args)
+        r0 = _magnet_kernels.magnet_wrench(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, *args)
         return WrenchValue(np.array([r[0], r[1]]), float(r[2]), float(r[6]), float(r[7] - r0[7]))
 
     def restoring_force(self, offsets: ArrayLike, direction: float = 0.0) -> NDArray[np.float64]:

@@ -1,0 +1,86 @@
+"""Compiled magnet wrench of the planar slave: tabulated pair forces at actual offsets.
+
+Pure numba functions; :class:`magclamp.planar.wrench.MagnetWrench` tabulates the pairs
+once per layout and gap and packs them into two arrays:
+
+- ``pairs`` (p, 5): per master-slave pair the master magnet's position in the master's
+  frame, the slave magnet's in the slave's frame (m), and the pair's table row;
+- ``tabs`` (5, types, points): per pair type the lateral force, its slope, the attraction,
+  its slope and the potential at axis distances ``0, ds, 2 ds, ...``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+
+
+@numba.njit(cache=True, inline="always")
+def _pair_table(tabs, ds, k, s):
+    """Lateral force, potential and attraction of pair type ``k`` at axis distance ``s``.
+
+    Cubic Hermite in the force and the attraction (their slopes tabulated too), the
+    potential the force's exact integral, so that work and stored energy agree. Zero
+    force beyond the table.
+    """
+    nt = tabs.shape[2]
+    x = s / ds
+    i = int(x)
+    if i >= nt - 1:
+        return 0.0, tabs[4, k, nt - 1], 0.0
+    t = x - i
+    f0, f1 = tabs[0, k, i], tabs[0, k, i + 1]
+    d0, d1 = tabs[1, k, i] * ds, tabs[1, k, i + 1] * ds
+    t2 = t * t
+    t3 = t2 * t
+    t4 = t3 * t
+    f = (2 * t3 - 3 * t2 + 1) * f0 + (t3 - 2 * t2 + t) * d0 + (3 * t2 - 2 * t3) * f1
+    f += (t3 - t2) * d1
+    u = tabs[4, k, i] + ds * (
+        f0 * (0.5 * t4 - t3 + t)
+        + d0 * (0.25 * t4 - 2.0 * t3 / 3.0 + 0.5 * t2)
+        + f1 * (t3 - 0.5 * t4)
+        + d1 * (0.25 * t4 - t3 / 3.0)
+    )
+    a00, a10, a01, a11 = 2 * t3 - 3 * t2 + 1, t3 - 2 * t2 + t, 3 * t2 - 2 * t3, t3 - t2
+    fz = (
+        a00 * tabs[2, k, i]
+        + a10 * ds * tabs[3, k, i]
+        + a01 * tabs[2, k, i + 1]
+        + a11 * ds * tabs[3, k, i + 1]
+    )
+    return f, u, fz
+
+
+@numba.njit(cache=True)
+def magnet_wrench(qx, qy, qt, px, py, pt, pairs, tabs, ds):
+    """The magnets' wrench at the actual offsets of every master-slave pair.
+
+    Slave at pose ``(qx, qy, qt)``, master at ``(px, py, pt)``. Returns the force and
+    torque (about the slave's centre) on the slave, the force and torque (about the
+    master's centre) on the master, the attraction (N) and the potential energy (J).
+    """
+    cq, sq = math.cos(qt), math.sin(qt)
+    cp, sp = math.cos(pt), math.sin(pt)
+    fx = fy = mz = gx = gy = gm = fz = u = 0.0
+    for p in range(pairs.shape[0]):
+        bx = cp * pairs[p, 0] - sp * pairs[p, 1]
+        by = sp * pairs[p, 0] + cp * pairs[p, 1]
+        ax = cq * pairs[p, 2] - sq * pairs[p, 3]
+        ay = sq * pairs[p, 2] + cq * pairs[p, 3]
+        dx = qx + ax - px - bx
+        dy = qy + ay - py - by
+        s = math.hypot(dx, dy)
+        f, up, fzp = _pair_table(tabs, ds, int(pairs[p, 4]), s)
+        u += up
+        fz += fzp
+        if s > 0.0:
+            ex, ey = -f * dx / s, -f * dy / s  # on the slave magnet
+            fx += ex
+            fy += ey
+            mz += ax * ey - ay * ex
+            gx -= ex
+            gy -= ey
+            gm -= bx * ey - by * ex
+    return fx, fy, mz, gx, gy, gm, fz, u
