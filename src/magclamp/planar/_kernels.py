@@ -67,8 +67,9 @@ STEP_LIMIT = 2
 NOT_CONVERGED = 3
 NONFINITE = 4
 
-#: Bisection steps locating an event in a step (to 2^-40 of the step, 1e-16 s at 10 kHz).
-_LOCATE = 40
+#: Bisection steps locating an event in a step: to 2^-24 of it (6e-12 s at 10 kHz), where
+#: the position error of the timing is below 1e-14 m.
+_LOCATE = 24
 #: Pieces (stuck, sliding, stopped) one step may be cut into.
 _PIECES = 6
 
@@ -175,10 +176,22 @@ def _held(P, tab, pads, zx, zy, zw, fn, qt, warm_ok):
         warm = P[REST_WARM : REST_WARM + 4]
         if not warm_ok:
             warm[3] = 0.0
+        elif warm[3] != 0.0:
+            # a twist t with z.t > D(t) proves z outside the surface (D its support
+            # function): the last answer's slip twist, for the close wrenches of a bisection
+            tx, ty, tw = warm[0], warm[1], warm[2]
+            d = 0.0
+            for i in range(pads.shape[0]):
+                d += pads[i, 5] * math.hypot(tx - tw * pads[i, 4], ty + tw * pads[i, 3])
+            if zx * tx + zy * ty + zw * tw > d * (1.0 + 1e-12):
+                return False
         vx, vy, vw, ok = pads_step(zx, zy, zw, 1.0, 1.0, 1.0, pads, 100, warm)
         if not ok:
             _fail(P)
-        return vx == 0.0 and vy == 0.0 and vw == 0.0
+        if vx != 0.0 or vy != 0.0 or vw != 0.0:
+            warm[0], warm[1], warm[2], warm[3] = vx, vy, vw, 1.0
+            return False
+        return True
     a = math.hypot(zx, zy) / fn
     b = abs(zw) / (fn * P[RADIUS])
     if a == 0.0 and b == 0.0:
@@ -208,9 +221,9 @@ def _project(P, tab, pads, ufx, ufy, ufw, mt, it, hh, fk, qt):
         return vx, vy, vw
     vf = math.hypot(ufx, ufy)
     wf = abs(ufw)
-    if _held(P, tab, pads, mt * vf / hh, 0.0, it * wf / hh, fk, qt, False):
-        return 0.0, 0.0, 0.0
-    a, b, s, ok = slip_solve(
+    # a slip root with both speeds >= 0 is the unique solution: the slave slides; without
+    # one, the wrench decides (inside the surface: rest)
+    a, b, s, ok, valid = slip_solve(
         int(P[KIND]),
         vf,
         wf,
@@ -223,6 +236,8 @@ def _project(P, tab, pads, ufx, ufy, ufw, mt, it, hh, fk, qt):
         P[SLIP_S],
     )
     P[SLIP_S] = s
+    if not valid and _held(P, tab, pads, mt * vf / hh, 0.0, it * wf / hh, fk, qt, False):
+        return 0.0, 0.0, 0.0
     if not ok:
         _fail(P)
     vx = a * ufx / vf if vf > 0.0 else 0.0

@@ -31,6 +31,9 @@ PADS = -1
 
 #: Intervals of the disc table (its error against the closed form is below 1e-13).
 TABLE_INTERVALS = 4096
+#: Intervals of an annulus table: its inner disc's log-singular point is off the map's
+#: cluster, so more of them (3e-9 of the closed form there, measured for R_i/R 0.2-0.8).
+ANNULUS_INTERVALS = 16384
 #: Iteration cap of the solves (bisection alone needs 53 to reach rounding).
 MAX_ITER = 100
 
@@ -120,6 +123,17 @@ def ls_point(kind: int, eps: float, ratio: float, ell_m: float) -> tuple[float, 
     return eps / d, ell_m * ell_m / d
 
 
+def _table(kind: int, ratio: float, intervals: int) -> NDArray[np.float64]:
+    from scipy.interpolate import CubicSpline
+
+    u = np.linspace(-1.0, 1.0, intervals + 1)
+    s = 0.5 * (1.0 + u**3)
+    fm = np.array([ls_point(kind, float(eps_of(x)), ratio, 0.0) for x in s])
+    tab = np.ascontiguousarray(np.vstack([CubicSpline(u, fm[:, 0]).c, CubicSpline(u, fm[:, 1]).c]))
+    tab.setflags(write=False)
+    return tab
+
+
 @lru_cache(maxsize=1)
 def disc_table() -> NDArray[np.float64]:
     """Cubic-spline coefficients of the disc's ``F`` (rows 0-3) and ``M`` (4-7) in ``u``.
@@ -128,14 +142,15 @@ def disc_table() -> NDArray[np.float64]:
     :class:`~scipy.interpolate.CubicSpline` coefficients (highest power first) of the
     closed form at the nodes, shape (8, n). Made once per process.
     """
-    from scipy.interpolate import CubicSpline
+    return _table(DISC, 0.0, TABLE_INTERVALS)
 
-    u = np.linspace(-1.0, 1.0, TABLE_INTERVALS + 1)
-    s = 0.5 * (1.0 + u**3)
-    fm = np.array([disc_ls(float(eps_of(x))) for x in s])
-    tab = np.ascontiguousarray(np.vstack([CubicSpline(u, fm[:, 0]).c, CubicSpline(u, fm[:, 1]).c]))
-    tab.setflags(write=False)
-    return tab
+
+@lru_cache(maxsize=16)
+def contact_table(kind: int, ratio: float) -> NDArray[np.float64]:
+    """The table :func:`ls_eval` reads for a contact (the disc's, or an annulus's own)."""
+    if kind == ANNULUS and ratio > 0.0:
+        return _table(ANNULUS, ratio, ANNULUS_INTERVALS)
+    return disc_table()
 
 
 @numba.njit(cache=True, inline="always")
@@ -153,7 +168,7 @@ def _spline(c, r: int, u: float) -> tuple[float, float]:
 
 @numba.njit(cache=True, inline="always")
 def _disc_eval(s: float, tab) -> tuple[float, float, float, float]:
-    """Disc ``F, M`` and their ``s`` derivatives from the table (inf at ``s = 1/2``)."""
+    """``F, M`` and their ``s`` derivatives from a table (inf at ``s = 1/2``)."""
     u = np.cbrt(2.0 * s - 1.0)
     f, fu = _spline(tab, 0, u)
     m, mu = _spline(tab, 4, u)
@@ -165,7 +180,11 @@ def _disc_eval(s: float, tab) -> tuple[float, float, float, float]:
 
 @numba.njit(cache=True, inline="always")
 def ls_eval(kind: int, s: float, ratio: float, ell_m: float, tab):
-    """``(F, M, dF/ds, dM/ds)`` of an isotropic contact at ``s`` (the kernel's version)."""
+    """``(F, M, dF/ds, dM/ds)`` of an isotropic contact at ``s`` (the kernel's version).
+
+    The disc and the annulus from their table ``tab`` (:func:`contact_table`), the
+    ellipsoid in closed form.
+    """
     if kind == ELLIPSOID:
         q = 1.0 - s
         e2 = ell_m * ell_m
@@ -174,21 +193,7 @@ def ls_eval(kind: int, s: float, ratio: float, ell_m: float, tab):
         f = s / d
         m = e2 * q / d
         return f, m, (d - s * dd) / (d * d), e2 * (-d - q * dd) / (d * d)
-    f, m, fs, ms = _disc_eval(s, tab)
-    if kind == DISC or ratio <= 0.0:
-        return f, m, fs, ms
-    den = s + ratio * (1.0 - s)
-    si = s / den
-    fi, mi, fis, mis = _disc_eval(si, tab)
-    dsi = ratio / (den * den)
-    a = 1.0 / (1.0 - ratio * ratio)
-    r2, r3 = ratio * ratio, ratio**3
-    return (
-        a * (f - r2 * fi),
-        a * (m - r3 * mi),
-        a * (fs - r2 * fis * dsi),
-        a * (ms - r3 * mis * dsi),
-    )
+    return _disc_eval(s, tab)  # the contact's own table (:func:`contact_table`)
 
 
 @numba.njit(cache=True, inline="always")
@@ -251,13 +256,15 @@ def slip_solve(kind, vf, wf, ht, hr, radius, ratio, ell_m, tab, s0):
     Solves ``|v| = vf - ht F(s)``, ``|omega| = wf - hr M(s)`` with ``eps = |v|/(|omega| R)``:
     ``vf, wf`` the friction-free speeds, ``ht = h mu N / m``, ``hr = h mu N R / I``.
     ``g(s) = |v| (1 - s) - s R |omega|`` falls monotonically from ``vf`` to ``-R wf``;
-    Newton from ``s0`` inside the bracket. The caller has checked that the pad slides.
+    Newton from ``s0`` inside the bracket. Returns ``(|v|, |omega|, s, ok, valid)``:
+    ``valid`` when both speeds came out non-negative, which makes the root the unique
+    maximum-dissipation slip (then the pad slides; otherwise the caller decides).
     """
     if wf <= 0.0:
-        return max(vf - ht, 0.0), 0.0, 1.0, True
+        return max(vf - ht, 0.0), 0.0, 1.0, True, vf - ht > 0.0
     if vf <= 0.0:
         m0 = ls_eval(kind, 0.0, ratio, ell_m, tab)[1]
-        return 0.0, max(wf - hr * m0, 0.0), 0.0, True
+        return 0.0, max(wf - hr * m0, 0.0), 0.0, True, wf - hr * m0 > 0.0
     lo, hi = 0.0, 1.0
     s = min(max(s0, 1e-12), 1.0 - 1e-12)
     ok = False
@@ -282,7 +289,8 @@ def slip_solve(kind, vf, wf, ht, hr, radius, ratio, ell_m, tab, s0):
             ok = True
             break
         s = sn
-    return max(vf - ht * f, 0.0), max(wf - hr * m, 0.0), s, ok
+    a, b = vf - ht * f, wf - hr * m
+    return max(a, 0.0), max(b, 0.0), s, ok, a >= 0.0 and b >= 0.0 and a + b > 0.0
 
 
 @numba.njit(cache=True)

@@ -13,6 +13,10 @@ import math
 
 import numba
 
+#: Rounds of load redistribution that try to prove rest before the full solve decides
+#: (each costs a few ns a pad; the full solve near the surface costs microseconds).
+REST_ROUNDS = 32
+
 
 @numba.njit(cache=True, inline="always")
 def _pads_phi(ux, uy, uw, ufx, ufy, ufw, mt, it, h, pads, delta):
@@ -148,11 +152,11 @@ def pads_step(ufx, ufy, ufw, mt, it, h, pads, max_iter, warm):
             return ux, uy, uw, True
     warm[3] = 0.0
     # 1. rest: the load distribution of a rigid plate on springs of stiffness c_i,
-    # re-weighted a few times toward equal utilisation; within every disc proves rest
+    # re-weighted toward equal utilisation; within every disc proves rest
     zx, zy, zw = mt * ufx / h, mt * ufy / h, it * ufw / h
     for i in range(n):
         pads[i, 6] = pads[i, 5]
-    for _ in range(8):
+    for _ in range(REST_ROUNDS):
         a00 = a01 = a02 = a11 = a12 = a22 = 0.0
         for i in range(n):
             a00 += pads[i, 6]
@@ -185,6 +189,7 @@ def pads_step(ufx, ufy, ufw, mt, it, h, pads, max_iter, warm):
         ) / det
         held = True
         worst = 0.0
+        rx_, ry_, rm_, cap = -zx, -zy, -zw, 0.0
         for i in range(n):
             pads[i, 7] = pads[i, 6] * (l0 - pads[i, 4] * l2)
             pads[i, 8] = pads[i, 6] * (l1 + pads[i, 3] * l2)
@@ -194,12 +199,26 @@ def pads_step(ufx, ufy, ufw, mt, it, h, pads, max_iter, warm):
             if ratio > 1.0:
                 held = False
             worst = max(worst, ratio)
+            rx_ += pads[i, 7]
+            ry_ += pads[i, 8]
+            rm_ += pads[i, 3] * pads[i, 8] - pads[i, 4] * pads[i, 7]
+            cap += pads[i, 5] * (1.0 + math.hypot(pads[i, 3], pads[i, 4]))
+        # a proof only if the forces balance the wrench (a badly scaled solve may not)
+        if held and math.sqrt(rx_ * rx_ + ry_ * ry_ + rm_ * rm_) > 1e-12 * cap:
+            held = False
+            worst = math.inf
         if held:
             return 0.0, 0.0, 0.0, True
+        if worst == math.inf:
+            break
+        wmax = 0.0
         for i in range(n):  # shift load toward the pads with capacity to spare
             r = math.hypot(pads[i, 7], pads[i, 8])
             if r > 0.0:
                 pads[i, 6] *= pads[i, 5] / r
+            wmax = max(wmax, pads[i, 6])
+        for i in range(n):  # normalised, and no weight below 1e-9 of the largest
+            pads[i, 6] = max(pads[i, 6] / wmax, 1e-9)
     # 2. rotation about pad i: u = w (ry_i, -rx_i, 1)
     for i in range(n):
         gx, gy = pads[i, 4], -pads[i, 3]

@@ -365,7 +365,7 @@ def pack(
         t,
         np.ascontiguousarray(master),
         P,
-        _limit.disc_table(),
+        _limit.contact_table(kind, ratio),
         pad_data,
         pairs,
         tabs,
