@@ -8,6 +8,7 @@ projection); the magnets' wrench linear or summed over the pairs at their actual
 
 from __future__ import annotations
 
+from .contact import friction_wrench, sliding_twist
 from .parameters import CONTACTS, PlanarParameters
 from .simulation import (
     PlanarBatchResult,
@@ -25,6 +26,8 @@ __all__ = [
     "PlanarEvents",
     "PlanarParameters",
     "PlanarResult",
+    "friction_wrench",
     "simulate_planar",
     "simulate_planar_batch",
+    "sliding_twist",
 ]

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from .. import paper
 from .._validation import check_scalar
@@ -247,6 +247,55 @@ class PlanarParameters:
         if self.magnets is not None:
             d["magnets"] = {"layout": self.magnets.layout.name, "gap": self.magnets.gap}
         return d
+
+    def friction_wrench(self, twist: ArrayLike) -> NDArray[np.float64]:
+        """The kinetic friction wrench opposing sliding twists of this slave's pad.
+
+        Parameters
+        ----------
+        twist : array_like, shape (3,) or (n, 3)
+            ``(v_x, v_y, omega)`` of the slave's centre, m/s and rad/s.
+
+        Returns
+        -------
+        ndarray
+            ``(F_x, F_y, M_z)`` in N, N, N m about the centre
+            (:func:`magclamp.planar.contact.friction_wrench`, ``mu N`` the kinetic one).
+        """
+        from .contact import friction_wrench
+
+        return friction_wrench(twist, **self._contact_kw())
+
+    def sliding_twist(self, wrench: ArrayLike) -> NDArray[np.float64]:
+        """The twist direction a quasi-static applied wrench gives this slave's pad.
+
+        Parameters
+        ----------
+        wrench : array_like, shape (3,) or (n, 3)
+            Applied ``(F_x, F_y, M_z)`` in N, N, N m about the slave's centre.
+
+        Returns
+        -------
+        ndarray
+            Unit ``(v_x, v_y, omega)`` (rotation scaled by ``contact_radius``), zeros
+            strictly inside the static surface
+            (:func:`magclamp.planar.contact.sliding_twist`).
+        """
+        from .contact import sliding_twist
+
+        return sliding_twist(
+            wrench, static_friction_force=self.static_friction, **self._contact_kw()
+        )
+
+    def _contact_kw(self) -> dict[str, Any]:
+        return {
+            "contact": self.contact,
+            "friction_force": self.friction_force,
+            "contact_radius": self.contact_radius,
+            "inner_radius": self.inner_radius,
+            "pads": self.pads,
+            "pad_shares": self.pad_shares,
+        }
 
     @property
     def dead_band(self) -> float:
