@@ -24,6 +24,13 @@ from hypothesis import strategies as st
 
 from magclamp import ClampParameters, simulate, steady_state
 from magclamp.errors import InputError, MagclampError
+from magclamp.planar import (
+    PlanarParameters,
+    friction_wrench,
+    simulate_planar,
+    simulate_planar_batch,
+    sliding_twist,
+)
 from magclamp.recordings import SUFFIXES, read_recording
 from magclamp.sweep import parse_spec
 from magclamp.toolpath import parse_gcode
@@ -111,7 +118,7 @@ def test_clamp_parameters_are_valid_or_refused(m, k, c, fk):
     st.integers(2, 400),
     st.floats(1e-6, 10.0),
     st.floats(-1e3, 1e3),
-    st.sampled_from(["coulomb", "linear", "equivalent"]),
+    st.sampled_from(["coulomb", "none", "equivalent"]),  # "none": the linear model, Eq. (3)
 )
 def test_simulate_answers_finitely_or_refuses(m, k, c, fk, n, dt, amp, model):
     try:
@@ -326,3 +333,115 @@ def _spec_outcome(spec, key=None):
 )
 def test_any_sweep_spec_is_valid_or_refused_before_work(spec):
     _spec_outcome(spec)
+
+
+# -- the plane (issue 19): parameters, simulate_planar and its batch, the limit surface --
+
+CONTACT = st.sampled_from(["disc", "annulus", "ellipsoid", "pads"])
+PADS3 = ((0.04, 0.0), (-0.02, 0.0346), (-0.02, -0.0346))
+
+
+def _planar(m, inertia, k, kt, c, fk, contact):
+    extra = {"inner_radius": 0.01} if contact == "annulus" else {}
+    if contact == "pads":
+        extra = {"pads": PADS3}
+    return PlanarParameters(
+        mass=m,
+        inertia=inertia,
+        stiffness=k,
+        rotational_stiffness=kt,
+        damping=c,
+        friction_force=fk,
+        contact=contact,
+        contact_radius=0.04,
+        **extra,
+    )
+
+
+@FUZZ
+@given(any_float, any_float, any_float, any_float, any_float, any_float, CONTACT)
+def test_planar_parameters_are_valid_or_refused(m, inertia, k, kt, c, fk, contact):
+    try:
+        p = _planar(m, inertia, k, kt, c, fk, contact)
+    except MagclampError:
+        event("refused")
+        return
+    event("accepted")
+    for v in (p.mass, p.inertia, p.stiffness, p.dead_band, p.max_torque):
+        assert math.isfinite(v)
+
+
+@FUZZ
+@given(
+    st.floats(1e-300, 1e300),
+    st.floats(1e-300, 1e300),
+    st.floats(1e-300, 1e300),
+    st.floats(1e-300, 1e300),
+    st.floats(0.0, 1e300),
+    st.floats(0.0, 1e300),
+    CONTACT,
+    st.integers(2, 60),
+    st.floats(1e-6, 1.0),
+    st.floats(-1.0, 1.0),
+    st.floats(-3.0, 3.0),
+)
+def test_simulate_planar_answers_finitely_or_says_why_not(
+    m, inertia, k, kt, c, fk, contact, n, dt, amp, rot
+):
+    try:
+        p = _planar(m, inertia, k, kt, c, fk, contact)
+        t = np.arange(n) * dt
+        s = np.sin(2 * np.pi * t / (t[-1] + dt))
+        master = np.column_stack([amp * s, 0.5 * amp * s, rot * s])
+        res = simulate_planar(p, t, master)
+    except MagclampError:
+        event("refused")
+        return
+    event("converged" if res.converged else "not converged")
+    finite = np.isfinite(res.pose).all() and np.isfinite(res.velocity).all()
+    # never a non-finite result called converged, never a non-convergence without a reason
+    assert finite or not res.converged
+    assert res.converged or res.reason
+
+
+@FUZZ
+@given(st.lists(st.floats(0.0, 30.0), min_size=1, max_size=4), CONTACT, st.floats(-5e-3, 5e-3))
+def test_simulate_planar_batch_is_the_single_runs_or_refused(fks, contact, amp):
+    try:
+        plist = [_planar(0.67, 2e-3, 14967.0, 20.0, 0.9, fk, contact) for fk in fks]
+    except MagclampError:
+        return
+    t = np.arange(200) / 1e4
+    master = np.column_stack([amp * np.sin(40 * t), 0 * t, 0.01 * np.sin(30 * t)])
+    batch = simulate_planar_batch(plist, t, master, workers=2)
+    for p, r in zip(plist, batch.results, strict=True):
+        assert np.array_equal(r.pose, simulate_planar(p, t, master).pose)
+
+
+wrench_rows = st.lists(st.tuples(any_float, any_float, any_float), min_size=1, max_size=4).map(
+    np.array
+)
+
+
+@FUZZ
+@given(wrench_rows, CONTACT, any_float)
+def test_limit_surface_functions_answer_finitely_or_refuse(rows, contact, fn):
+    kw = {"contact": contact, "friction_force": fn}
+    if contact == "pads":
+        kw["pads"] = PADS3
+    else:
+        kw["contact_radius"] = 0.04
+    if contact == "annulus":
+        kw["inner_radius"] = 0.01
+    try:
+        w = friction_wrench(rows, **kw)
+    except MagclampError:
+        event("refused")
+    else:
+        assert np.isfinite(w).all() and w.shape == rows.shape
+    try:
+        tw = sliding_twist(rows, **kw)
+    except MagclampError:
+        event("refused")
+    else:
+        assert np.isfinite(tw).all() and tw.shape == rows.shape

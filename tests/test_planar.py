@@ -63,12 +63,19 @@ def quad_ls(eps, ro=1.0, ri=0.0):
     return abs(comp("fx")), abs(comp("m")) / ro
 
 
-@pytest.mark.parametrize("eps", [0.05, 0.3, 0.6530, 0.999, 1.0, 1.7, 4.0, 30.0])
+@pytest.mark.parametrize("eps", [0.05, 0.3, 0.6530, 0.999, 1.0, 1.7, 4.0, 30.0, 2e4])
 def test_disc_limit_surface_closed_form_against_quadrature(eps):
     f, m = L.disc_ls(eps)
     fq, mq = quad_ls(eps)
     assert f == pytest.approx(fq, rel=1e-7, abs=1e-9)
-    assert m == pytest.approx(mq, rel=1e-7, abs=1e-9)
+    assert m == pytest.approx(mq, rel=1e-7, abs=1e-12)
+
+
+def test_disc_limit_surface_stays_finite_and_monotone_to_the_ends():
+    eps = np.logspace(-300, 300, 601)
+    fm = np.array([L.disc_ls(e) for e in eps])
+    assert np.isfinite(fm).all()
+    assert (np.diff(fm[:, 0]) >= 0).all() and (np.diff(fm[:, 1]) <= 0).all()
 
 
 @pytest.mark.parametrize("eps", [0.2, 1.5])

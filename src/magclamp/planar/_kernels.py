@@ -107,7 +107,7 @@ REST_WARM = 60  # scratch of the pads' rest test (60-63)
 SIZE = 64
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _wrench(P, qx, qy, qt, px, py, pt, pairs, tabs):
     """Magnets' force/torque on slave and master, attraction, potential: linear or not.
 
@@ -123,7 +123,7 @@ def _wrench(P, qx, qy, qt, px, py, pt, pairs, tabs):
     return fx, fy, mz, -fx, -fy, -mz, 1.0, u
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _applied(P, master, qx, qy, qt, x, pairs, tabs, pull):
     """The wrench on the slave but friction, the master's magnet wrench, the load scale.
 
@@ -146,7 +146,7 @@ def _applied(P, master, qx, qy, qt, x, pairs, tabs, pull):
     return fx, fy, fm, gx, gy, gm, max(fz / P[FZ_REF], 0.0)
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _arms(pads, qt, fn):
     """Pad arms in the panel frame at rotation ``qt`` (columns 3, 4), friction (5)."""
     c, s = math.cos(qt), math.sin(qt)
@@ -156,13 +156,13 @@ def _arms(pads, qt, fn):
         pads[i, 5] = pads[i, 2] * fn
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _fail(P):
     if P[STATUS] == OK:
         P[STATUS] = NOT_CONVERGED
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _held(P, tab, pads, zx, zy, zw, fn, qt, warm_ok):
     """Whether the wrench ``z`` (N, N, N m) lies in the limit surface of force ``fn``.
 
@@ -203,7 +203,7 @@ def _held(P, tab, pads, zx, zy, zw, fn, qt, warm_ok):
     return lam <= 1.0
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _project(P, tab, pads, ufx, ufy, ufw, mt, it, hh, fk, qt):
     """The step's mean twist (``hh`` is half the step).
 
@@ -245,7 +245,7 @@ def _project(P, tab, pads, ufx, ufy, ufw, mt, it, hh, fk, qt):
     return vx, vy, (b if ufw > 0.0 else -b)
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _dissipation(P, tab, pads, ux, uy, uw, fn, qt):
     """Friction power ``D(u)`` (W) of the kinetic surface of force ``fn`` at twist ``u``."""
     if pads is not None:
@@ -262,7 +262,7 @@ def _dissipation(P, tab, pads, ux, uy, uw, fn, qt):
     return fn * (f * v + m * w)
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _account(P, hh, ubx, uby, ubw, gx, gy, gm, d_fric):
     """Add a piece's master work, friction and damper dissipation (mean twist ``u_bar``)."""
     vmx, vmy, vmw = P[VM0], P[VM0 + 1], P[VM0 + 2]
@@ -275,14 +275,14 @@ def _account(P, hh, ubx, uby, ubw, gx, gy, gm, d_fric):
     P[DF] += d_fric
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _held_at(P, master, tab, pads, pairs, tabs, x, warm_ok):
     """Whether the resting slave is held (static surface) at offset ``x`` of the interval."""
     fx, fy, fm, _, _, _, sc = _applied(P, master, P[QX], P[QY], P[QT], x, pairs, tabs, True)
     return _held(P, tab, pads, fx, fy, fm, P[FS] * sc, P[QT], warm_ok)
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _rest_account(P, master, pairs, tabs, tau, hh):
     """Account a piece ``[tau, tau + hh]`` in which the slave does not move."""
     x = tau + 0.5 * hh
@@ -290,7 +290,7 @@ def _rest_account(P, master, pairs, tabs, tau, hh):
     _account(P, hh, 0.0, 0.0, 0.0, gx, gy, gm, 0.0)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _moreau_rest(P, master, tab, pads, pairs, tabs, tau, x, warm_ok):
     """Whether kinetic friction brings the sliding slave to rest within ``x`` (Moreau)."""
     ux, uy, uw = P[UX], P[UY], P[UW]
@@ -304,7 +304,7 @@ def _moreau_rest(P, master, tab, pads, pairs, tabs, tau, x, warm_ok):
     return _held(P, tab, pads, zx, zy, zw, P[FK] * sc, qt, warm_ok)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _release_at(P, master, tab, pads, pairs, tabs, tau, hh):
     """The release's offset in ``[tau, tau + hh]`` of a slave not held at its end."""
     if not _held_at(P, master, tab, pads, pairs, tabs, tau, False):
@@ -319,7 +319,7 @@ def _release_at(P, master, tab, pads, pairs, tabs, tau, hh):
     return hi
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _stuck_piece(P, master, tab, pads, pairs, tabs, tau, hh):
     """The slave held over ``[tau, tau + hh]``; returns for how long it stays held.
 
@@ -336,7 +336,7 @@ def _stuck_piece(P, master, tab, pads, pairs, tabs, tau, hh):
     return used
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _stop_at(P, master, tab, pads, pairs, tabs, tau, hh):
     """The located stop in ``[tau, tau + hh]`` (its offset), or -1 when there is none."""
     if not _moreau_rest(P, master, tab, pads, pairs, tabs, tau, hh, False):
@@ -371,7 +371,7 @@ def _stop_at(P, master, tab, pads, pairs, tabs, tau, hh):
     return x
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _slide_piece(P, master, tab, pads, pairs, tabs, tau, hh):
     """The sliding slave over ``[tau, tau + hh]``; returns ``(used, stopped)``.
 
@@ -408,7 +408,7 @@ def _slide_piece(P, master, tab, pads, pairs, tabs, tau, hh):
     return hh, False
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _event(P, ev, time, kind):
     n = int(P[NEV])
     if n < ev.shape[0]:
@@ -419,7 +419,7 @@ def _event(P, ev, time, kind):
         P[STATUS] = EVENTS_FULL
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _step(P, master, tab, pads, pairs, tabs, ev, tau, h):
     """One time step ``[tau, tau + h]`` of the current interval.
 
@@ -451,7 +451,7 @@ def _step(P, master, tab, pads, pairs, tabs, ev, tau, h):
             _event(P, ev, P[TK] + tau, STOP)
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _stored(P, px, py, pt, pairs, tabs):
     """Stored energy (J): the magnets' potential from alignment, gravity, kinetic."""
     w = _wrench(P, P[QX], P[QY], P[QT], px, py, pt, pairs, tabs)
@@ -460,7 +460,7 @@ def _stored(P, px, py, pt, pairs, tabs):
     return w[7] - P[U_REF] - P[MASS] * (P[GX] * P[QX] + P[GY] * P[QY]) + kin
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def planar_kernel(t, master, P, tab, pads, pairs, tabs, max_events):
     """Time stepping of the planar slave on a sampled master pose.
 

@@ -38,7 +38,7 @@ ANNULUS_INTERVALS = 16384
 MAX_ITER = 100
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _ellip_ks(m: float) -> tuple[float, float]:
     """``K(m)`` and ``s' = (1 - E/K) - m/2`` for ``0 <= m < 1``, by the AGM.
 
@@ -63,7 +63,7 @@ def _ellip_ks(m: float) -> tuple[float, float]:
     return math.pi / (2.0 * a), sp
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def disc_ls(eps: float) -> tuple[float, float]:
     """Uniform disc: ``(F/(mu N), M/(mu N R))`` at ``eps = |v|/(|omega| R)`` (inf allowed).
 
@@ -72,10 +72,14 @@ def disc_ls(eps: float) -> tuple[float, float]:
     ``eps <= 1`` (``m = eps^2``): ``F = 4/(3 pi) K (3m/2 - s' - m s)/eps``,
     ``M = 4/(9 pi) K (3 - m - (4 - 2m) s)``;
     ``eps >= 1`` (``m = 1/eps^2``): ``F = 4/(3 pi) K (2 - s (1 + eps^2))``,
-    ``M = 4/(9 pi) K eps (2 eps^2 s' - 4 s + 3m)``.
+    ``M = 4/(9 pi) K eps (2 eps^2 s' - 4 s + 3m)``; from ``eps = 1e4`` the series
+    ``F = 1 - 1/(8 eps^2)``, ``M = 1/(4 eps) + 5/(24 eps^3)`` (next terms below 1e-16).
     """
     if eps >= 1e300:
         return 1.0, 0.0
+    if eps >= 1e4:  # the series at large eps (the AGM form loses M beyond ~1e50)
+        e2 = 1.0 / (eps * eps)
+        return 1.0 - 0.125 * e2, (0.25 + 5.0 / 24.0 * e2) / eps
     if eps == 1.0:
         return 8.0 / (3.0 * math.pi), 8.0 / (9.0 * math.pi)
     if eps <= 1.0:
@@ -94,13 +98,13 @@ def disc_ls(eps: float) -> tuple[float, float]:
     return f, mm
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def eps_of(s: float) -> float:
     """``eps = s / (1 - s)`` (1e308 at ``s = 1``)."""
     return s / (1.0 - s) if s < 1.0 else 1e308
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def ls_point(kind: int, eps: float, ratio: float, ell_m: float) -> tuple[float, float]:
     """Exact kinetic limit-surface point ``(F/(mu N), M/(mu N R))`` at ``eps``.
 
@@ -153,7 +157,7 @@ def contact_table(kind: int, ratio: float) -> NDArray[np.float64]:
     return disc_table()
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _spline(c, r: int, u: float) -> tuple[float, float]:
     """Value and ``d/du`` of the uniform cubic spline in rows ``r..r+3`` of ``c``."""
     n = c.shape[1]
@@ -166,7 +170,7 @@ def _spline(c, r: int, u: float) -> tuple[float, float]:
     return val, der
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _disc_eval(s: float, tab) -> tuple[float, float, float, float]:
     """``F, M`` and their ``s`` derivatives from a table (inf at ``s = 1/2``)."""
     u = np.cbrt(2.0 * s - 1.0)
@@ -178,7 +182,7 @@ def _disc_eval(s: float, tab) -> tuple[float, float, float, float]:
     return f, m, fu / dsdu, mu / dsdu
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def ls_eval(kind: int, s: float, ratio: float, ell_m: float, tab):
     """``(F, M, dF/ds, dM/ds)`` of an isotropic contact at ``s`` (the kernel's version).
 
@@ -196,7 +200,7 @@ def ls_eval(kind: int, s: float, ratio: float, ell_m: float, tab):
     return _disc_eval(s, tab)  # the contact's own table (:func:`contact_table`)
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _newton_step(s, g, dg, lo, hi):
     """``(next, done)``: a Newton step kept inside the bracket ``(lo, hi)``.
 
@@ -213,7 +217,7 @@ def _newton_step(s, g, dg, lo, hi):
     return 0.5 * (lo + hi), hi - lo <= 2e-16
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def ray_point(kind, a, b, ratio, ell_m, tab, s0):
     """Where the ray through ``(a, b)`` meets the unit kinetic surface ``(F(s), M(s))``.
 
@@ -249,7 +253,7 @@ def ray_point(kind, a, b, ratio, ell_m, tab, s0):
     return (a * f + b * m) / (f * f + m * m), s, ok
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def slip_solve(kind, vf, wf, ht, hr, radius, ratio, ell_m, tab, s0):
     """Post-step speeds ``(|v|, |omega|, s, ok)`` of a sliding isotropic pad.
 
@@ -293,7 +297,7 @@ def slip_solve(kind, vf, wf, ht, hr, radius, ratio, ell_m, tab, s0):
     return max(a, 0.0), max(b, 0.0), s, ok, a >= 0.0 and b >= 0.0 and a + b > 0.0
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def inside_ls(
     kind: int, zf: float, zm: float, fn: float, radius: float, ratio: float, ell_m: float
 ) -> bool:

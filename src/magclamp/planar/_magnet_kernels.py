@@ -16,7 +16,7 @@ import math
 import numba
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _pair_table(tabs, ds, k, s):
     """Lateral force, potential and attraction of pair type ``k`` at axis distance ``s``.
 
@@ -53,7 +53,7 @@ def _pair_table(tabs, ds, k, s):
     return f, u, fz
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def magnet_wrench(qx, qy, qt, px, py, pt, pairs, tabs, ds):
     """The magnets' wrench at the actual offsets of every master-slave pair.
 

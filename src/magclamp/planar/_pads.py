@@ -18,7 +18,7 @@ import numba
 REST_ROUNDS = 32
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _pads_phi(ux, uy, uw, ufx, ufy, ufw, mt, it, h, pads, delta):
     """The step's convex objective ``1/2 |u - u_f|_W^2 + h sum c_i |v_i(u)|_delta``.
 
@@ -31,7 +31,7 @@ def _pads_phi(ux, uy, uw, ufx, ufy, ufw, mt, it, h, pads, delta):
     return val
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _pads_newton(ux, uy, uw, ufx, ufy, ufw, mt, it, h, pads, delta, tol, max_iter):
     """Newton with backtracking on :func:`_pads_phi`; returns ``(u, converged, phi)``.
 
@@ -109,7 +109,7 @@ def _pads_newton(ux, uy, uw, ufx, ufy, ufw, mt, it, h, pads, delta, tol, max_ite
     return ux, uy, uw, False, phi
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def pads_step(ufx, ufy, ufw, mt, it, h, pads, max_iter, warm):
     """Post-step twist of a slave on point pads: the exact friction impulse.
 

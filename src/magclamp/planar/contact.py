@@ -133,6 +133,8 @@ def friction_wrench(
     ratio = _check(contact, friction_force, contact_radius, inner_radius, pads)
     fn = float(friction_force)
     out = np.zeros_like(tw)
+    big = np.abs(tw).max(axis=1, keepdims=True)
+    tw = np.where(big > 0, tw / np.where(big > 0, big, 1.0), 0.0)  # degree 0 in the twist
     if contact == "pads":
         xy, shares = _supports(pads, pad_shares)  # type: ignore[arg-type]
         for i in range(xy.shape[0]):
@@ -153,7 +155,7 @@ def friction_wrench(
         w = abs(om) * r
         if v == 0.0 and w == 0.0:
             continue
-        f, m = _limit.ls_point(kind, v / w if w > 0.0 else 1e308, ratio, 2.0 / 3.0)
+        f, m = _limit.ls_point(kind, v / w if w > 1e-300 * v else 1e308, ratio, 2.0 / 3.0)
         if v > 0.0:
             out[k, 0], out[k, 1] = -fn * f * vx / v, -fn * f * vy / v
         out[k, 2] = -math.copysign(fn * r * m, om) if om != 0.0 else 0.0
@@ -211,8 +213,15 @@ def sliding_twist(
     fk = float(friction_force)
     fs = fk if static_friction_force is None else float(static_friction_force)
     check_scalar("static_friction_force", fs, "N", ge=fk)
-    if fk <= 0.0:
-        raise ParameterError("`friction_force` must be > 0 N for a sliding direction.")
+    if not 1e-150 < fk < 1e150:
+        raise ParameterError(
+            f"`friction_force` must be > 0 N (below 1e150) for a sliding direction; got {fk!r}."
+        )
+    # a wrench far beyond the surface shortened along its own ray, then in units of mu N
+    big = np.abs(wr).max(axis=1, keepdims=True)
+    far = big > 1e100 * fk
+    wr = np.where(far, wr / np.where(far, big, 1.0) * (1e100 * fk), wr) / fk
+    fs, fk = fs / fk, 1.0
     if contact == "pads":
         xy, shares = _supports(pads, pad_shares)  # type: ignore[arg-type]
         out = np.array([_pads_twist(w, xy, shares * fk, fs / fk) for w in wr])

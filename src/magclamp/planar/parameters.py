@@ -157,6 +157,46 @@ class PlanarParameters:
             v = getattr(self, name)
             if v is not None:
                 check_scalar(name, v, "m" if name == "pull_out_offset" else "rad", gt=0.0)
+        self._check_products()
+
+    def _check_products(self) -> None:
+        """Refuse values each finite whose products are not (as ClampParameters does)."""
+        kmat = self.k_matrix
+        modes = (
+            ("mass", self.mass, "stiffness", float(kmat[0, 0]), self.damping),
+            (
+                "inertia",
+                self.inertia,
+                "rotational_stiffness",
+                float(kmat[2, 2]),
+                self.rotational_damping,
+            ),
+        )
+        for mname, m, kname, k, c in modes:
+            if not (0.0 < k * m < math.inf and 0.0 < k / m < math.inf):
+                raise ParameterError(
+                    f"{mname} {m!r} and {kname} {k!r} give no finite natural frequency or "
+                    "damping ratio; check their units."
+                )
+            zeta = c / (2.0 * math.sqrt(k * m))
+            if not math.isfinite(zeta):
+                raise ParameterError(
+                    f"{mname} {m!r}, {kname} {k!r} and damping {c!r} give a non-finite "
+                    "damping ratio; check their units."
+                )
+        derived = (
+            self.static_friction / float(kmat[0, 0]),
+            self.max_torque / float(kmat[2, 2]),
+            self.static_friction / self.mass,
+            self.max_torque / self.inertia,
+            float(np.abs(kmat).max()) / self.mass,
+        )
+        if not all(math.isfinite(v) for v in derived):
+            raise ParameterError(
+                "these parameters give a non-finite dead band or friction acceleration "
+                f"(mu_s N / K = {derived[0]!r} m, M_max / K_theta = {derived[1]!r} rad); "
+                "check their units."
+            )
 
     def _check_pads(self) -> None:
         if self.contact != "pads":

@@ -201,7 +201,10 @@ def simulate_planar(
     initial_pose, initial_velocity : array_like, optional
         The slave's start; default at rest at ``master[0]``.
     substeps : int, optional
-        Time steps per sample interval; default so that a step is at most 1e-4 s.
+        Time steps per sample interval; default so that a step is at most 1e-4 s and a
+        tenth of the stiffest mode's 1/omega (more than 60 steps a period). Fewer, where a
+        step reaches 1.5/omega (the explicit magnet force's stability limit is 2/omega),
+        are refused.
 
     Returns
     -------
@@ -271,19 +274,28 @@ def _prepare(
     for j, axis in enumerate(("x", "y", "theta")):  # the 1-D simulator's one-pass check
         ta, _, _ = check_time(ta, ma[:, j], name=f"master {axis}")
     dtmax = float(np.max(np.diff(ta)))
+    # the stiffest mode's frequency: the explicit magnet force is stable for omega h < 2
+    p = params
+    wmax = float(np.sqrt(np.linalg.eigvalsh(p.k_matrix).max() / min(p.mass, p.inertia)))
     if substeps is None:
-        nsub = max(1, math.ceil(dtmax / 1e-4 - 1e-9))
+        hmax = min(1e-4, 0.1 / wmax)  # 1e-4 s, and 60 steps a period of the stiffest mode
+        nsub = max(1, math.ceil(dtmax / hmax - 1e-9))
     else:
         if int(substeps) != substeps or substeps < 1:
             raise InputError(f"`substeps` must be a whole number >= 1; got {substeps!r}.")
         nsub = int(substeps)
+        if wmax * dtmax / nsub >= 1.5:
+            need = math.ceil(wmax * dtmax / 1.0)
+            raise InputError(
+                f"`substeps` {nsub} gives a step of {dtmax / nsub:.3g} s, beyond the stability "
+                f"limit of the stiffest mode ({wmax:.3g} rad/s); use at least {need}."
+            )
     steps = (ta.size - 1) * nsub
     if steps > MAX_STEPS:
         raise InputError(
             f"{steps:.3g} time steps exceed the limit of {MAX_STEPS:.3g}; shorten the run or "
             "sample the master more coarsely."
         )
-    p = params
     q0 = _as_pose("initial_pose", initial_pose, ma[0])
     u0 = _as_pose("initial_velocity", initial_velocity, np.zeros(3))
     r = p.contact_radius
