@@ -90,8 +90,9 @@ def run(args, capsys):
 
 
 KEYS = {
-    "path_length", "duration", "max_error", "max_error_at", "rms_error", "residual_offset",
-    "max_rotation", "stick_fraction", "lost_coupling", "verdict", "max_feed",
+    "path_length", "travelled_length", "duration", "max_error", "max_error_at", "rms_error",
+    "residual_offset", "max_rotation", "stick_fraction", "lost_coupling", "verdict", "max_feed",
+    "dialect",
 }  # fmt: skip
 
 
@@ -111,7 +112,10 @@ def test_cli_follow_json_keys_files_and_params(tmp_path, capsys):
     assert code == 0, err
     d = json.loads(out)
     assert KEYS <= set(d) and set(d["max_error_at"]) == {"time", "line"}
-    assert d["path_length"] == pytest.approx(0.06, rel=1e-3)  # junction arcs shave corners
+    # the program's length as written (20 + 10 + 20 + 10 mm), and what the rounded
+    # junction corners leave of it
+    assert d["path_length"] == pytest.approx(0.06, rel=1e-12)
+    assert 0.06 * (1 - 1e-3) < d["travelled_length"] < 0.06
     assert d["verdict"] in ("follows", "exceeds tolerance", "loses coupling")
     head = trace.read_text().splitlines()[0]
     assert head == "time,master_x,master_y,x,y,theta,error,stuck,line"

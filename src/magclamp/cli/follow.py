@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
+from ..toolpath.gcode import DIALECTS
 from ..units import parse_quantity
 from ._util import common, csv_bytes, read_params_json, table, to_json
 from .planar import geometry_args, panel_args, planar_params
@@ -59,6 +60,7 @@ def cmd_follow(a: argparse.Namespace) -> str:
         tool=parse_quantity(a.tool, "length", "--tool") if a.tool else None,
         stepover=parse_quantity(a.stepover, "length", "--stepover") if a.stepover else None,
         strategy=a.strategy,
+        dialect=a.dialect,
     )
     params, sources = _params(a)
     tol = parse_quantity(a.tolerance, "length", "--tolerance") if a.tolerance else None
@@ -99,6 +101,7 @@ def cmd_follow(a: argparse.Namespace) -> str:
         ("why", d["verdict_reason"], ""),
         ("model", d["model"], ""),
         ("path length", d["path_length"] * mm, "mm"),
+        ("travelled (corners rounded)", d["travelled_length"] * mm, "mm"),
         ("duration", d["duration"], "s"),
         ("max error", d["max_error"] * mm, "mm"),
         ("  at", f"t = {at['time']:.4g} s, line {at['line']}", ""),
@@ -131,6 +134,12 @@ def register(sub: Any) -> None:
     s.add_argument("--stepover", default=None, help="DXF outline: stepover, e.g. 6mm")
     s.add_argument("--strategy", default="contour", choices=["contour", "zigzag"])
     s.add_argument("--model", default="planar", choices=["planar", "1d"])
+    s.add_argument(
+        "--dialect",
+        default="linuxcnc",
+        choices=list(DIALECTS),
+        help="the control the G-code is for: G4 P is seconds (linuxcnc, grbl) or ms",
+    )
     s.add_argument("--feed", default=None, help="feed for every cutting move, e.g. 3000mm/min")
     s.add_argument("--rapid", default=None, help="speed of G0 moves (default: the feed)")
     s.add_argument("--accel", default="2m/s^2", help="path acceleration limit")

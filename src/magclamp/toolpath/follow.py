@@ -165,6 +165,7 @@ class FollowResult:
         """JSON-ready summary in SI (the keys of ``magclamp follow --json``)."""
         d: dict[str, Any] = {
             "path_length": self.trajectory.path_length,
+            "travelled_length": self.trajectory.travelled_length,
             "duration": self.trajectory.duration,
             "max_error": self.max_error,
             "max_error_at": self.max_error_at,
@@ -176,6 +177,7 @@ class FollowResult:
             "verdict": self.verdict,
             "verdict_reason": self.verdict_reason,
             "model": self.model,
+            "dialect": self.trajectory.dialect,
             "feed": self.feed,
             "dead_band": self.dead_band,
             "converged": bool(getattr(self.simulation, "converged", True)),

@@ -2,14 +2,22 @@
 
 Written here because no Python parser fits (planar notes, section 5: gcodeparser drops
 modal continuation lines, pygcode is GPL and unmaintained). Understood: G0/G1/G2/G3
-(I, J or R; G17 only), G20/G21, G90/G91, G90.1/G91.1, modal F (units per minute), G4
-dwell (P seconds), modal continuation lines (``X10 Y5`` alone), N words, ``( )`` and
+(I, J or R; G17 only; a zero K accepted), G20/G21, G90/G91, G90.1/G91.1, modal F (units
+per minute), G4 dwells, modal continuation lines (``X10 Y5`` alone), N words, ``( )`` and
 ``;`` comments, ``%`` tape markers, several words per line. Z-only moves become time in
 place; M, S, T words, tool length and work offsets are ignored with a note. Everything
-else is refused with the file and the line.
+else is refused with the file, the line and the feature's name.
+
+Dialects (:data:`DIALECTS`) differ in the dwell's unit: ``G4 P`` is seconds in LinuxCNC
+and grbl, milliseconds in Fanuc-style controls, Mach3/UCCNC and Marlin (``G4 X`` is
+seconds in Fanuc's, ``G4 S`` in Marlin's).
 
 Arcs are checked as grbl checks them: the radius to the end point may differ from the
-radius to the start by at most 0.005 mm or 0.1 % of the radius, whichever is larger.
+radius to the start by at most 0.005 mm or 0.1 % of the radius, whichever is larger;
+within that, the arc runs from its start radius to its end radius as LinuxCNC's does (the
+centre from the start, the radius blended along the sweep), so it ends where programmed.
+With absolute arc centres (G90.1) both I and J are required: LinuxCNC reads a missing one
+as 0, an incremental reading would take the start's coordinate; neither is safe to guess.
 """
 
 from __future__ import annotations
@@ -21,10 +29,21 @@ from pathlib import Path
 from ..errors import InputError
 from .geometry import Arc, Dwell, Line, Move, Toolpath
 
-__all__ = ["parse_gcode", "read_gcode"]
+__all__ = ["DIALECTS", "parse_gcode", "read_gcode"]
+
+#: Controls whose G-code differs for the slave's motion: the dwell word and its unit (s).
+DIALECTS: dict[str, dict[str, float]] = {
+    "linuxcnc": {"P": 1.0},
+    "grbl": {"P": 1.0},
+    "fanuc": {"P": 1e-3, "X": 1.0},
+    "mach3": {"P": 1e-3},
+    "uccnc": {"P": 1e-3},
+    "marlin": {"P": 1e-3, "S": 1.0},
+}
 
 _WORD = re.compile(r"([A-Za-z])\s*([-+]?(?:\d+\.?\d*|\.\d+))")
 _COMMENT = re.compile(r"\([^)]*\)")
+_OWORD = re.compile(r"^\s*(?:[Nn]\s*\d+\s*)?[Oo]\s*[\d<]")
 #: G codes that change nothing for the slave's in-plane motion (noted, then ignored).
 _IGNORED_G = {
     "G40": "cutter compensation off",
@@ -52,19 +71,44 @@ _REFUSED_G = {
     "G95": "feed per revolution (G95) is not supported",
     "G28": "a return to home (G28) has no position in the program",
     "G81": "canned cycles (G81-G89) are not supported",
+    "G15": "polar coordinates (G15/G16) are not supported",
+    "G16": "polar coordinates (G15/G16) are not supported",
+    "G68": "coordinate rotation (G68) is not supported",
+    "G51": "scaling (G51) is not supported",
+    "G10": "setting offsets in the program (G10) is not supported",
+    "G52": "a local coordinate shift (G52) is not supported",
+    "G92": "a coordinate shift (G92) is not supported",
+    "G65": "macro calls (G65) are not supported",
+    "G33": "threading (G33) is not supported",
+}
+#: Words and characters that name a feature rather than a value.
+_FEATURES = {
+    "O": "O-word subroutines and control flow are not supported",
+    "#": "parameters and expressions (#, [ ]) are not supported",
+    "[": "parameters and expressions (#, [ ]) are not supported",
+    "A": "rotary axes (A, B, C) are not supported",
+    "B": "rotary axes (A, B, C) are not supported",
+    "C": "rotary axes (A, B, C) are not supported",
+    "U": "secondary axes (U, V, W) are not supported",
+    "V": "secondary axes (U, V, W) are not supported",
+    "W": "secondary axes (U, V, W) are not supported",
+    "L": "L words (loops, G10 data) are not supported",
+    "Q": "Q words (peck depths, cycles) are not supported",
 }
 #: grbl's arc end-point tolerance: 0.005 mm, or 0.1 % of the radius.
 ARC_TOL_ABS = 0.005e-3
 ARC_TOL_REL = 1e-3
 
 
-def read_gcode(path: Path | str) -> Toolpath:
+def read_gcode(path: Path | str, *, dialect: str = "linuxcnc") -> Toolpath:
     """Read a G-code file into a :class:`Toolpath` (SI); errors name the file and line.
 
     Parameters
     ----------
     path : Path or str
         The program (UTF-8 text).
+    dialect : str
+        The control it was written for (:data:`DIALECTS`), default LinuxCNC.
     """
     p = Path(path)
     try:
@@ -75,14 +119,14 @@ def read_gcode(path: Path | str) -> Toolpath:
         raise InputError(f"{p}: is a folder, not a program.") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError(f"{p}: cannot read as G-code text ({exc}).") from None
-    return parse_gcode(text, source=str(p))
+    return parse_gcode(text, source=str(p), dialect=dialect)
 
 
 def _fmt(code: str, value: float) -> str:
     return f"{code}{value:g}" if value != int(value) else f"{code}{int(value)}"
 
 
-def parse_gcode(text: str, *, source: str = "<string>") -> Toolpath:
+def parse_gcode(text: str, *, source: str = "<string>", dialect: str = "linuxcnc") -> Toolpath:
     r"""Interpret G-code text into a :class:`Toolpath`.
 
     Parameters
@@ -91,6 +135,8 @@ def parse_gcode(text: str, *, source: str = "<string>") -> Toolpath:
         The program.
     source : str
         Name used in messages.
+    dialect : str
+        The control it was written for (:data:`DIALECTS`): the dwell's word and unit.
 
     Returns
     -------
@@ -109,6 +155,9 @@ def parse_gcode(text: str, *, source: str = "<string>") -> Toolpath:
     >>> [type(m).__name__ for m in tp], round(tp.length * 1e3, 4)  # 10 + 5 pi + 10 + 10
     (['Line', 'Arc', 'Line', 'Line'], 45.708)
     """
+    if dialect not in DIALECTS:
+        raise InputError(f"`dialect` must be one of {', '.join(DIALECTS)}; got {dialect!r}.")
+    dwell_words = DIALECTS[dialect]
     scale = 1e-3  # G21 (mm) by default
     absolute = True
     arc_absolute = False
@@ -131,6 +180,11 @@ def parse_gcode(text: str, *, source: str = "<string>") -> Toolpath:
         line = _COMMENT.sub(" ", raw).split(";", 1)[0].strip()
         if "(" in line or ")" in line:
             raise fail(n, "unbalanced parenthesis in a comment")
+        for ch in ("#", "["):
+            if ch in line:
+                raise fail(n, _FEATURES[ch])
+        if _OWORD.match(line):
+            raise fail(n, _FEATURES["O"])
         if not line or line == "%":
             continue
         words: list[tuple[str, float]] = []
@@ -145,6 +199,7 @@ def parse_gcode(text: str, *, source: str = "<string>") -> Toolpath:
         values: dict[str, float] = {}
         new_motion: int | None = None
         dwell = False
+        s_dwell = "S" in dwell_words and any(lt == "G" and _fmt("G", v) == "G4" for lt, v in words)
         for letter, v in words:
             if letter == "G":
                 code = _fmt("G", v)
@@ -176,14 +231,16 @@ def parse_gcode(text: str, *, source: str = "<string>") -> Toolpath:
                     raise fail(n, f"{code} is not supported")
             elif letter == "M":
                 note(n, _fmt("M", v), "machine function")
-            elif letter in ("S", "T", "H", "D"):
+            elif letter in ("T", "H", "D") or (letter == "S" and not s_dwell):
                 note(n, letter, "spindle, tool and offset words")
             elif letter == "N":
                 continue
-            elif letter in "XYZIJRFP":
+            elif letter in "XYZIJKRFP" or letter == "S":
                 if letter in values:
                     raise fail(n, f"{letter} given twice")
                 values[letter] = v
+            elif letter in _FEATURES:
+                raise fail(n, _FEATURES[letter])
             else:
                 raise fail(n, f"word {letter}{v:g} is not supported")
         if "F" in values:
@@ -191,12 +248,25 @@ def parse_gcode(text: str, *, source: str = "<string>") -> Toolpath:
                 raise fail(n, f"a feed of {values['F']:g} is not > 0")
             feed = values["F"] * scale / 60.0
         if dwell:
-            if "P" not in values or values["P"] < 0:
-                raise fail(n, "G4 needs P, the dwell in seconds (>= 0)")
-            moves.append(Dwell((x, y), values["P"], n))
+            given = [w for w in dwell_words if w in values]
+            if len(given) != 1 or values[given[0]] < 0:
+                words_s = " or ".join(
+                    f"{w} ({'seconds' if u == 1.0 else 'milliseconds'})"
+                    for w, u in dwell_words.items()
+                )
+                raise fail(n, f"G4 needs one of {words_s} >= 0 in the {dialect} dialect")
+            moves.append(Dwell((x, y), values[given[0]] * dwell_words[given[0]], n))
             continue
         if "P" in values:
             raise fail(n, "P outside a G4 dwell is not supported")
+        if "K" in values:
+            if values["K"] != 0.0:
+                raise fail(
+                    n,
+                    f"K{values['K']:g}: an arc centre offset along Z is not supported on G17 "
+                    "(XY) arcs; a zero K, as CAM posts emit, is accepted",
+                )
+            values.pop("K")
         if new_motion is not None:
             motion = new_motion
         axes = [k for k in "XYZ" if k in values]
@@ -229,7 +299,7 @@ def parse_gcode(text: str, *, source: str = "<string>") -> Toolpath:
         x, y, z = nx, ny, nz
     if not moves:
         raise InputError(f"{source}: an empty program (no move).")
-    return Toolpath(tuple(moves), source, tuple(notes))
+    return Toolpath(tuple(moves), source, tuple(notes), dialect)
 
 
 def _target(values: dict[str, float], k: str, cur: float, scale: float, absolute: bool) -> float:
@@ -263,8 +333,13 @@ def _arc(motion, start, end, values, scale, arc_absolute, feed, n, dz, fail):  #
             raise fail(n, f"G{motion} needs I/J or R")
         i, j = values.get("I", 0.0) * scale, values.get("J", 0.0) * scale
         if arc_absolute:
-            cx = i if "I" in values else sx
-            cy = j if "J" in values else sy
+            if "I" not in values or "J" not in values:
+                raise fail(
+                    n,
+                    "G90.1 (absolute arc centres) needs both I and J: a missing one is 0 to "
+                    "LinuxCNC and the start's coordinate to others",
+                )
+            cx, cy = i, j
         else:
             cx, cy = sx + i, sy + j
     r0 = math.hypot(sx - cx, sy - cy)

@@ -81,13 +81,24 @@ class Arc:
 
     @property
     def radius(self) -> float:
-        """Radius, m."""
+        """Radius at the start, m (the smaller of the two where they differ)."""
+        r0 = math.hypot(self.start[0] - self.center[0], self.start[1] - self.center[1])
+        return min(r0, self.end_radius)
+
+    @property
+    def start_radius(self) -> float:
+        """Distance of the start from the centre, m."""
         return math.hypot(self.start[0] - self.center[0], self.start[1] - self.center[1])
 
     @property
+    def end_radius(self) -> float:
+        """Distance of the end from the centre, m (within grbl's tolerance of the start's)."""
+        return math.hypot(self.end[0] - self.center[0], self.end[1] - self.center[1])
+
+    @property
     def length(self) -> float:
-        """Arc length, m."""
-        return abs(self.sweep) * self.radius
+        """Arc length, m (the radius blended linearly from start to end, as LinuxCNC)."""
+        return abs(self.sweep) * 0.5 * (self.start_radius + self.end_radius)
 
     def _angle0(self) -> float:
         return math.atan2(self.start[1] - self.center[1], self.start[0] - self.center[0])
@@ -112,8 +123,11 @@ class Arc:
         s : ndarray
             Arc lengths from the start, m.
         """
-        r = self.radius
-        a = self._angle0() + np.sign(self.sweep) * s / r
+        r0, r1 = self.start_radius, self.end_radius
+        length = self.length
+        f = np.asarray(s, dtype=float) / length if length > 0 else np.zeros_like(s)
+        a = self._angle0() + self.sweep * f
+        r = r0 + (r1 - r0) * f  # ends where programmed, not on the start's circle
         return np.column_stack([self.center[0] + r * np.cos(a), self.center[1] + r * np.sin(a)])
 
 
@@ -147,11 +161,14 @@ class Toolpath:
         File name (or ``<string>``) for messages.
     notes : tuple of str
         What the reader ignored or assumed (M codes, work offsets ...), with line numbers.
+    dialect : str, optional
+        The G-code dialect it was read in (None for other sources).
     """
 
     moves: tuple[Move, ...]
     source: str = "<path>"
     notes: tuple[str, ...] = ()
+    dialect: str | None = None
 
     def __post_init__(self) -> None:
         if not any(isinstance(m, Line | Arc) and m.length > 0 for m in self.moves):

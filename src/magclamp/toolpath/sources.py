@@ -89,6 +89,7 @@ def read_path(
     tool: float | None = None,
     stepover: float | None = None,
     strategy: str = "contour",
+    dialect: str = "linuxcnc",
 ) -> Toolpath | Trajectory:
     """Any path file, by its kind: G-code, a polyline or trajectory CSV, a DXF outline.
 
@@ -102,6 +103,8 @@ def read_path(
         DXF outline: tool diameter and stepover, m.
     strategy : {"contour", "zigzag"}
         DXF outline: the pocket's strategy.
+    dialect : str
+        G-code: the control it was written for (:data:`magclamp.toolpath.gcode.DIALECTS`).
 
     A DXF outline becomes a pocket (:func:`magclamp.toolpath.pockets.pocket`) for the
     ``tool`` diameter and ``stepover`` (m) at ``feed`` (m/s).
@@ -126,7 +129,7 @@ def read_path(
     if tool is not None or stepover is not None:
         raise InputError(f"{p}: the tool and stepover go with a DXF outline.")
     if suffix in GCODE_SUFFIXES or not suffix:
-        return read_gcode(p)
+        return read_gcode(p, dialect=dialect)
     if suffix == ".csv":
         try:
             with open(p, encoding="utf-8-sig") as fh:

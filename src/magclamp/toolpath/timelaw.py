@@ -16,6 +16,13 @@ Arcs (programmed or inserted) are limited so that the total acceleration stays w
 limit: normal ``v^2 / r <= a / sqrt 2`` and tangential ``a / sqrt 2``. The master never
 exceeds the feed or the acceleration it was given (tests check the sampled pose). A corner
 between an arc and another move that are not tangent is taken by exact stop.
+
+Junctions that turn by less than :data:`NEAR_TANGENT` (a CAM program's arcs meet tangent
+to their printed decimals, ~1e-4 rad) are taken at speed in every corner mode, as
+controllers do: at the lesser of grbl's junction speed for that turn and the speed at
+which the direction step adds at most :data:`KINK_SHARE` of the acceleration limit in one
+sample (the only place where the sampled master's second differences exceed the limit,
+by at most that share).
 """
 
 from __future__ import annotations
@@ -37,6 +44,12 @@ __all__ = ["CORNERS", "Trajectory", "plan"]
 CORNERS = ("exact", "junction", "blend")
 #: Directions closer than this (rad) count as tangent: no corner.
 TANGENT = 1e-6
+#: Junctions within this turn (rad) are tangent to a program's printed decimals (CAM arcs
+#: meet at ~1e-4 rad): taken at speed, with a direction step, as grbl and LinuxCNC do.
+NEAR_TANGENT = 1e-3
+#: The direction step of a near-tangent junction is at most this share of the acceleration
+#: limit in one sample (its speed is capped to keep it so).
+KINK_SHARE = 0.05
 _SQRT_HALF = math.sqrt(0.5)
 
 
@@ -56,11 +69,16 @@ class Trajectory:
         Source line of the move each sample lies on (0: the settling hold at the end).
     cutting : ndarray of bool, shape (n,)
         Samples on feed moves (not rapids, dwells or the final hold).
-    path_length : float
-        In-plane length travelled, m (blended corners shorten it).
+    travelled_length : float
+        In-plane length travelled, m (rounded corners shorten it).
     duration : float
         Time to the end of the last move, s (the settling hold not counted).
     source : str
+    notes : tuple of str
+    program_length : float
+        The program's in-plane length as written, m (``path_length``).
+    dialect : str, optional
+        The G-code dialect the program was read in.
     """
 
     t: NDArray[np.float64]
@@ -68,10 +86,18 @@ class Trajectory:
     speed: NDArray[np.float64]
     line: NDArray[np.int64]
     cutting: NDArray[np.bool_]
-    path_length: float
+    travelled_length: float
     duration: float
     source: str = "<path>"
     notes: tuple[str, ...] = field(default=())
+    program_length: float = math.nan
+    dialect: str | None = None
+
+    @property
+    def path_length(self) -> float:
+        """The program's in-plane length, m, as the CAM system reports it (no rounding)."""
+        finite = math.isfinite(self.program_length)
+        return self.program_length if finite else self.travelled_length
 
     @property
     def stopped(self) -> NDArray[np.bool_]:
@@ -170,7 +196,7 @@ def plan(
         raise InputError(f"{path.source}: no feed for the rapid moves; give `rapid`.")
     pieces = _pieces(path, a, rapid)
     pieces = _round_corners(pieces, corner, junction_deviation, blend_radius, a)
-    _junction_speeds(pieces, jerk)
+    _junction_speeds(pieces, jerk, a, junction_deviation, f)
     return _sample(pieces, f, hold_end, path, jerk)
 
 
@@ -208,8 +234,8 @@ def _round_corners(
             continue
         u, w = p.geom.direction(), nxt.geom.direction()
         turn = _corner_angle(u, w)
-        if turn < TANGENT or turn > math.pi - 1e-9:
-            continue  # straight on, or a reversal: no arc fits (exact stop)
+        if turn < NEAR_TANGENT or turn > math.pi - 1e-9:
+            continue  # straight on (a near-tangent junction), or a reversal: no arc fits
         half = (math.pi - turn) / 2  # half the interior angle
         if corner == "junction":
             r = deviation * math.sin(half) / (1.0 - math.sin(half))
@@ -306,7 +332,9 @@ def _reach(v0: float, length: float, a: float, jerk: float | None, cap: float) -
     return lo
 
 
-def _junction_speeds(pieces: list[_Piece], jerk: float | None) -> None:
+def _junction_speeds(
+    pieces: list[_Piece], jerk: float | None, a: float, deviation: float, fs: float
+) -> None:
     """Entry and exit speeds: limits at the joints, then forward and backward passes."""
     n = len(pieces)
     vj = np.zeros(n + 1)  # speed at the joint before piece i (vj[n]: the end)
@@ -316,8 +344,14 @@ def _junction_speeds(pieces: list[_Piece], jerk: float | None) -> None:
             continue
         u = p.geom.direction(at_end=True)
         w = q.geom.direction()
-        if _corner_angle(u, w) < TANGENT:
+        turn = _corner_angle(u, w)
+        if turn < TANGENT:
             vj[i] = min(p.vmax, q.vmax)
+        elif turn < NEAR_TANGENT:
+            s_half = math.cos(0.5 * turn)  # sin of half the interior angle
+            v_grbl = math.sqrt(a * deviation * s_half / (1.0 - s_half))
+            v_kink = KINK_SHARE * a / (fs * turn)  # a step of v * turn in one sample
+            vj[i] = min(p.vmax, q.vmax, v_grbl, v_kink)
     for i in range(n):  # forward: what each piece can reach
         p = pieces[i]
         vj[i + 1] = _reach(float(vj[i]), p.length, p.accel, jerk, float(vj[i + 1]))
@@ -419,4 +453,16 @@ def _sample(
     line[after] = 0
     cutting[after] = False
     length = float(sum(p.length for p in pieces))
-    return Trajectory(t, pose, speed, line, cutting, length, total, path.source, path.notes)
+    return Trajectory(
+        t,
+        pose,
+        speed,
+        line,
+        cutting,
+        length,
+        total,
+        path.source,
+        path.notes,
+        path.length,
+        path.dialect,
+    )
