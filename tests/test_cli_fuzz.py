@@ -157,3 +157,32 @@ def test_batch_and_single_agree_on_a_frictionless_slave_at_rest():
     t = np.arange(100) / 1e4
     assert not simulate(p, t, 0 * t).stuck.any()
     assert not simulate_batch(p, t, 0 * t).stuck.any()
+
+
+@pytest.mark.parametrize(
+    "fields,match",
+    [
+        ({"friction_force": "lots"}, "`friction_force` must be a finite number"),
+        ({"friction_force": True}, "`friction_force` must be a finite number"),
+        ({"stiffness": None}, "`stiffness` must be a finite number"),
+    ],
+)
+def test_a_parameter_file_with_a_bad_field_is_refused_not_read_as_zero(
+    fields, match, tmp_path, capsys
+):
+    # issue 21: "friction_force": "lots" was dropped and the run used zero friction
+    p = tmp_path / "p.json"
+    base = {"mass": 0.67, "stiffness": 14967.0, "damping": 0.909, "friction_force": 11.3}
+    p.write_text(json.dumps({**base, **fields}))
+    code, _, err, _ = run(["follow", "examples/pocket.nc", "--params", str(p), "--model", "1d"],
+                            capsys)  # fmt: skip
+    assert code == 2 and match in err and err.count("\n") == 1
+
+
+def test_a_parameters_file_with_an_unknown_field_is_refused(tmp_path, capsys):
+    p = tmp_path / "p.json"
+    d = {"parameters": {"mass": 0.67, "stiffness": 14967.0, "damping": 0.9, "frcition": 11.3}}
+    p.write_text(json.dumps(d))
+    code, _, err, _ = run(["follow", "examples/pocket.nc", "--params", str(p), "--model", "1d"],
+                            capsys)  # fmt: skip
+    assert code == 2 and "unknown field `frcition`" in err

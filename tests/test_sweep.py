@@ -117,6 +117,47 @@ def test_a_killed_sweep_resumed_gives_the_same_dataset(tmp_path, serial):
         run(parse_spec(SPEC.replace('"20Hz"', '"21Hz"')), engine="serial", out=out, resume=True)
 
 
+def test_a_store_with_a_lost_chunk_resumes_to_the_full_result(tmp_path, serial):
+    # issue 21: a chunk file of results deleted (or never written when interrupted) read
+    # back as NaN under done = True, and resume said "12/12 done"; resume checks the data
+    out = tmp_path / "r.zarr"
+    run(parse_spec(SPEC), engine="serial", out=out, progress=False)
+    chunks = sorted(p for p in (out / "max_lag").iterdir() if not p.name.startswith("."))
+    assert len(chunks) > 1
+    chunks[0].unlink()
+    hole = xr.open_zarr(out).load()
+    assert np.isnan(hole["max_lag"].values).any() and bool(hole["done"].all())
+    ds = run(parse_spec(SPEC), engine="serial", out=out, resume=True, progress=False)
+    assert same(ds, serial) and same(xr.open_zarr(out).load(), serial)
+
+
+def test_the_sweep_commands_never_overwrite_their_inputs(tmp_path, capsys, serial):
+    spec = tmp_path / "s.toml"
+    spec.write_text(SPEC)
+    result = tmp_path / "r.nc"
+    run(parse_spec(SPEC), engine="serial", out=result, progress=False)
+    before = (spec.read_bytes(), result.read_bytes())
+    for argv in (
+        ["sweep", str(spec), "--out", str(spec), "--engine", "serial"],
+        ["sweep", "plot", str(result), "--x", "frequency", "--metric", "max_lag", "--out",
+         str(result)],
+        ["sweep", str(spec), "--out", str(tmp_path), "--engine", "serial"],  # a folder
+    ):  # fmt: skip
+        assert main(argv) == 2
+        assert len(capsys.readouterr().err.strip().splitlines()) == 1
+    assert (spec.read_bytes(), result.read_bytes()) == before
+
+
+def test_a_bad_later_case_is_refused_before_any_store_is_begun(tmp_path):
+    # only case 0 was checked: the store was begun and left behind
+    bad = SPEC.replace('friction_force = { start = "2N", stop = "12N", num = 4 }',
+                       'friction_force = ["2N", "-1N"]')  # fmt: skip
+    out = tmp_path / "r.zarr"
+    with pytest.raises(InputError, match=r"case 1 .*friction_force"):
+        run(parse_spec(bad), engine="serial", out=out, progress=False)
+    assert not out.exists()
+
+
 def test_netcdf_result(tmp_path, serial):
     out = tmp_path / "r.nc"
     run(parse_spec(SPEC), engine="serial", out=out, progress=False)

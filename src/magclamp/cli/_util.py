@@ -218,6 +218,11 @@ def check_outputs(a: argparse.Namespace) -> None:
         seen[real] = key
 
 
+#: The fields a parameter file gives the clamp (SI), and what it may carry derived from them.
+PARAM_FIELDS = ("mass", "stiffness", "damping", "friction_force", "static_friction_force")
+DERIVED_FIELDS = ("omega_n", "zeta", "omega_d", "dead_band", "breakaway_amplitude")
+
+
 def read_params_json(path: str) -> dict[str, float]:
     """Clamp parameters from the JSON of ``magclamp identify`` or ``parameters --json``.
 
@@ -231,13 +236,21 @@ def read_params_json(path: str) -> dict[str, float]:
         raise InputError(f"{path}: no such file.") from None
     except (OSError, ValueError) as exc:
         raise InputError(f"{path}: cannot read parameter JSON ({exc}).") from None
-    if isinstance(d, dict) and isinstance(d.get("parameters"), dict):
+    nested = isinstance(d, dict) and isinstance(d.get("parameters"), dict)
+    if nested:
         d = d["parameters"]  # what `magclamp parameters --json` writes
-    out = (
-        {k: float(v) for k, v in d.items() if isinstance(v, int | float)}
-        if isinstance(d, dict)
-        else {}
-    )
+    if not isinstance(d, dict):
+        d = {}
+    for k, v in d.items():  # one schema: every field the clamp is built from is a number
+        if k in PARAM_FIELDS and (
+            isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v)
+        ):
+            raise InputError(f"{path}: `{k}` must be a finite number in SI; got {v!r}.")
+        if nested and k not in PARAM_FIELDS and k not in DERIVED_FIELDS:
+            raise InputError(
+                f"{path}: unknown field `{k}` in parameters (known: {', '.join(PARAM_FIELDS)})."
+            )
+    out = {k: float(v) for k, v in d.items() if k in PARAM_FIELDS}
     if not {"mass", "stiffness", "damping"} <= set(out):
         raise InputError(
             f"{path}: not the JSON of magclamp identify or parameters (needs mass, "

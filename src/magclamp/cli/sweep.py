@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
-from ._util import Parser, common, to_json
+from ._util import Parser, check_outputs, common, to_json
 
 USAGE = (
     "magclamp sweep SPEC.toml --out RESULT.zarr|RESULT.nc [--engine serial|processes|dask] "
@@ -47,8 +47,23 @@ def cmd_sweep(a: argparse.Namespace) -> str:
     if a.help_sweep and not argv:
         return _run_parser().format_help() + "\n" + _plot_parser().format_help()
     if argv and argv[0] == "plot":
-        return _plot(_plot_parser().parse_args(argv[1:]))
-    return _run(_run_parser().parse_args(argv))
+        b = _plot_parser().parse_args(argv[1:])
+        check_outputs(b)  # the sub-command's own --out: not the result, not a folder
+        return _plot(b)
+    b = _run_parser().parse_args(argv)
+    _check_store(b)
+    return _run(b)
+
+
+def _check_store(a: argparse.Namespace) -> None:
+    """The sweep's --out is a store (a .zarr folder) or a .nc file, never the spec."""
+    import os
+
+    out, spec = Path(a.out), Path(a.spec)
+    if not str(a.out).strip():
+        raise InputError("--out: an empty file name.")
+    if spec.exists() and os.path.realpath(out) == os.path.realpath(spec):
+        raise InputError(f"--out {out}: is the spec; it would be overwritten.")
 
 
 def _workers(text: str | None) -> int | None:

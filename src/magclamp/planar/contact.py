@@ -220,7 +220,8 @@ def sliding_twist(
     # a wrench far beyond the surface shortened along its own ray, then in units of mu N
     big = np.abs(wr).max(axis=1, keepdims=True)
     far = big > 1e100 * fk
-    wr = np.where(far, wr / np.where(far, big, 1.0) * (1e100 * fk), wr) / fk
+    shrink = np.where(far, (1e100 * fk) / np.where(far, big, 1.0), 1.0)
+    wr = wr * shrink / fk
     fs, fk = fs / fk, 1.0
     if contact == "pads":
         xy, shares = _supports(pads, pad_shares)  # type: ignore[arg-type]

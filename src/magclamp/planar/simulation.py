@@ -46,7 +46,7 @@ _REASONS = {
     ),
 }
 #: Limits that keep a call finite: steps per call and events stored.
-MAX_STEPS = 200_000_000
+MAX_STEPS = 50_000_000
 MAX_EVENTS = 1_000_000
 
 
@@ -276,7 +276,10 @@ def _prepare(
     dtmax = float(np.max(np.diff(ta)))
     # the stiffest mode's frequency: the explicit magnet force is stable for omega h < 2
     p = params
-    wmax = float(np.sqrt(np.linalg.eigvalsh(p.k_matrix).max() / min(p.mass, p.inertia)))
+    msq = 1.0 / np.sqrt([p.mass, p.mass, p.inertia])  # modes of M^-1/2 K M^-1/2
+    wmax = float(
+        np.sqrt(max(np.linalg.eigvalsh(msq[:, None] * p.k_matrix * msq[None, :]).max(), 0.0))
+    )
     if substeps is None:
         hmax = min(1e-4, 0.1 / wmax)  # 1e-4 s, and 60 steps a period of the stiffest mode
         nsub = max(1, math.ceil(dtmax / hmax - 1e-9))

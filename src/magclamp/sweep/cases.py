@@ -108,7 +108,14 @@ def check_case(spec: SweepSpec) -> None:
     missing = [k for k in _NEEDS[kind] if k not in v]
     if missing:
         raise InputError(f"[motion] {missing[0]}: kind {kind!r} needs it.")
-    (planar_of if kind in ("circle",) else clamp_of)(v)
+    build = planar_of if kind in ("circle",) else clamp_of
+    for i in range(spec.n_cases):  # every case, so that no store is begun for a bad one
+        case = v if i == 0 else spec.case(i)
+        try:
+            build(case)
+        except InputError as exc:
+            varied = {k: case[k] for k in (*spec.axes, *spec.samples) if k in case}
+            raise InputError(f"case {i} ({varied}): {exc}") from None
     if "duration" in v and "fs" in v:
         dur = max(
             [v["duration"], *spec.axes.get("duration", []), *spec.samples.get("duration", [])]

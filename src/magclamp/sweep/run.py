@@ -315,8 +315,16 @@ def run(
         raise InputError(f"{path}: the result must be .zarr or .nc.")
     if resume and not zarr_out:
         raise InputError("resuming needs a .zarr result.")
-    if path is not None and not (path.parent if str(path.parent) else Path(".")).is_dir():
-        raise InputError(f"{path}: folder {path.parent} does not exist.")
+    if path is not None:
+        folder = path.parent if str(path.parent) else Path(".")
+        if not folder.is_dir():
+            raise InputError(f"{path}: folder {folder} does not exist.")
+        if not os.access(folder, os.W_OK | os.X_OK):
+            raise InputError(f"{path}: folder {folder} is not writable.")
+        if path.suffix == ".nc" and path.is_dir():
+            raise InputError(f"{path}: is a folder; name a .nc file.")
+        if path.suffix == ".nc" and path.exists() and not os.access(path, os.W_OK):
+            raise InputError(f"{path}: is read-only.")
     all_batches = batches(spec)
     ds = empty_dataset(spec)
     chunks = _chunks(spec)
@@ -330,6 +338,14 @@ def run(
                 raise InputError(f"{path}: holds the results of another spec; cannot resume.")
             ds = old.load()
             old.close()
+            # trust "done" only where its data are there: an interrupted write or a lost
+            # chunk file reads back as the fill value (NaN), and that case is run again
+            lost = np.zeros(ds["done"].shape, dtype=bool)
+            for m in spec.metrics:
+                vals = ds[m].values
+                if vals.dtype.kind == "f":
+                    lost |= np.isnan(vals)
+            ds["done"].values[lost] = False
         else:
             enc = {v: {"chunks": tuple(chunks[d] for d in ds[v].dims)} for v in ds.data_vars}
             ds.to_zarr(path, mode="w", encoding=enc, compute=True, zarr_format=2)
@@ -360,9 +376,11 @@ def run(
             for m, vals in res.items():
                 ds[m].values[block] = vals.reshape(ds[m].values[block].shape)
             ds["done"].values[block] = True
-            if zarr_out:
-                part = ds[[*spec.metrics, "done"]].isel(sel).drop_vars(list(ds.coords))
+            if zarr_out:  # the data first, then the flag that marks them done
+                part = ds[list(spec.metrics)].isel(sel).drop_vars(list(ds.coords))
                 part.to_zarr(path, region=sel, zarr_format=2)
+                flag = ds[["done"]].isel(sel).drop_vars(list(ds.coords))
+                flag.to_zarr(path, region=sel, zarr_format=2)
             count += 1
             bar.update(1)
             if on_batch is not None:
