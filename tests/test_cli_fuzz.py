@@ -42,6 +42,12 @@ CASES = [
     (["synth", "impact", *CLAMP, "--out", "x.tdms", "--hits", "abc"], "--hits"),
     (["synth", "impact", *CLAMP, "--out", "x.tdms", "--seed", "-1"], "--seed"),
     (["synth", "impact", *CLAMP, "--out", "x.tdms", "--sensitivity", "1e400mV/g"], "finite"),
+    # issue 21: negative values given as --opt=-value slipped past the checks
+    (["synth", "hand", *CLAMP, "--friction", "11.3", "--amplitude=-8mm", "--out", "h.csv"],
+     "--amplitude must be >= 0"),
+    (["synth", "impact", *CLAMP, "--out", "x.csv", "--double-hit=-1ms"], "--double-hit"),
+    (["simulate", *CLAMP, *SINE, "--fs=-10kHz"], "--fs must be > 0"),
+    (["demo", "--out", ""], "empty name"),  # wrote the report into the working folder
 ]  # fmt: skip
 
 
@@ -186,3 +192,26 @@ def test_a_parameters_file_with_an_unknown_field_is_refused(tmp_path, capsys):
     code, _, err, _ = run(["follow", "examples/pocket.nc", "--params", str(p), "--model", "1d"],
                             capsys)  # fmt: skip
     assert code == 2 and "unknown field `frcition`" in err
+
+
+def test_a_power_of_a_power_in_any_unit_string_is_refused_at_once(tmp_path, capsys):
+    # issue 21: 9**9**9 hung pint in a sensitivity and in a CSV header's unit
+    rec = tmp_path / "r.csv"
+    rec.write_text("time,slave [9**9**9 m/s^2]\n0,1\n0.001,2\n0.002,3\n")
+    good = tmp_path / "g.csv"
+    good.write_text("time,slave\n0,1\n0.001,2\n0.002,3\n")
+    for args in (
+        ["identify", str(rec), "--mass", "0.67kg", "--channel", "slave"],
+        ["identify", str(good), "--mass", "0.67kg", "--channel", "slave", "--sensitivity",
+         "9**9**9 mV/g"],
+    ):  # fmt: skip
+        code, _, err, took = run(args, capsys)
+        assert code == 2 and err.count("\n") == 1 and "9**9**9" in err and took < 20
+
+
+def test_demo_under_a_file_is_refused(tmp_path, capsys):
+    f = tmp_path / "f.txt"
+    f.write_text("x")
+    code, _, err, _ = run(["demo", "--out", str(f / "demo")], capsys)
+    assert code == 2 and "is a file, not a folder" in err
+    assert f.read_text() == "x"

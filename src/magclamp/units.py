@@ -39,6 +39,25 @@ _POWERS = re.compile(r"(\*\*|\^)[^*^]*(\*\*|\^)|(\*\*|\^)\s*\(?\s*[-+]?\d{3,}")
 _ANGLES = ("radian", "revolution", "degree", "turn", "cycle", "revolutions_per_minute")
 
 
+def unit_text(text: str, name: str) -> str:
+    """A unit expression for pint, or a refusal: the one guard every unit string passes.
+
+    At most 64 characters, no power of a power and no power of three digits or more
+    (pint would compute ``9**9**9`` for ever), ``^`` read as ``**``.
+
+    Parameters
+    ----------
+    text : str
+        The unit as given (an option, a file header, a channel label).
+    name : str
+        Where it came from, for the message.
+    """
+    s = str(text).strip()
+    if len(s) > 64 or _POWERS.search(s):
+        raise InputError(f"{name}: cannot read the unit {s[:64]!r} (powers of powers or huge).")
+    return s.replace("^", "**")
+
+
 def _is_angular(q: Any) -> bool:
     """Whether a quantity's units carry an angle (rpm, rad/s, deg/s, rev/s)."""
     return any(a in str(q.units) for a in _ANGLES)
@@ -51,7 +70,9 @@ def _registry() -> Any:
     return pint.UnitRegistry()
 
 
-def parse_quantity(text: str, kind: str, name: str) -> float:
+def parse_quantity(
+    text: str, kind: str, name: str, *, gt: float | None = None, ge: float | None = None
+) -> float:
     """Parse ``text`` (a bare SI number or a number with a unit) into an SI float.
 
     Parameters
@@ -62,6 +83,9 @@ def parse_quantity(text: str, kind: str, name: str) -> float:
         A key of ``SI_UNITS``: the quantity's physical kind.
     name : str
         Option name for the error message, e.g. ``"--stiffness"``.
+    gt, ge : float, optional
+        Bounds in SI the value must exceed (or reach): checked here, so that
+        ``--opt=-value`` and ``--opt -value`` meet the same refusal.
 
     Returns
     -------
@@ -90,7 +114,7 @@ def parse_quantity(text: str, kind: str, name: str) -> float:
     if not _NUMBER_FIRST.match(s):
         raise InputError(f"{name}: {s!r} has no number; give one, e.g. 1.5 or 1.5{unit}.")
     if len(s) > 64 or _POWERS.search(s):
-        raise InputError(f"{name}: cannot read {s!r} as a {what} (e.g. 1.5 or 1.5{unit}).")
+        raise InputError(f"{name}: cannot read {s[:64]!r} as a {what} (e.g. 1.5 or 1.5{unit}).")
     try:
         value = float(s)
     except ValueError:
@@ -122,4 +146,8 @@ def parse_quantity(text: str, kind: str, name: str) -> float:
             ) from None
     if not math.isfinite(value):
         raise InputError(f"{name} must be finite; got {s!r}.")
+    if gt is not None and not value > gt:
+        raise InputError(f"{name} must be > {gt:g} {unit}; got {s!r}.")
+    if ge is not None and not value >= ge:
+        raise InputError(f"{name} must be >= {ge:g} {unit}; got {s!r}.")
     return value

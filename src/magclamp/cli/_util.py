@@ -189,8 +189,20 @@ def check_outputs(a: argparse.Namespace) -> None:
     import os
 
     outs = [(k, getattr(a, k)) for k in OUTPUT_OPTIONS if getattr(a, k, None) is not None]
-    if getattr(a, "command", None) == "demo":  # its --out is a folder it creates
-        return
+    if getattr(a, "command", None) in ("demo", "report"):  # folders they may create
+        for key, text in outs:
+            if not str(text).strip():
+                raise InputError(f"--{key}: an empty name.")
+            p = Path(text)
+            if key == "out" and a.command == "demo" and p.exists() and not p.is_dir():
+                raise InputError(f"--out {p}: is a file; the demo writes a folder.")
+            anc = next((q for q in (p.absolute(), *p.absolute().parents) if q.exists()), None)
+            if anc is not None and not anc.is_dir():
+                raise InputError(f"--{key} {p}: {anc} is a file, not a folder.")
+            if anc is not None and not os.access(anc, os.W_OK | os.X_OK):
+                raise InputError(f"--{key} {p}: {anc} is not writable.")
+        if a.command == "demo":
+            return
     inputs = [Path(getattr(a, k)) for k in INPUT_OPTIONS if isinstance(getattr(a, k, None), str)]
     inputs += [Path(p) for p in getattr(a, "inputs", None) or []]
     seen: dict[str, str] = {}

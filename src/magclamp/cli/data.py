@@ -51,7 +51,7 @@ def cmd_identify(a: argparse.Namespace) -> str:
 
     mass = parse_quantity(a.mass, "mass", "--mass")
     sens, hsens = sensitivities(a)
-    fs = parse_quantity(a.fs, "frequency", "--fs") if a.fs else None
+    fs = parse_quantity(a.fs, "frequency", "--fs", gt=0.0) if a.fs else None
     path = Path(a.file)
     modal = _mode_options(a)
     if path.is_dir():
@@ -188,12 +188,14 @@ def cmd_synth_impact(a: argparse.Namespace) -> str:
     test = synth_impact(
         params,
         duration=parse_quantity(a.duration, "time", "--duration"),
-        fs=parse_quantity(a.fs, "frequency", "--fs"),
+        fs=parse_quantity(a.fs, "frequency", "--fs", gt=0.0),
         peak_force=parse_quantity(a.peak_force, "force", "--peak-force"),
         noise=parse_quantity(a.noise, "ratio", "--noise"),
         hits=whole(a.hits, "--hits", ge=1),
         seed=whole(a.seed, "--seed"),
-        double_hit=parse_quantity(a.double_hit, "time", "--double-hit") if a.double_hit else None,
+        double_hit=(
+            parse_quantity(a.double_hit, "time", "--double-hit", ge=0.0) if a.double_hit else None
+        ),
         accel_sensitivity=parse_sensitivity(a.sensitivity, "acceleration"),
         hammer_sensitivity=parse_sensitivity(
             a.hammer_sensitivity, "force", "--hammer-sensitivity"
@@ -256,7 +258,7 @@ def cmd_validate(a: argparse.Namespace) -> str:
     from ..identification import Integration
 
     integ = Integration(a.integration, parse_quantity(a.cutoff, "frequency", "--cutoff"))
-    fs = parse_quantity(a.fs, "frequency", "--fs") if a.fs else None
+    fs = parse_quantity(a.fs, "frequency", "--fs", gt=0.0) if a.fs else None
     res = validate(
         read_recording(Path(a.file), fs=fs, time=a.time),
         params,
@@ -312,8 +314,8 @@ def cmd_synth_hand(a: argparse.Namespace) -> str:
     test = synth_hand(
         params,
         duration=parse_quantity(a.duration, "time", "--duration"),
-        fs=parse_quantity(a.fs, "frequency", "--fs"),
-        amplitude=parse_quantity(a.amplitude, "length", "--amplitude"),
+        fs=parse_quantity(a.fs, "frequency", "--fs", gt=0.0),
+        amplitude=parse_quantity(a.amplitude, "length", "--amplitude", ge=0.0),
         noise=parse_quantity(a.noise, "ratio", "--noise"),
         seed=whole(a.seed, "--seed"),
         sensitivity=parse_sensitivity(a.sensitivity, "acceleration"),

@@ -75,7 +75,7 @@ def cmd_follow(a: argparse.Namespace) -> str:
         blend_radius=parse_quantity(a.blend_radius, "length", "--blend-radius"),
         jerk=parse_quantity(a.jerk, "jerk", "--jerk") if a.jerk else None,
         tolerance=tol,
-        fs=parse_quantity(a.fs, "frequency", "--fs"),
+        fs=parse_quantity(a.fs, "frequency", "--fs", gt=0.0),
     )
     payloads: list[tuple[Path, bytes]] = []
     if a.out is not None:

@@ -29,7 +29,7 @@ def cmd_steady_state(a: argparse.Namespace) -> str:
     params = params_from(a)
     st = steady_state(
         params,
-        parse_quantity(a.amplitude, "length", "--amplitude"),
+        parse_quantity(a.amplitude, "length", "--amplitude", ge=0.0),
         parse_quantity(a.frequency, "frequency", "--frequency"),
     )
     d = st.as_dict()
@@ -75,7 +75,7 @@ def _master(a: argparse.Namespace) -> Any:
     spec = a.master
     kind, _, rest = spec.partition(":")
     dur = parse_quantity(a.duration, "time", "--duration") if a.duration else None
-    fs = parse_quantity(a.fs, "frequency", "--fs") if a.fs else None
+    fs = parse_quantity(a.fs, "frequency", "--fs", gt=0.0) if a.fs else None
     if kind in ("sine", "chirp", "ramp", "hand"):
         if dur is None or fs is None:
             raise InputError(f"--master {kind}:... needs --duration and --fs.")

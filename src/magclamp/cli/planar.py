@@ -178,12 +178,12 @@ def planar_master(a: argparse.Namespace) -> Any:
     kind, _, rest = spec.partition(":")
     if kind not in _BUILT_IN:
         return motions.read_planar_motion(
-            Path(spec), fs=parse_quantity(a.fs, "frequency", "--fs") if a.fs else None
+            Path(spec), fs=parse_quantity(a.fs, "frequency", "--fs", gt=0.0) if a.fs else None
         )
     if not a.duration or not a.fs:
         raise InputError(f"--master {kind}:... needs --duration and --fs.")
     dur = parse_quantity(a.duration, "time", "--duration")
-    fs = parse_quantity(a.fs, "frequency", "--fs")
+    fs = parse_quantity(a.fs, "frequency", "--fs", gt=0.0)
     head, sep, tail = rest.partition("@")
     second, _, angle = tail.partition(",")
     if not sep or not head or not second:

@@ -162,8 +162,10 @@ def time_base(src: str, n: int, fs: float | None, what: str) -> NDArray[np.float
 
 
 def _pint_unit(text: str) -> str:
+    from ..units import unit_text
+
     # "g" on its own is standard gravity in a sensitivity or a unit label, not the gram
-    return re.sub(r"(?<![A-Za-z_])g(?![A-Za-z_0-9])", "g_0", text.replace("^", "**"))
+    return re.sub(r"(?<![A-Za-z_])g(?![A-Za-z_0-9])", "g_0", unit_text(text, "unit"))
 
 
 def parse_sensitivity(text: str, kind: str, name: str = "--sensitivity") -> float:
