@@ -43,6 +43,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_planar_mujoco.py
 	$(BIN)/python benchmarks/bench_follow.py
 	$(BIN)/python benchmarks/bench_sweep.py
+	$(BIN)/python benchmarks/bench_startup.py
 
 clean:
 	rm -rf $(VENV) magclamp-demo .pytest_cache .mypy_cache docs/_build docs/tutorials_gallery

@@ -19,6 +19,7 @@ FLOORS: dict[str, int] = {
     **dict.fromkeys(
         [
             "errors",
+            "_lazy",
             "units",
             "_validation",
             "atomic",
@@ -136,3 +137,25 @@ def test_cli_choices_are_the_library_registries():
     from magclamp.identification.pipeline import METHOD_NAMES
 
     assert tuple(METHOD_CHOICES) == tuple(METHOD_NAMES)
+
+
+def test_the_command_lines_name_lists_match_the_library():
+    # kept as literals so that `magclamp --help` starts without the simulators
+    from magclamp.cli.follow import DIALECT_NAMES
+    from magclamp.cli.models import MODEL_NAMES
+    from magclamp.slave import MODELS
+    from magclamp.toolpath.gcode import DIALECTS
+
+    assert tuple(DIALECTS) == DIALECT_NAMES and tuple(MODELS) == MODEL_NAMES
+
+
+def test_import_magclamp_reaches_every_subpackage_lazily():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, magclamp; assert 'magclamp.slave' not in sys.modules; "
+        "magclamp.planar.simulate_planar; magclamp.toolpath.follow; magclamp.sweep.run; "
+        "magclamp.simulate; from magclamp import ClampParameters"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True)

@@ -11,6 +11,9 @@ from __future__ import annotations
 
 __version__ = "0.1.0"
 
+from typing import TYPE_CHECKING
+
+from ._lazy import attach
 from .errors import (
     InputError,
     MagclampError,
@@ -18,29 +21,62 @@ from .errors import (
     ParameterError,
     RecordingError,
 )
-from .metrics import nrmse, r_squared
-from .parameters import ClampParameters
-from .sampling import DominantComponent, dominant_component
-from .slave import (
-    BatchResult,
-    DenHartogSolution,
-    Events,
-    LinearisedFriction,
-    PeriodicOrbit,
-    RegimeMap,
-    SimulationResult,
-    SteadyState,
-    den_hartog,
-    equivalent_transfer_function,
-    frequency_response,
-    linearised_friction,
-    nonstop_boundary,
-    periodic_orbit,
-    regime_map,
-    simulate,
-    simulate_batch,
-    steady_state,
-    transfer_function,
+
+if TYPE_CHECKING:
+    from .metrics import nrmse, r_squared
+    from .parameters import ClampParameters
+    from .sampling import DominantComponent, dominant_component
+    from .slave import (
+        BatchResult,
+        DenHartogSolution,
+        Events,
+        LinearisedFriction,
+        PeriodicOrbit,
+        RegimeMap,
+        SimulationResult,
+        SteadyState,
+        den_hartog,
+        equivalent_transfer_function,
+        frequency_response,
+        linearised_friction,
+        nonstop_boundary,
+        periodic_orbit,
+        regime_map,
+        simulate,
+        simulate_batch,
+        steady_state,
+        transfer_function,
+    )
+
+__getattr__, __dir__ = attach(
+    __name__,
+    {
+        "nrmse": ".metrics",
+        "r_squared": ".metrics",
+        "ClampParameters": ".parameters",
+        "DominantComponent": ".sampling",
+        "dominant_component": ".sampling",
+        "BatchResult": ".slave",
+        "DenHartogSolution": ".slave",
+        "Events": ".slave",
+        "LinearisedFriction": ".slave",
+        "PeriodicOrbit": ".slave",
+        "RegimeMap": ".slave",
+        "SimulationResult": ".slave",
+        "SteadyState": ".slave",
+        "den_hartog": ".slave",
+        "equivalent_transfer_function": ".slave",
+        "frequency_response": ".slave",
+        "linearised_friction": ".slave",
+        "nonstop_boundary": ".slave",
+        "periodic_orbit": ".slave",
+        "regime_map": ".slave",
+        "simulate": ".slave",
+        "simulate_batch": ".slave",
+        "steady_state": ".slave",
+        "transfer_function": ".slave",
+    },
+    ("identification", "magnets", "planar", "recordings", "slave", "sweep", "toolpath"),
 )
 
 __all__ = [

@@ -65,9 +65,18 @@ def _is_angular(q: Any) -> bool:
 
 @functools.cache
 def _registry() -> Any:
+    """The one unit registry, its parsed definitions cached on disk by pint itself.
+
+    Parsing pint's definitions costs 0.6 s a process (most of a one-line command); with
+    ``cache_folder=":auto:"`` a later process loads them in 0.04 s. Where no cache can be
+    written, the registry is built without one.
+    """
     import pint
 
-    return pint.UnitRegistry()
+    try:
+        return pint.UnitRegistry(cache_folder=":auto:")
+    except Exception:  # an unwritable cache folder: build it every time
+        return pint.UnitRegistry()
 
 
 def parse_quantity(

@@ -196,7 +196,7 @@ def check_outputs(a: argparse.Namespace) -> None:
             p = Path(text)
             if key == "out" and a.command == "demo" and p.exists() and not p.is_dir():
                 raise InputError(f"--out {p}: is a file; the demo writes a folder.")
-            anc = next((q for q in (p.absolute(), *p.absolute().parents) if q.exists()), None)
+            anc = next((q for q in p.absolute().parents if q.exists()), None)
             if anc is not None and not anc.is_dir():
                 raise InputError(f"--{key} {p}: {anc} is a file, not a folder.")
             if anc is not None and not os.access(anc, os.W_OK | os.X_OK):

@@ -8,7 +8,6 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
-from ..toolpath.gcode import DIALECTS
 from ..units import parse_quantity
 from ._util import common, csv_bytes, read_params_json, table, to_json
 from .planar import geometry_args, panel_args, planar_params
@@ -45,6 +44,11 @@ def _params(a: argparse.Namespace) -> tuple[Any, dict[str, str]]:
     if clamp is not None and a.rotational_stiffness is None:
         raise InputError("--params with the planar model needs --rotational-stiffness.")
     return planar_params(a, clamp)
+
+
+#: ``magclamp.toolpath.gcode.DIALECTS`` by name (a test keeps them equal), so that the
+#: command line starts without importing the toolpath stack
+DIALECT_NAMES = ("linuxcnc", "grbl", "fanuc", "mach3", "uccnc", "marlin")
 
 
 def cmd_follow(a: argparse.Namespace) -> str:
@@ -137,7 +141,7 @@ def register(sub: Any) -> None:
     s.add_argument(
         "--dialect",
         default="linuxcnc",
-        choices=list(DIALECTS),
+        choices=list(DIALECT_NAMES),
         help="the control the G-code is for: G4 P is seconds (linuxcnc, grbl) or ms",
     )
     s.add_argument("--feed", default=None, help="feed for every cutting move, e.g. 3000mm/min")

@@ -7,7 +7,6 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
-from ..slave import MODELS
 from ..units import parse_quantity
 from ._util import (
     common,
@@ -20,6 +19,10 @@ from ._util import (
     to_json,
 )
 from .planar import cmd_simulate_planar, planar_args
+
+#: ``magclamp.slave.MODELS`` by name (a test keeps them equal), so that the command line
+#: starts without compiling the simulators
+MODEL_NAMES = ("coulomb", "equivalent", "none")
 
 
 def cmd_steady_state(a: argparse.Namespace) -> str:
@@ -350,7 +353,7 @@ def register(sub: Any) -> None:
     s.add_argument("--channel", default=None, help="column of the master in FILE")
     s.add_argument("--duration", default=None, help="duration of a generated motion (s)")
     s.add_argument("--fs", default=None, help="sample rate (Hz): generator, or FILE without time")
-    s.add_argument("--model", default="coulomb", choices=list(MODELS))
+    s.add_argument("--model", default="coulomb", choices=list(MODEL_NAMES))
     s.add_argument(
         "--equivalent-amplitude",
         default=None,

@@ -6,10 +6,34 @@ decay with the chosen estimator (:mod:`magclamp.identification.estimators`).
 
 from __future__ import annotations
 
-from .decay import DecayCurves, decay_curves
-from .estimators import METHODS, Estimate
-from .pipeline import IdentificationResult, identify, static_stiffness
-from .signals import Impact, Integration, displacement_filter, find_impacts, integrate
+from typing import TYPE_CHECKING
+
+from .._lazy import attach
+
+if TYPE_CHECKING:
+    from .decay import DecayCurves, decay_curves
+    from .estimators import METHODS, Estimate
+    from .pipeline import IdentificationResult, identify
+    from .signals import Impact, Integration, displacement_filter, find_impacts, integrate
+    from .static import static_stiffness
+
+__getattr__, __dir__ = attach(
+    __name__,
+    {
+        "DecayCurves": ".decay",
+        "decay_curves": ".decay",
+        "METHODS": ".estimators",
+        "Estimate": ".estimators",
+        "IdentificationResult": ".pipeline",
+        "identify": ".pipeline",
+        "static_stiffness": ".static",
+        "Impact": ".signals",
+        "Integration": ".signals",
+        "displacement_filter": ".signals",
+        "find_impacts": ".signals",
+        "integrate": ".signals",
+    },
+)
 
 __all__ = [
     "METHODS",
