@@ -3,7 +3,8 @@
 A contour-parallel pocket (shapely) written as G-code text, then: parse (the interpreter),
 plan (the trapezoidal time law, junction corners), simulate (the planar slave, the paper's
 clamp at a 2.54 mm panel); best of 3 in one process. Issue 14's goal: parse and time law
-cost less than the simulation.
+cost less than the simulation. Issue 20's: the max-feed search for a tolerance within about
+10x one ``follow`` run (its simulations counted).
 """
 
 from __future__ import annotations
@@ -49,6 +50,28 @@ def main() -> None:
     print(f"  parse + plan / simulation   {(t_parse + t_plan) / t_sim:8.3f}   (goal < 1)")
     print(f"  follow (plan + simulate + the verdict)  {t_all * 1e3:8.2f} ms")
     print(f"  max error {res.max_error * 1e3:.3f} mm, verdict {res.verdict}")
+    import importlib
+
+    follow_mod = importlib.import_module("magclamp.toolpath.follow")  # the module
+
+    calls = []
+    inner = follow_mod._simulate
+
+    def counted(*a, **k):  # count the whole-program simulations of the search
+        calls.append(1)
+        return inner(*a, **k)
+
+    follow_mod._simulate = counted
+    try:
+        t_tol, rt = best(lambda: follow(prog, params, acceleration=2.0, tolerance=1.2e-3))
+    finally:
+        follow_mod._simulate = inner
+    n_sims = len(calls) // 3
+    print(
+        f"  follow --tolerance 1.2mm    {t_tol * 1e3:8.2f} ms = {t_tol / t_all:.2f}x one follow "
+        f"(goal ~10x), {n_sims} simulations; max feed "
+        f"{(rt.max_feed or float('nan')) * 60e3:.0f} mm/min"
+    )
 
 
 if __name__ == "__main__":

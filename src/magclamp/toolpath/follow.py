@@ -8,6 +8,7 @@ with feed). The friction dead band ``mu_s N / K`` is a floor no feed gets under.
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -353,14 +354,34 @@ def _max_feed(
     # a run is capped by the samples it may have: drop feeds too slow to hold
     ok_len = [f for f in scan if path.length / f * law["fs"] < 2e7]
     scan = ok_len or scan[-1:]
-    res = _errors_at(path, params, u, law, scan)
-    good = [i for i, (e, lost) in enumerate(res) if e <= tol and not lost]
-    if not good:
+    # the answer is the highest feasible feed of the scan: scan from the top, two feeds at
+    # a time (the threads), and stop at the first feasible one. The slow feeds, whose runs
+    # are the longest (1/16 of the feed runs 16x as long), are simulated only when no
+    # faster one holds the tolerance
+    import numba
+
+    from ..parallel import progress_bar
+
+    width = max(1, numba.get_num_threads())
+    k = -1
+    bar = progress_bar(total=len(scan), disable=not sys.stderr.isatty(), file=sys.stderr,
+                       desc="max feed", unit="feed")  # fmt: skip
+    try:
+        for top in range(len(scan), 0, -width):
+            idx = list(range(max(0, top - width), top))
+            res = _errors_at(path, params, u, law, [scan[i] for i in idx])
+            bar.update(len(idx))
+            ok = [i for i, (e, lost) in zip(idx, res, strict=True) if e <= tol and not lost]
+            if ok:
+                k = max(ok)
+                break
+    finally:
+        bar.close()
+    if k < 0:
         return None, (
             f"none: every feed scanned ({scan[0] * 60e3:.4g}-{scan[-1] * 60e3:.4g} mm/min) "
             "exceeds the tolerance."
         )
-    k = good[-1]
     if k == len(scan) - 1:
         return scan[k], (
             f"the largest feed scanned ({SCAN_HIGH:g} x the feed): the tolerance does not "
