@@ -137,3 +137,71 @@ def test_path_length_is_the_programs_and_travelled_length_what_was_run():
     tr = plan(tp, acceleration=A, settle=0.0)
     assert tr.path_length == pytest.approx(0.06, rel=1e-15)  # 20 + 10 + 20 + 10 mm
     assert 0.06 * (1 - 1e-3) < tr.travelled_length < 0.06  # junction arcs cut the corners
+
+
+# -- DXF outlines as CAD exports draw them (issue 21) --
+
+
+def _dxf(tmp_path, build):
+    import ezdxf
+
+    doc = ezdxf.new()
+    doc.header["$INSUNITS"] = 4  # mm
+    build(doc)
+    out = tmp_path / "o.dxf"
+    doc.saveas(out)
+    return out
+
+
+def test_a_polylines_bulges_are_its_arcs(tmp_path):
+    from magclamp.toolpath.pockets import DXF_FLATNESS, read_dxf_outline
+
+    # a slot: 30 mm straight sides, ends bulged (bulge 1) into semicircles of radius 10
+    def slot(doc):
+        pts = [(-15, -10, 0, 0, 0), (15, -10, 0, 0, 1), (15, 10, 0, 0, 0), (-15, 10, 0, 0, 1)]
+        doc.modelspace().add_lwpolyline(pts, format="xyseb", close=True)
+
+    o = read_dxf_outline(_dxf(tmp_path, slot))
+    np.testing.assert_allclose(o.bounds, (-0.025, -0.010, 0.025, 0.010), atol=2e-9)
+    exact = 0.030 * 0.020 + math.pi * 0.010**2  # was the 30 x 20 mm rectangle's
+    perimeter = 2 * 0.030 + 2 * math.pi * 0.010
+    assert abs(o.area - exact) <= perimeter * DXF_FLATNESS
+
+
+def test_an_outline_of_lines_and_arcs_and_a_spline_around_a_hole(tmp_path):
+    from magclamp.toolpath.pockets import read_dxf_outline
+
+    def pieces(doc):  # a 40 x 20 mm rounded-end shape drawn as separate LINE and ARC
+        m = doc.modelspace()
+        m.add_line((-10, -10), (10, -10))
+        m.add_arc((10, 0), 10, -90, 90)
+        m.add_line((10, 10), (-10, 10))
+        m.add_arc((-10, 0), 10, 90, 270)
+        m.add_circle((0, 0), 3)  # a smaller closed shape: not the outline
+        m.add_text("POCKET A")
+
+    o = read_dxf_outline(_dxf(tmp_path, pieces))
+    np.testing.assert_allclose(o.bounds, (-0.020, -0.010, 0.020, 0.010), atol=2e-9)
+
+    def spline(doc):  # a closed spline around an inner circle: the spline is the outline
+        m = doc.modelspace()
+        fit = [(30 * math.cos(a), 20 * math.sin(a)) for a in np.linspace(0, 2 * math.pi, 13)]
+        fit[-1] = fit[0]  # through its fit points back to the start, as CAD closes one
+        m.add_spline(fit)
+        m.add_circle((0, 0), 5)
+
+    o = read_dxf_outline(_dxf(tmp_path, spline))
+    assert o.area > 10 * math.pi * 0.005**2  # not the 5 mm circle
+
+
+def test_an_entity_that_cannot_be_read_is_refused_by_name(tmp_path):
+    from magclamp.toolpath.pockets import read_dxf_outline
+
+    def block(doc):
+        b = doc.blocks.new("OUTLINE")
+        b.add_circle((0, 0), 20)
+        doc.modelspace().add_blockref("OUTLINE", (0, 0))
+        doc.modelspace().add_circle((0, 0), 5)
+
+    with pytest.raises(InputError, match="INSERT entities are not read"):
+        read_dxf_outline(_dxf(tmp_path, block))

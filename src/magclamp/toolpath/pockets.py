@@ -85,17 +85,37 @@ def polygon_outline(points: Sequence[Sequence[float]]) -> Any:
     return poly
 
 
+#: DXF entities read as outline geometry (through ezdxf's paths: bulges, arcs, ellipses
+#: and splines flattened), and annotations passed over.
+DXF_GEOMETRY = ("LINE", "LWPOLYLINE", "POLYLINE", "CIRCLE", "ARC", "ELLIPSE", "SPLINE")
+DXF_ANNOTATIONS = ("TEXT", "MTEXT", "DIMENSION", "POINT", "LEADER", "MLEADER", "HATCH")
+#: Largest distance of the flattened outline from the true curve, m.
+DXF_FLATNESS = 1e-6
+
+
 def read_dxf_outline(path: Path | str, *, unit: float = 1e-3) -> Any:
-    """The largest closed shape of a DXF drawing (LWPOLYLINE, POLYLINE or CIRCLE).
+    """The largest closed shape of a DXF drawing.
 
     Parameters
     ----------
     path : Path or str
     unit : float
         Metres per drawing unit (default mm; the header's ``$INSUNITS`` wins when set).
+
+    Notes
+    -----
+    Every entity of :data:`DXF_GEOMETRY` is read through ezdxf's path of it
+    (``ezdxf.path.make_path``: a polyline's bulges are arcs, splines and ellipses are
+    curves), flattened to within :data:`DXF_FLATNESS`; open pieces (an outline drawn as
+    LINE and ARC entities) are joined into closed shapes (``shapely.ops.polygonize``).
+    Annotations (:data:`DXF_ANNOTATIONS`) are passed over; any other entity (a block
+    INSERT, a 3-D face ...) is refused by name rather than silently left out.
     """
     import ezdxf
-    from shapely.geometry import Point, Polygon
+    import shapely
+    from ezdxf import path as dxfpath
+    from shapely.geometry import LineString, Polygon
+    from shapely.ops import polygonize
 
     p = Path(path)
     try:
@@ -106,29 +126,42 @@ def read_dxf_outline(path: Path | str, *, unit: float = 1e-3) -> Any:
         raise InputError(f"{p}: not a DXF drawing ({exc}).") from None
     units = {1: 25.4e-3, 2: 0.3048, 4: 1e-3, 5: 1e-2, 6: 1.0}
     unit = units.get(int(doc.header.get("$INSUNITS", 0)), unit)
-    shapes = []
+    shapes: list[Any] = []
+    pieces: list[Any] = []
+    refused: list[str] = []
     entity: Any
     for entity in doc.modelspace():
-        e = entity
-        kind = e.dxftype()
-        if kind == "LWPOLYLINE" and e.closed:
-            pts = [(x * unit, y * unit) for x, y, *_ in e.get_points()]
-        elif kind == "POLYLINE" and e.is_closed:
-            pts = [(v.dxf.location.x * unit, v.dxf.location.y * unit) for v in e.vertices]
-        elif kind == "CIRCLE":
-            c = e.dxf.center
-            shapes.append(Point(c.x * unit, c.y * unit).buffer(e.dxf.radius * unit, quad_segs=64))
+        kind = entity.dxftype()
+        if kind in DXF_ANNOTATIONS:
             continue
-        else:
+        if kind not in DXF_GEOMETRY:
+            refused.append(kind)
             continue
-        if len(pts) >= 3:
+        try:
+            pts = [(v.x * unit, v.y * unit) for v in dxfpath.make_path(entity).flattening(
+                DXF_FLATNESS / unit)]  # fmt: skip
+        except Exception as exc:  # ezdxf could not make a path of it
+            raise InputError(f"{p}: cannot read its {kind} ({exc}).") from None
+        if len(pts) < 2:
+            continue
+        closed = math.dist(pts[0], pts[-1]) <= 10 * DXF_FLATNESS
+        if closed and len(pts) >= 4:
             poly = Polygon(pts)
             if poly.is_valid and poly.area > 0:
                 shapes.append(poly)
-    if not shapes:
+                continue
+        pieces.append(LineString(pts))
+    if refused:
+        kinds = ", ".join(sorted(set(refused)))
         raise InputError(
-            f"{p}: no closed outline (LWPOLYLINE, POLYLINE or CIRCLE) in the drawing."
+            f"{p}: {kinds} entities are not read (outlines: {', '.join(DXF_GEOMETRY)}); "
+            "explode blocks and convert the outline before pocketing it."
         )
+    if pieces:  # ends that meet to the drawing's rounding: snapped, noded, joined
+        grid = [shapely.set_precision(g, 10 * DXF_FLATNESS) for g in pieces]
+        shapes += [g for g in polygonize(shapely.unary_union(grid)) if g.area > 0]
+    if not shapes:
+        raise InputError(f"{p}: no closed outline in the drawing ({', '.join(DXF_GEOMETRY)}).")
     return max(shapes, key=lambda s: s.area)
 
 
