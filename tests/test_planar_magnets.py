@@ -147,3 +147,46 @@ def test_fast_rotation_skips():
 def test_a_layout_without_magnets_off_axis_is_refused():
     with pytest.raises(ParameterError, match="rotation"):
         PlanarParameters.from_magnets(PAIR, GAP, inertia=1e-3)
+
+
+def _lost(normal_weight, seconds=1.5, fs=1e4):
+    # the master jerked to 3 m/s and on for a metre: the slave is lost and left behind
+    t = np.arange(int(seconds * fs) + 1) / fs
+    x = np.clip((t - 0.01) * 3.0, 0.0, 1.0)
+    p = _pm(normal_weight=normal_weight)
+    return p, t, simulate_planar(p, t, np.column_stack([x, 0 * x, 0 * x]))
+
+
+def test_after_the_loss_the_pad_still_rubs_and_the_damper_lets_go():
+    # planar notes, section 6 (issue 20): friction follows the pad's normal load, the
+    # weight plus what attraction remains; the damper between the modules fades with the
+    # coupling. A slave resting on the panel (m g) slides to rest; it is not towed.
+    w = 0.67 * 9.81
+    p, _, r = _lost(w)
+    assert r.lost_coupling and r.converged
+    # beyond the tables' end for every pair: no magnet force, no attraction at all
+    arms = max(math.hypot(*m.position) for m in p.magnets.layout.master + p.magnets.layout.slave)
+    reach = p.magnets.spacing * (p.magnets.force.shape[1] - 1) + 2 * arms
+    far = np.hypot(*(r.pose[:, :2] - r.master[:, :2]).T) > reach
+    k_far = int(np.flatnonzero(far)[0])
+    v, w_ = r.velocity[k_far], r.velocity[k_far, 2]
+    kinetic = 0.5 * p.mass * (v[0] ** 2 + v[1] ** 2) + 0.5 * p.inertia * w_**2
+    # out there only the pad acts: it brings the slave to rest (the weight keeps it
+    # rubbing), dissipating exactly the kinetic energy the slave had
+    assert r.stuck[-1] and kinetic > 0.0
+    rubbed = r.friction_dissipation[-1] - r.friction_dissipation[k_far]
+    assert rubbed == pytest.approx(kinetic, rel=1e-3)
+    # beyond the magnets' reach the damper between the modules does no work at all (it
+    # towed a lost slave at c v: 2.7 N at 3 m/s), while the master still runs away
+    moving = np.flatnonzero(np.diff(r.master[:, 0]) > 0)
+    assert moving[-1] > k_far + 100
+    assert np.diff(r.damping_dissipation[k_far:]).max() == 0.0
+    assert abs(r.energy_residual) < 1e-3 * r.work_in.max()
+
+
+def test_the_measured_friction_is_given_at_alignment_whatever_the_weight():
+    a, _, _ = _lost(0.0, seconds=0.01)
+    b, _, _ = _lost(6.57, seconds=0.01)
+    assert a.friction_force == b.friction_force and b.normal_weight == 6.57
+    with pytest.raises(ParameterError, match="normal_weight"):
+        _pm(normal_weight=-1e4)  # pulls the slave off the panel

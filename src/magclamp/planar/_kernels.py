@@ -91,6 +91,7 @@ PULL_OUT = 24
 SKIP_ANGLE = 25
 MAX_STEPS = 26
 DS = 27  # magnet table step; 0: the linear wrench
+WN = 28  # the weight pressing the pad onto the panel, N (nonlinear wrench)
 # ... and the state (32-)
 QX, QY, QT = 32, 33, 34
 UX, UY, UW = 35, 36, 37
@@ -125,25 +126,35 @@ def _wrench(P, qx, qy, qt, px, py, pt, pairs, tabs):
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
 def _applied(P, master, qx, qy, qt, x, pairs, tabs, pull):
-    """The wrench on the slave but friction, the master's magnet wrench, the load scale.
+    """The wrench on the slave but friction, the master's magnet wrench, two scales.
 
     Slave at ``q``, master at offset ``x`` into the current interval; magnets, gravity
-    and (``pull``) the damper's pull ``C v_rel``. The normal-load scale is the attraction
-    over that at alignment.
+    and (``pull``) the damper's pull ``kap C v_rel``. Returns also the normal load over
+    that at alignment (friction follows it) and ``kap``, the coupling of the damper
+    between the modules (the attraction over that at alignment; 1 for a grounded damper
+    and for the linear wrench).
     """
     k = int(P[KI])
     px = master[k, 0] + x * P[VM0]
     py = master[k, 1] + x * P[VM0 + 1]
     pt = master[k, 2] + x * P[VM0 + 2]
     sx, sy, sm, gx, gy, gm, fz, _ = _wrench(P, qx, qy, qt, px, py, pt, pairs, tabs)
+    if pairs is None:
+        load = kap = 1.0
+    else:
+        # the pad's normal load: what attraction remains, plus the weight pressing it on
+        # (it never vanishes on a horizontal panel); the master-slave damper (eddy
+        # currents, air between the modules) fades with the coupling
+        load = max(fz + P[WN], 0.0) / max(P[FZ_REF] + P[WN], 1e-300)
+        kap = max(fz / P[FZ_REF], 0.0) if P[RELATIVE] != 0.0 else 1.0
     fx = sx + P[MASS] * P[GX]
     fy = sy + P[MASS] * P[GY]
     fm = sm
     if pull:
-        fx += P[C0] * P[VR0]
-        fy += P[C0 + 1] * P[VR0 + 1]
-        fm += P[C0 + 2] * P[VR0 + 2]
-    return fx, fy, fm, gx, gy, gm, max(fz / P[FZ_REF], 0.0)
+        fx += kap * P[C0] * P[VR0]
+        fy += kap * P[C0 + 1] * P[VR0 + 1]
+        fm += kap * P[C0 + 2] * P[VR0 + 2]
+    return fx, fy, fm, gx, gy, gm, load, kap
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
@@ -263,12 +274,12 @@ def _dissipation(P, tab, pads, ux, uy, uw, fn, qt):
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
-def _account(P, hh, ubx, uby, ubw, gx, gy, gm, d_fric):
+def _account(P, hh, ubx, uby, ubw, gx, gy, gm, d_fric, kap):
     """Add a piece's master work, friction and damper dissipation (mean twist ``u_bar``)."""
     vmx, vmy, vmw = P[VM0], P[VM0 + 1], P[VM0 + 2]
     P[WIN] -= hh * (gx * vmx + gy * vmy + gm * vmw)
     dx, dy, dw = P[VR0] - ubx, P[VR0 + 1] - uby, P[VR0 + 2] - ubw
-    cx, cy, cw = P[C0], P[C0 + 1], P[C0 + 2]
+    cx, cy, cw = kap * P[C0], kap * P[C0 + 1], kap * P[C0 + 2]
     P[DC] += hh * (cx * dx * dx + cy * dy * dy + cw * dw * dw)
     if P[RELATIVE] != 0.0:
         P[WIN] += hh * (cx * dx * vmx + cy * dy * vmy + cw * dw * vmw)
@@ -278,7 +289,7 @@ def _account(P, hh, ubx, uby, ubw, gx, gy, gm, d_fric):
 @numba.njit(cache=True, inline="always", error_model="numpy")
 def _held_at(P, master, tab, pads, pairs, tabs, x, warm_ok):
     """Whether the resting slave is held (static surface) at offset ``x`` of the interval."""
-    fx, fy, fm, _, _, _, sc = _applied(P, master, P[QX], P[QY], P[QT], x, pairs, tabs, True)
+    fx, fy, fm, _, _, _, sc, _ = _applied(P, master, P[QX], P[QY], P[QT], x, pairs, tabs, True)
     return _held(P, tab, pads, fx, fy, fm, P[FS] * sc, P[QT], warm_ok)
 
 
@@ -286,8 +297,8 @@ def _held_at(P, master, tab, pads, pairs, tabs, x, warm_ok):
 def _rest_account(P, master, pairs, tabs, tau, hh):
     """Account a piece ``[tau, tau + hh]`` in which the slave does not move."""
     x = tau + 0.5 * hh
-    _, _, _, gx, gy, gm, _ = _applied(P, master, P[QX], P[QY], P[QT], x, pairs, tabs, False)
-    _account(P, hh, 0.0, 0.0, 0.0, gx, gy, gm, 0.0)
+    _, _, _, gx, gy, gm, _, kap = _applied(P, master, P[QX], P[QY], P[QT], x, pairs, tabs, False)
+    _account(P, hh, 0.0, 0.0, 0.0, gx, gy, gm, 0.0, kap)
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -295,7 +306,7 @@ def _moreau_rest(P, master, tab, pads, pairs, tabs, tau, x, warm_ok):
     """Whether kinetic friction brings the sliding slave to rest within ``x`` (Moreau)."""
     ux, uy, uw = P[UX], P[UY], P[UW]
     qt = P[QT] + 0.5 * x * uw
-    fx, fy, fm, _, _, _, sc = _applied(
+    fx, fy, fm, _, _, _, sc, _ = _applied(
         P, master, P[QX] + 0.5 * x * ux, P[QY] + 0.5 * x * uy, qt, tau + 0.5 * x, pairs, tabs, True
     )
     zx = P[MASS] * ux / x + fx
@@ -351,7 +362,7 @@ def _stop_at(P, master, tab, pads, pairs, tabs, tau, hh):
     x = hi
     ux, uy, uw = P[UX], P[UY], P[UW]
     qt = P[QT] + 0.5 * x * uw
-    _, _, _, gx, gy, gm, sc = _applied(
+    _, _, _, gx, gy, gm, sc, kap = _applied(
         P,
         master,
         P[QX] + 0.5 * x * ux,
@@ -363,7 +374,7 @@ def _stop_at(P, master, tab, pads, pairs, tabs, tau, hh):
         False,
     )
     dfr = 0.5 * x * _dissipation(P, tab, pads, ux, uy, uw, P[FK] * sc, qt)
-    _account(P, x, 0.5 * ux, 0.5 * uy, 0.5 * uw, gx, gy, gm, dfr)
+    _account(P, x, 0.5 * ux, 0.5 * uy, 0.5 * uw, gx, gy, gm, dfr, kap)
     P[QX] += 0.5 * x * ux
     P[QY] += 0.5 * x * uy
     P[QT] = qt
@@ -382,10 +393,12 @@ def _slide_piece(P, master, tab, pads, pairs, tabs, tau, hh):
     from_rest = ux == 0.0 and uy == 0.0 and uw == 0.0
     half = 0.5 * hh
     qmx, qmy, qmt = P[QX] + half * ux, P[QY] + half * uy, P[QT] + half * uw
-    fx, fy, fm, gx, gy, gm, sc = _applied(P, master, qmx, qmy, qmt, tau + half, pairs, tabs, True)
+    fx, fy, fm, gx, gy, gm, sc, kap = _applied(
+        P, master, qmx, qmy, qmt, tau + half, pairs, tabs, True
+    )
     mass, inertia = P[MASS], P[INERTIA]
-    mt = mass + half * P[C0]
-    it = inertia + half * P[C0 + 2]
+    mt = mass + half * kap * P[C0]
+    it = inertia + half * kap * P[C0 + 2]
     ufx = (mass * ux + half * fx) / mt
     ufy = (mass * uy + half * fy) / mt
     ufw = (inertia * uw + half * fm) / it
@@ -400,7 +413,7 @@ def _slide_piece(P, master, tab, pads, pairs, tabs, tau, hh):
         if x >= 0.0:
             return x, True
     dfr = 2.0 * (mt * ((ufx - bx) * bx + (ufy - by) * by) + it * (ufw - bw) * bw)
-    _account(P, hh, bx, by, bw, gx, gy, gm, max(dfr, 0.0))
+    _account(P, hh, bx, by, bw, gx, gy, gm, max(dfr, 0.0), kap)
     P[QX] = qmx + half * vx
     P[QY] = qmy + half * vy
     P[QT] = qmt + half * vw

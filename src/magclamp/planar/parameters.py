@@ -77,8 +77,15 @@ class PlanarParameters:
     magnets : MagnetWrench, optional
         The nonlinear wrench of a magnet layout at its gap (:meth:`from_magnets`): the
         simulator then sums the pair forces at their actual offsets, and the friction
-        forces (given at alignment) follow the attraction. The stiffness fields then hold
-        the linearisation at alignment.
+        forces (given at alignment) follow the pad's normal load, the damper between the
+        modules the attraction. The stiffness fields then hold the linearisation at
+        alignment.
+    normal_weight : float
+        With ``magnets``: the part of the slave's weight pressing its pad onto the panel,
+        N (resting on a horizontal panel ``m g``; hanging below one ``-m g``; a vertical
+        panel 0). The normal load is the remaining attraction plus it, so past the loss of
+        coupling the pad still rubs; the friction forces are given at alignment, where
+        the load is the attraction plus it.
 
     Examples
     --------
@@ -108,6 +115,7 @@ class PlanarParameters:
     pads: tuple[tuple[float, float], ...] | None = None
     pad_shares: tuple[float, ...] | None = None
     magnets: MagnetWrench | None = field(default=None, repr=False)
+    normal_weight: float = 0.0
 
     def __post_init__(self) -> None:
         check_scalar("mass", self.mass, "kg", gt=0.0)
@@ -157,6 +165,12 @@ class PlanarParameters:
             v = getattr(self, name)
             if v is not None:
                 check_scalar(name, v, "m" if name == "pull_out_offset" else "rad", gt=0.0)
+        w = check_scalar("normal_weight", self.normal_weight, "N")
+        if self.magnets is not None and w <= -float(self.magnets.attraction_at_alignment()):
+            raise ParameterError(
+                f"`normal_weight` {w!r} N pulls the slave off the panel against an attraction "
+                f"of {self.magnets.attraction_at_alignment():.4g} N at alignment."
+            )
         self._check_products()
 
     def _check_products(self) -> None:
@@ -278,6 +292,7 @@ class PlanarParameters:
             "pull_out_offset": self.pull_out_offset,
             "skip_angle": self.skip_angle,
             "wrench": "linear" if self.magnets is None else "nonlinear",
+            "normal_weight": self.normal_weight,
         }
         if self.contact == "annulus":
             d["inner_radius"] = self.inner_radius
@@ -495,6 +510,7 @@ class PlanarParameters:
         friction_coefficient: float = paper.FRICTION_COEFFICIENT,
         wrench: Literal["nonlinear", "linear"] = "nonlinear",
         layout: MagnetLayout | None = None,
+        normal_weight: float | None = None,
         **kw: object,
     ) -> tuple[PlanarParameters, dict[str, str]]:
         """The paper's clamp in the plane for a panel thickness, and where each number came from.
@@ -522,6 +538,10 @@ class PlanarParameters:
             With ``source="magnets"``.
         layout : MagnetLayout, optional
             Default: the clamp calibrated to Table 2.
+        normal_weight : float, optional
+            With the nonlinear wrench: the weight pressing the pad onto the panel, N;
+            default the slave resting on a horizontal panel, ``mass * 9.80665`` (the
+            planar notes, section 6; 0 for a vertical panel).
         **kw
             Further fields (``contact``, ``pads``, ``gravity`` ...).
 
@@ -544,6 +564,13 @@ class PlanarParameters:
             "skip_angle": f"peak of the magnets' torque, layout '{lay.name}'",
         }
         if source == "magnets":
+            if wrench == "nonlinear":
+                kw["normal_weight"] = mass * 9.80665 if normal_weight is None else normal_weight
+                sources["normal_weight"] = (
+                    "given"
+                    if normal_weight is not None
+                    else "the slave resting on a horizontal panel, m g"
+                )
             p = cls.from_magnets(
                 lay,
                 gap,

@@ -324,6 +324,7 @@ def _prepare(
         magnets=_NO_MAGNETS if p.magnets is None else p.magnets.kernel_args(),
         substeps=nsub,
         lost_at=(p.pull_out_offset or 0.0, p.skip_angle or 0.0),
+        normal_weight=p.normal_weight,
         q0=q0,
         u0=u0,
     )
@@ -348,6 +349,7 @@ def pack(
     magnets: tuple[NDArray[np.float64] | None, NDArray[np.float64] | None, float],
     substeps: int,
     lost_at: tuple[float, float],
+    normal_weight: float = 0.0,
     q0: NDArray[np.float64],
     u0: NDArray[np.float64],
 ) -> tuple[Any, ...]:
@@ -368,6 +370,7 @@ def pack(
     P[K.MAX_STEPS] = MAX_STEPS
     pairs, tabs, ds = magnets
     P[K.DS] = ds
+    P[K.WN] = normal_weight
     P[K.QX : K.QX + 3] = q0
     P[K.UX : K.UX + 3] = u0
     pad_data = None

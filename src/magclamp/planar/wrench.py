@@ -152,6 +152,10 @@ class MagnetWrench:
             tabs[3, row] = np.r_[0.0, np.cumsum(cell)]
         return cls(layout, g, ds, tabs[0], tabs[1], tabs[2], tabs[4], tabs[3], ptype)
 
+    def attraction_at_alignment(self) -> float:
+        """The total attraction across the panel with the modules aligned, N."""
+        return float(self.evaluate((0.0, 0.0, 0.0)).attraction)
+
     def kernel_args(self) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
         """``(pairs, tabs, ds)`` for the compiled kernels (:mod:`._magnet_kernels`)."""
         return self._packed
