@@ -312,6 +312,17 @@ def inside_ls(
         return zm <= fn * radius * ls_point(kind, 0.0, ratio, ell_m)[1]
     if zm <= 0.0:
         return zf <= fn * ls_point(kind, 1e308, ratio, ell_m)[0]
+    f, _ = ls_point(kind, eps_of(exact_ray(kind, zf, zm, radius, ratio, ell_m)), ratio, ell_m)
+    return zf <= fn * f
+
+
+@numba.njit(cache=True, error_model="numpy")
+def exact_ray(kind: int, zf: float, zm: float, radius: float, ratio: float, ell_m: float) -> float:
+    """``s`` where the ray through a wrench meets the exact kinetic curve.
+
+    Force ``zf`` and torque ``zm`` both > 0: ``zm F(s) = zf R M(s)``, increasing in ``s``
+    (bisection to 1e-16 on the closed forms).
+    """
     lo, hi = 0.0, 1.0
     for _ in range(200):
         mid = 0.5 * (lo + hi)
@@ -322,5 +333,4 @@ def inside_ls(
             lo = mid
         if hi - lo < 1e-16:
             break
-    f, _ = ls_point(kind, eps_of(0.5 * (lo + hi)), ratio, ell_m)
-    return zf <= fn * f
+    return 0.5 * (lo + hi)

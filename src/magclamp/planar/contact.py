@@ -246,17 +246,7 @@ def _isotropic_twist(
         return np.array([w[0] / f, w[1] / f, 0.0])
     if f == 0.0:
         return np.array([0.0, 0.0, math.copysign(1.0 / r, w[2])])
-    lo, hi = 0.0, 1.0  # the ray meets the curve where mz F(s) = f R M(s)
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        ff, mm = _limit.ls_point(kind, _limit.eps_of(mid), ratio, 2.0 / 3.0)
-        if mz * ff - f * r * mm > 0.0:
-            hi = mid
-        else:
-            lo = mid
-        if hi - lo < 1e-16:
-            break
-    s = 0.5 * (lo + hi)
+    s = _limit.exact_ray(kind, f, mz, r, ratio, 2.0 / 3.0)  # where the ray meets the curve
     nv, nw = s, 1.0 - s  # |v| : |omega| R = eps : 1 = s : (1 - s)
     norm = math.hypot(nv, nw)
     return np.array(
