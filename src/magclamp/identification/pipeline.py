@@ -146,6 +146,11 @@ class IdentificationResult:
         return out
 
 
+#: A fit in a band the user chose must explain this share of its decay, or there is no
+#: mode there (a band around no peak "identified" 1959 Hz at R^2 0.005).
+MIN_BAND_R2 = 0.1
+
+
 def _combine(ests: list[Estimate]) -> tuple[dict[str, float], dict[str, tuple[float, float]]]:
     vals: dict[str, float] = {}
     ivs: dict[str, tuple[float, float]] = {}
@@ -520,8 +525,24 @@ def identify(
         ]
         return ws, [choice.note], choice.band
 
+    if band is not None:
+        lo, hi = band
+        if not 0.0 <= lo < hi:
+            raise InputError(f"`band` must be (low, high) Hz with 0 <= low < high; got {band}.")
+        if hi > 0.5 * rec.fs:
+            raise InputError(
+                f"{rec.source}: `band` reaches {hi:g} Hz, past the recording's Nyquist "
+                f"frequency {0.5 * rec.fs:g} Hz (fs {rec.fs:g} Hz)."
+            )
     if mode is not None or band is not None:
         res = run(*isolated())
+        if band is not None and res.r_squared < MIN_BAND_R2:
+            raise RecordingError(
+                f"{rec.source}: no mode to identify between {band[0]:g} and {band[1]:g} Hz: "
+                f"the fit at {res.omega_n / (2 * math.pi):.4g} Hz explains "
+                f"{100 * res.r_squared:.2g} % of the band-passed decay (R^2 "
+                f"{res.r_squared:.3g} < {MIN_BAND_R2:g}); choose a band around a peak."
+            )
     else:
         with np.errstate(over="ignore", invalid="ignore"):  # a fit of mixed modes may diverge
             res = run(windows, [])
