@@ -215,3 +215,19 @@ def test_demo_under_a_file_is_refused(tmp_path, capsys):
     code, _, err, _ = run(["demo", "--out", str(f / "demo")], capsys)
     assert code == 2 and "is a file, not a folder" in err
     assert f.read_text() == "x"
+
+
+def test_ctrl_c_prints_one_line_and_exits_130(monkeypatch, capsys):
+    # issue 20: Ctrl-C anywhere gave a traceback
+    import magclamp.cli.models as models
+
+    def interrupted(a):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(models, "cmd_paper", interrupted)
+    code, out, err, _ = run(["paper"], capsys)
+    assert code == 130 and out == "" and err.count("\n") == 1 and err.startswith("interrupted")
+    from magclamp.cli import _resume_hint
+
+    hint = _resume_hint(["sweep", "s.toml", "--out", "r.zarr"])
+    assert hint == "resume with: magclamp sweep s.toml --out r.zarr --resume"

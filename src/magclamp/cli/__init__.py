@@ -53,6 +53,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         warnings.showwarning = shown
 
 
+#: Exit status after Ctrl-C (128 + SIGINT, as shells report it).
+EXIT_INTERRUPTED = 130
+
+
+def _resume_hint(args: list[str]) -> str:
+    """What to run to continue: a zarr sweep resumes, anything else starts again."""
+    if args and args[0] == "sweep" and any(a.endswith(".zarr") for a in args):
+        again = [a for a in args if a != "--resume"]
+        return "resume with: magclamp " + " ".join([*again, "--resume"])
+    return "nothing was written; run the command again to start over"
+
+
 def _main(args_list: list[str], debug: bool) -> int:
     try:
         args = build_parser().parse_args(args_list)
@@ -60,6 +72,11 @@ def _main(args_list: list[str], debug: bool) -> int:
         out = args.func(args)
     except SystemExit as exc:  # --help and --version
         return int(exc.code or 0)
+    except KeyboardInterrupt:
+        if debug:
+            raise
+        print(f"interrupted; {_resume_hint(args_list)}", file=sys.stderr)
+        return EXIT_INTERRUPTED
     except (UsageError, MagclampError, InputError) as exc:
         if debug:
             raise
