@@ -24,7 +24,10 @@ test: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks examples docs
 	$(BIN)/ruff format --check src tests benchmarks examples docs
 	$(BIN)/mypy
-	$(BIN)/python -m pytest -n 2 src tests
+	@# both cores for the suite; the tests that start worker processes or Dask clusters
+	@# run after it in the main process (a worker of pytest-xdist is multi-threaded)
+	$(BIN)/python -m pytest -n 2 -m "not serial" src tests
+	$(BIN)/python -m pytest -m serial tests
 
 docs: $(STAMP)
 	$(BIN)/sphinx-build -W --keep-going -q -b html docs docs/_build/html

@@ -291,6 +291,7 @@ def test_synthetic_tests_from_the_reference_integrator_are_the_kernels():
         synth_impact(p, integrator="rk4")
 
 
+@pytest.mark.serial  # forks worker processes: in the main pytest process
 def test_hits_analysed_in_worker_processes_give_the_serial_result():
     # a round trip between two ways of running the same analysis: every estimate, interval
     # and warning bit for bit, in the order of the hits. In a fresh interpreter: this one

@@ -4,7 +4,11 @@ from __future__ import annotations
 
 import threading
 
+import pytest
+
 from magclamp.parallel import cpu_count, progress_bar, start_method
+
+pytestmark = pytest.mark.serial  # forks and spawns: in the main pytest process
 
 
 def test_a_second_thread_means_spawn_not_fork():

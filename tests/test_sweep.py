@@ -7,6 +7,9 @@ import json
 import numpy as np
 import pytest
 
+# its engines start worker processes and Dask clusters: in the main pytest process
+pytestmark = pytest.mark.serial
+
 xr = pytest.importorskip("xarray")
 
 from magclamp import ClampParameters, simulate, steady_state  # noqa: E402
