@@ -48,6 +48,11 @@ CASES = [
     (["synth", "impact", *CLAMP, "--out", "x.csv", "--double-hit=-1ms"], "--double-hit"),
     (["simulate", *CLAMP, *SINE, "--fs=-10kHz"], "--fs must be > 0"),
     (["demo", "--out", ""], "empty name"),  # wrote the report into the working folder
+    # issue 21: work in proportion to the input, refused before it is allocated
+    (["synth", "impact", *CLAMP, "--out", "x.csv", "--duration", "1e7s"], "more than"),
+    (["synth", "impact", *CLAMP, "--out", "x.csv", "--fs", "1GHz"], "more than"),
+    (["parameters", "--panel", "3mm", "--source", "magnets", "--diameter", "1km"],
+     "quadrature panels"),
 ]  # fmt: skip
 
 
@@ -231,3 +236,18 @@ def test_ctrl_c_prints_one_line_and_exits_130(monkeypatch, capsys):
 
     hint = _resume_hint(["sweep", "s.toml", "--out", "r.zarr"])
     assert hint == "resume with: magclamp sweep s.toml --out r.zarr --resume"
+
+
+def test_help_shows_each_default_once_and_every_choices_default(capsys):
+    # issue 20: "(default: the feed) (default: None)", and choice options without one
+    for cmd in (["follow", "--help"], ["simulate", "--help"], ["identify", "--help"]):
+        assert main(cmd) == 0
+        text = capsys.readouterr().out
+        assert "(default: None)" not in text
+        entries = text.split("\n  -")  # one option each
+        assert all(e.count("default") <= 1 for e in entries), [
+            e for e in entries if e.count("default") > 1
+        ]
+    main(["follow", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "--corner {exact,junction,blend} default: junction" in text

@@ -107,6 +107,7 @@ def test_a_zero_k_is_accepted_and_a_nonzero_one_refused_by_name():
         ("G16", "polar coordinates"),
         ("G1 A10 F100", "rotary axes"),
         ("G68 X0 Y0 R45", "coordinate rotation"),
+        ("G1 X1 F" + "9" * 400, "not a finite number"),  # was taken as an infinite feed
     ],
 )
 def test_refusals_name_the_feature(line, feature):

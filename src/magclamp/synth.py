@@ -76,6 +76,19 @@ def _slave_motion(
     return ref.r2, np.where(ref.modes == 0, 0.0, slip)
 
 
+def _samples(duration: float, rate: float) -> int:
+    """Samples of a record, refused up front beyond the simulators' limit (no allocation)."""
+    from .slave.motions import MAX_SAMPLES
+
+    n = duration * rate + 1
+    if not n <= MAX_SAMPLES:
+        raise InputError(
+            f"{duration:.3g} s at {rate:.3g} Hz gives {n:.3g} samples, more than "
+            f"{MAX_SAMPLES:.3g}; shorten the record or lower the sample rate."
+        )
+    return round(n)
+
+
 def synth_impact(
     params: ClampParameters,
     *,
@@ -145,7 +158,7 @@ def synth_impact(
     check_scalar("noise", noise, "", ge=0.0)
     if hits < 1:
         raise InputError(f"`hits` must be >= 1; got {hits}.")
-    n = round(hits * d * rate) + 1
+    n = _samples(hits * d, rate)
     t = np.arange(n) / rate
     force = np.zeros(n)
     times = []

@@ -19,6 +19,16 @@ class UsageError(Exception):
     """Bad command line (argparse's complaint, made one line)."""
 
 
+class _Defaults(argparse.ArgumentDefaultsHelpFormatter):
+    """Each option's default once: not where its help already names one, nor "None"."""
+
+    def _get_help_string(self, action: argparse.Action) -> str | None:
+        text = action.help or ""
+        if "default" in text or action.default in (None, argparse.SUPPRESS, False):
+            return text
+        return super()._get_help_string(action)
+
+
 class Parser(argparse.ArgumentParser):
     """An ArgumentParser whose complaints become :class:`UsageError` (exit 2, one line).
 
@@ -26,8 +36,14 @@ class Parser(argparse.ArgumentParser):
     """
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
-        kwargs.setdefault("formatter_class", argparse.ArgumentDefaultsHelpFormatter)
+        kwargs.setdefault("formatter_class", _Defaults)
         super().__init__(*args, **kwargs)
+
+    def add_argument(self, *args: Any, **kwargs: Any) -> argparse.Action:
+        """As argparse's; an option with choices and no help still shows its default."""
+        if kwargs.get("help") is None and kwargs.get("choices") and kwargs.get("default"):
+            kwargs["help"] = "default: %(default)s"
+        return super().add_argument(*args, **kwargs)
 
     def error(self, message: str) -> NoReturn:
         raise UsageError(f"{self.prog}: {message}")

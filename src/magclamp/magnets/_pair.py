@@ -11,15 +11,25 @@ import math
 import numpy as np
 from scipy import special
 
+from ..errors import InputError
+
 __all__ = ["PAIR_INTEGRALS", "pair_integrals", "pair_profiles"]
 
+#: Most Gauss-Legendre panels of one pair integral (each of 16 nodes): a 12.7 mm magnet at
+#: a 1 mm gap needs about 200.
+MAX_PANELS = 20_000
 #: Names of the integrals :func:`pair_integrals` returns, in order.
 PAIR_INTEGRALS = ("axial", "lateral", "lateral_over_s", "lateral_slope", "axial_slope")
 
 
 def _k_grid(kmax: float, width: float, nodes: int = 16) -> tuple[np.ndarray, np.ndarray]:
     """Composite Gauss-Legendre nodes and weights on ``[0, kmax]``, panels ``<= width``."""
-    n_pan = max(4, math.ceil(kmax / width))
+    n_pan = max(4, math.ceil(kmax / width)) if kmax / width < MAX_PANELS else MAX_PANELS + 1
+    if n_pan > MAX_PANELS:
+        raise InputError(
+            f"the magnets' sizes against the gap need over {MAX_PANELS} quadrature panels "
+            "(a magnet far larger than the gap?); check their units."
+        )
     x, w = np.polynomial.legendre.leggauss(nodes)
     edges = np.linspace(0.0, kmax, n_pan + 1)
     half = 0.5 * np.diff(edges)

@@ -192,7 +192,10 @@ def parse_gcode(text: str, *, source: str = "<string>", dialect: str = "linuxcnc
         for m in _WORD.finditer(line):
             if line[pos : m.start()].strip():
                 raise fail(n, f"cannot read {line[pos : m.start()].strip()!r}")
-            words.append((m.group(1).upper(), float(m.group(2))))
+            value = float(m.group(2))
+            if not math.isfinite(value):  # 400 digits: a float of infinity
+                raise fail(n, f"{m.group(1).upper()}{m.group(2)[:12]}...: not a finite number")
+            words.append((m.group(1).upper(), value))
             pos = m.end()
         if line[pos:].strip():
             raise fail(n, f"cannot read {line[pos:].strip()!r}")
