@@ -175,3 +175,26 @@ def test_steady_state_json_has_the_phases(capsys):
     assert main(args) == 0
     d = json.loads(capsys.readouterr().out)
     assert {"phase_exact", "phase_equivalent"} <= set(d)
+
+
+def test_phase_exact_is_the_first_harmonic_of_the_exact_response():
+    # issue 20: a lock-in amplifier, an FRF and published transmissibilities give the
+    # phase of the first harmonic, not the lag of the turning points. Reference: the
+    # event-driven solve_ivp integrator (independent of the kernel and the shooting), run
+    # from rest on a stick-slip orbit (each stop forgets the start), the fundamental of its
+    # last two cycles by least squares
+    from magclamp import ClampParameters
+    from magclamp.slave._reference import simulate_reference
+
+    p = ClampParameters(mass=0.67, stiffness=14967.0, damping=0.909, friction_force=11.3)
+    y, f = 5e-3, 5.0
+    st = steady_state(p, y, f)
+    assert st.regime == "stick-slip" and st.phase_turning_point is None
+    t = np.arange(20001) / 1e4  # 10 cycles
+    r1 = y * np.sin(2 * np.pi * f * t)
+    ref = simulate_reference(p, t, r1)
+    last = t >= t[-1] - 2 / f
+    basis = np.column_stack([np.sin(2 * np.pi * f * t[last]), np.cos(2 * np.pi * f * t[last])])
+    a, b = np.linalg.lstsq(basis, ref.r2[last], rcond=None)[0]
+    lag = -math.atan2(b, a)  # r2 ~ A sin(omega t - lag)
+    assert st.phase_exact == pytest.approx(lag, abs=2e-3)

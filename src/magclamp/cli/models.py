@@ -60,7 +60,8 @@ def cmd_steady_state(a: argparse.Namespace) -> str:
             ("zeta", d["zeta"], ""),
             ("breakaway amplitude", d["breakaway_amplitude"] * mm, "mm"),
             ("dead band F_k/K", d["dead_band"] * mm, "mm"),
-            ("phase lag, exact", d["phase_exact"], "rad"),
+            ("phase lag, exact (first harmonic)", d["phase_exact"], "rad"),
+            ("phase lag of the turning points", d["phase_turning_point"], "rad"),
             ("phase lag, equivalent damping", d["phase_equivalent"], "rad"),
             *(
                 []

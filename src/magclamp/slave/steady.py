@@ -217,8 +217,13 @@ class SteadyState:
         Every shooting behind the simulated values converged (True when none ran); when
         False the simulated values are the last iterate's and doubtful.
     phase_exact : float or None
-        How far the slave's upper turning point trails the master's, rad in
-        ``(-pi, pi]`` (Den Hartog's continuous motion; None where it has stops).
+        How far the first harmonic of the exact periodic response trails the master's,
+        rad in ``(-pi, pi]``: what a lock-in amplifier, an FRF or a published
+        transmissibility measures. From the shooting orbit (stick-slip orbits too); with
+        ``simulate=False`` only where the motion is a pure sine (no friction).
+    phase_turning_point : float or None
+        How far the slave's upper turning point trails the master's, rad (Den Hartog's
+        continuous motion; None where it has stops).
     phase_equivalent : float or None
         The phase lag of the equivalent-damping linear model, ``-arg G(j omega)``, rad
         (None below breakaway, where it does not move).
@@ -240,6 +245,7 @@ class SteadyState:
     converged: bool = True
     phase_exact: float | None = None
     phase_equivalent: float | None = None
+    phase_turning_point: float | None = None
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready dict in SI, with the keys of ``magclamp steady-state --json``."""
@@ -269,6 +275,7 @@ class SteadyState:
             "converged": self.converged,
             "phase_exact": num(self.phase_exact),
             "phase_equivalent": num(self.phase_equivalent),
+            "phase_turning_point": num(self.phase_turning_point),
         }
 
 
@@ -349,6 +356,9 @@ def steady_state(
     sim = stops = stick = lag = rest = None
     coexist: bool | None = None
     converged = True
+    turning = _wrap(omega * t_top - math.pi / 2) if t_top is not None else None
+    # without friction Den Hartog's motion is a pure sine: its turning point is its phase
+    harmonic = turning if params.friction_force == 0.0 else None
     if simulate:
         if regime == "no-motion":
             sim, stops, stick, lag, rest, coexist = 0.0, 0.0, 1.0, y, 0.0, False
@@ -367,6 +377,7 @@ def steady_state(
                 orb_rest.stops_per_cycle != orb.stops_per_cycle or abs(rest - sim) > 1e-6 * sim
             )
             stops, stick, lag = orb.stops_per_cycle, orb.stick_fraction, orb.max_lag
+            harmonic = _first_harmonic_lag(orb.cycle, omega)
             converged = bool(orb.converged and orb_rest.converged)
             if not converged:
                 import warnings
@@ -392,9 +403,19 @@ def steady_state(
         rest,
         coexist,
         converged,
-        _wrap(omega * t_top - math.pi / 2) if t_top is not None else None,
+        harmonic,
         _lag(params, omega, eq.equivalent_damping) if eq.moves else None,
+        turning,
     )
+
+
+def _first_harmonic_lag(cycle: Any, omega: float) -> float:
+    """How far the slave's first harmonic trails the master's over one sampled period."""
+    t = np.asarray(cycle.t, dtype=float)[:-1]  # one period, its end point left out
+    e = np.exp(-1j * omega * t)
+    c1 = np.sum(np.asarray(cycle.r1)[:-1] * e)
+    c2 = np.sum(np.asarray(cycle.r2)[:-1] * e)
+    return _wrap(float(np.angle(c1) - np.angle(c2)))
 
 
 def _wrap(a: float) -> float:
