@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from magclamp.errors import RecordingError
+from magclamp.errors import MagclampError, RecordingError
 from magclamp.recordings import (
     FORMATS,
     SUFFIXES,
@@ -339,3 +339,33 @@ def test_measured_text_export_of_a_saturated_sensor_is_read_then_refused_as_clip
     assert np.count_nonzero(raw[:, 1] == top) == 4
     with pytest.raises(RecordingError, match=r"clipped .*4 samples stuck at 546\.555"):
         identify(rec, 0.1)
+
+
+@pytest.mark.parametrize("field", ["Delta_X", "X0"])
+def test_an_lvm_header_that_is_not_a_number_is_refused_naming_it(field, tmp_path):
+    # issue 21: non-numeric Delta_X / X0 gave internal errors and stopped a folder batch
+    from pathlib import Path
+
+    from magclamp.recordings import read_recording
+
+    src = Path(__file__).parent / "data" / "shm-impact" / "Test_002_trimmed.lvm"
+    lines = src.read_text().splitlines()
+    bad = [
+        (f"{field},abc,abc,abc,abc,abc,abc," if ln.startswith(f"{field},") else ln) for ln in lines
+    ]
+    f = tmp_path / "bad.lvm"
+    f.write_text("\n".join(bad) + "\n")
+    # refused in one line naming the file (lvm_read refuses the header itself here; a
+    # header it reads as text is refused naming the field)
+    with pytest.raises(RecordingError, match="bad.lvm"):
+        read_recording(f)
+
+
+def test_dominant_component_refuses_non_finite_samples():
+    from magclamp import dominant_component
+
+    t = np.arange(64) / 100.0
+    x = np.sin(t)
+    x[3] = np.nan
+    with pytest.raises(MagclampError, match="finite"):
+        dominant_component(t, x)

@@ -138,9 +138,13 @@ def dominant_component(t: NDArray[np.float64], x: NDArray[np.float64]) -> Domina
     """
     from scipy import optimize
 
+    t = np.asarray(t, dtype=float)
+    x = np.asarray(x, dtype=float)
     n = t.size
     if n < 8:
         raise InputError(f"need at least 8 samples to find a dominant component; got {n}.")
+    if x.shape != t.shape or not (np.isfinite(t).all() and np.isfinite(x).all()):
+        raise InputError("`t` and `x` must be finite samples of the same length.")
     dt = (t[-1] - t[0]) / (n - 1)
     tu = t[0] + dt * np.arange(n)
     xu = x if np.allclose(np.diff(t), dt, rtol=1e-9, atol=0) else np.interp(tu, t, x)

@@ -54,8 +54,8 @@ def read_lvm(path: Path, *, fs: float | None = None) -> Recording:
         t, names, arr = arr[:, 0].copy(), names[1:], arr[:, 1:]
         time_checked = False
     else:
-        dx = (seg.get("Delta_X") or [None])[0]
-        x0 = (seg.get("X0") or [0.0])[0]
+        dx = _header_number(src, seg, "Delta_X", None)
+        x0 = _header_number(src, seg, "X0", 0.0) or 0.0
         if dx is None or not np.isfinite(dx) or dx <= 0:
             if fs is None:
                 raise RecordingError(f"{src}: no Delta_X; give the sample rate with --fs.")
@@ -82,3 +82,14 @@ def read_lvm(path: Path, *, fs: float | None = None) -> Recording:
     units = {n: (labels[j] if j < len(labels) else "") for j, n in enumerate(names)}
     units = {n: u for n, u in units.items() if n in chans}
     return checked(src, t, chans, units, time_checked=time_checked, left_out=left_out)
+
+
+def _header_number(src: str, seg: dict, key: str, default: float | None) -> float | None:  # type: ignore[type-arg]
+    """A header field's first value as a number, or a refusal naming the field."""
+    v = (seg.get(key) or [default])[0]
+    if v is None or isinstance(v, int | float):
+        return v
+    try:
+        return float(str(v).replace(",", "."))
+    except ValueError:
+        raise RecordingError(f"{src}: the header's {key} is {v!r}, not a number.") from None
