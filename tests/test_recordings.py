@@ -357,7 +357,7 @@ def test_an_lvm_header_that_is_not_a_number_is_refused_naming_it(field, tmp_path
     f.write_text("\n".join(bad) + "\n")
     # refused in one line naming the file (lvm_read refuses the header itself here; a
     # header it reads as text is refused naming the field)
-    with pytest.raises(RecordingError, match="bad.lvm"):
+    with pytest.raises(RecordingError, match=r"bad\.lvm"):
         read_recording(f)
 
 
