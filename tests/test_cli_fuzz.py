@@ -251,3 +251,17 @@ def test_help_shows_each_default_once_and_every_choices_default(capsys):
     main(["follow", "--help"])
     text = " ".join(capsys.readouterr().out.split())
     assert "--corner {exact,junction,blend} default: junction" in text
+
+
+@pytest.mark.parametrize("master", ["ramp", "constant"])
+def test_the_equivalent_model_refuses_a_master_that_does_not_oscillate(master):
+    # issue 21: a ramp gave an "equivalent damping" of 676.9 N s/m
+    import numpy as np
+
+    from magclamp import ClampParameters, simulate
+    from magclamp.errors import InputError
+
+    t = np.arange(20001) / 1e4
+    r1 = 0.01 * t if master == "ramp" else np.full_like(t, 1e-3)
+    with pytest.raises(InputError, match="needs an oscillating master"):
+        simulate(ClampParameters(0.67, 14967.0, 0.909, 11.3), t, r1, model="equivalent")

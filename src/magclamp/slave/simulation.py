@@ -26,6 +26,9 @@ EVENT_NAMES = {
     _kernels.SLIP_FORWARD: "slip forward",
     _kernels.SLIP_BACKWARD: "slip backward",
 }
+#: Cycles of its strongest sinusoid a master must show for the equivalent-damping model
+#: to take Y and omega from it.
+MIN_CYCLES = 2.0
 
 
 @dataclass(frozen=True)
@@ -393,6 +396,17 @@ def simulate(
     if model == "equivalent":
         if amplitude is None or frequency is None:
             dom = dominant_component(ta, ra)
+            # Y and omega of an oscillating master (the paper takes them from hand-driven
+            # motion too); a ramp or a constant has none: its "sinusoid" spans a fraction
+            # of a cycle (a quarter, 13.5 mm at 0.125 Hz, for a 2 s ramp)
+            cycles = dom.frequency * float(ta[-1] - ta[0])
+            if cycles < MIN_CYCLES:
+                raise InputError(
+                    f"the equivalent-damping model needs an oscillating master: its strongest "
+                    f"sinusoid ({dom.amplitude:.3g} m at {dom.frequency:.3g} Hz) spans "
+                    f"{cycles:.3g} cycles of the record (fewer than {MIN_CYCLES:g}); give "
+                    "`amplitude` and `frequency` to use the model anyway."
+                )
             amplitude = dom.amplitude if amplitude is None else amplitude
             frequency = dom.frequency if frequency is None else frequency
         if frequency <= 0.0:
