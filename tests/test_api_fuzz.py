@@ -445,3 +445,22 @@ def test_limit_surface_functions_answer_finitely_or_refuse(rows, contact, fn):
         event("refused")
     else:
         assert np.isfinite(tw).all() and tw.shape == rows.shape
+
+
+@pytest.mark.parametrize(
+    "call,match",
+    [  # issue 21, point 12: library calls answered without validation
+        (lambda: ClampParameters("0.67", 14967.0, 0.9, 11.3), "must be a number"),
+        (lambda: ClampParameters(True, 14967.0, 0.9, 11.3), "must be a number"),
+        (lambda: simulate(None, np.arange(10.0), np.zeros(10)), "ClampParameters"),
+        (lambda: simulate(ClampParameters(0.67, 14967.0, 0.9, 11.3), np.arange(10) / 1e3,
+                          np.zeros(10) + 1j), "real"),
+        (lambda: __import__("magclamp").den_hartog(-1.0, 0.01, 0.1), "`r`"),
+        (lambda: __import__("magclamp").nonstop_boundary(float("nan")), "finite"),
+        (lambda: __import__("magclamp").regime_map(
+            ClampParameters(0.67, 14967.0, 0.9, 11.3), [-1.0, 2.0], [1e-3]), "frequency"),
+    ],
+)  # fmt: skip
+def test_library_calls_are_validated(call, match):
+    with pytest.raises(MagclampError, match=match):
+        call()

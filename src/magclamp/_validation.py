@@ -42,6 +42,10 @@ def check_scalar(
         Strict lower bound, inclusive lower bound, inclusive upper bound.
     """
     u = f" {unit}" if unit else ""
+    if isinstance(value, str | bytes | bool | np.bool_ | complex | np.complexfloating):
+        # a text is not a number here (units belong to the CLI), nor is True or 1+0j
+        msg = f"`{name}` must be a number in {unit or '1'} (real, not text); got {value!r}."
+        raise ParameterError(msg)
     try:
         x = float(value)
     except (TypeError, ValueError):
@@ -60,7 +64,12 @@ def check_scalar(
 
 def check_signal(name: str, values: ArrayLike, *, min_length: int = 2) -> NDArray[np.float64]:
     """Return a finite 1-D float64 copy of ``values`` or raise :class:`InputError`."""
-    a = np.array(values, dtype=np.float64)
+    raw = np.asarray(values)
+    if np.iscomplexobj(raw):  # numpy would drop the imaginary part with only a warning
+        raise InputError(f"`{name}` must be real; got complex samples.")
+    if raw.dtype.kind not in "biuf":
+        raise InputError(f"`{name}` must be numbers; got {raw.dtype} samples.")
+    a = np.array(raw, dtype=np.float64)
     if a.ndim != 1:
         raise InputError(f"`{name}` must be one-dimensional; got shape {a.shape}.")
     if a.size < min_length:

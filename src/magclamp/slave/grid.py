@@ -35,6 +35,9 @@ def check_time(
         the rounding of the times themselves (64 ulp of the largest time), as for
         ``numpy.arange(n) / fs``.
     """
+    for nm, a in (("t", t), (name, r1)):
+        if np.iscomplexobj(a):  # numpy would drop the imaginary part with only a warning
+            raise InputError(f"`{nm}` must be real; got complex samples.")
     if copy:
         ta = np.array(t, dtype=np.float64)
         ra = np.array(r1, dtype=np.float64)

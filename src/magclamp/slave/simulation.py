@@ -375,6 +375,8 @@ def simulate(
     >>> res.events.n_stops, round(res.max_lag * 1e3, 3), round(res.stick_fraction, 3)
     (17, 0.92, 0.551)
     """
+    if not isinstance(params, ClampParameters):
+        raise InputError(f"`params` must be ClampParameters; got {type(params).__name__}.")
     ta, ra, dt = check_time(t, r1, copy=False)
     x0 = (
         ra[0]

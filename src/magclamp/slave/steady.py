@@ -106,6 +106,11 @@ def den_hartog(
     >>> round(sol.amplitude_ratio, 12) == round(math.sqrt(v**2 - 0.01 * u**2), 12)
     True
     """
+    r = check_scalar("r", r, "", ge=0.0)
+    zeta = check_scalar("zeta", zeta, "", ge=0.0)
+    beta = check_scalar("beta", beta, "", ge=0.0)
+    if beta_static is not None:
+        beta_static = check_scalar("beta_static", beta_static, "", ge=beta)
     bs = beta if beta_static is None else beta_static
     if zeta == 0.0 and abs(1.0 - r * r) < 1e-12:
         if beta < math.pi / 4.0:
@@ -174,6 +179,7 @@ def nonstop_boundary(r: float) -> float:
     >>> round(nonstop_boundary(200.0), 3)
     0.537
     """
+    r = check_scalar("r", r, "", ge=0.0)
     v = 1.0 / (1.0 - r * r)
     u = math.sin(math.pi / r) / (r * (1.0 + math.cos(math.pi / r)))
     tau = np.linspace(0.0, math.pi, 20001)[1:-1]
@@ -475,6 +481,10 @@ def regime_map(params: ClampParameters, frequency: np.ndarray, amplitude: np.nda
     -------
     RegimeMap
     """
+    for nm, vals, unit in (("frequency", frequency, "Hz"), ("amplitude", amplitude, "m")):
+        arr = np.asarray(vals, dtype=float).ravel()
+        if arr.size == 0 or not np.isfinite(arr).all() or (arr <= 0).any():
+            raise InputError(f"`{nm}` must be finite values > 0 {unit}; got {vals!r}.")
     fr = np.asarray(frequency, dtype=float)
     am = np.asarray(amplitude, dtype=float)
     reg = np.empty((am.size, fr.size), dtype=object)
