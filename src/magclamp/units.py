@@ -53,9 +53,14 @@ def unit_text(text: str, name: str) -> str:
         Where it came from, for the message.
     """
     s = str(text).strip()
-    if len(s) > 64 or _POWERS.search(s):
+    if _unreadable(s):
         raise InputError(f"{name}: cannot read the unit {s[:64]!r} (powers of powers or huge).")
     return s.replace("^", "**")
+
+
+def _unreadable(s: str) -> bool:
+    """Text pint could compute for ever on: over 64 characters, or such powers."""
+    return len(s) > 64 or _POWERS.search(s) is not None
 
 
 def _is_angular(q: Any) -> bool:
@@ -122,7 +127,7 @@ def parse_quantity(
         raise InputError(f"{name}: {s!r} has a comma; write a decimal point (2.54mm, not 2,54mm).")
     if not _NUMBER_FIRST.match(s):
         raise InputError(f"{name}: {s!r} has no number; give one, e.g. 1.5 or 1.5{unit}.")
-    if len(s) > 64 or _POWERS.search(s):
+    if _unreadable(s):
         raise InputError(f"{name}: cannot read {s[:64]!r} as a {what} (e.g. 1.5 or 1.5{unit}).")
     try:
         value = float(s)

@@ -304,8 +304,8 @@ def inside_ls(
     """Whether a wrench (force ``zf`` N, torque ``zm`` N m) lies in a limit surface.
 
     The exact surface (closed forms) of friction force ``fn = mu N`` and outer radius
-    ``radius``, by bisection on the ray: a slow, independent version of
-    :func:`ray_point` for tests.
+    ``radius``, by bisection on the ray (:func:`exact_ray`): the public surface functions'
+    version, and the kernel's tables' independent check; the kernel uses :func:`ray_point`.
     """
     zm = abs(zm)
     if zf <= 0.0:

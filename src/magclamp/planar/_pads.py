@@ -109,6 +109,15 @@ def _pads_newton(ux, uy, uw, ufx, ufy, ufw, mt, it, h, pads, delta, tol, max_ite
     return ux, uy, uw, False, phi
 
 
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def _grad_scale(mt, it, h, pads):
+    """Squared scale of the step's gradients (sums of friction impulses): the tolerances."""
+    g = 0.0
+    for i in range(pads.shape[0]):
+        g += h * pads[i, 5] * (1.0 + math.hypot(pads[i, 3], pads[i, 4]) * math.sqrt(mt / it))
+    return g * g / mt
+
+
 @numba.njit(cache=True, error_model="numpy")
 def pads_step(ufx, ufy, ufw, mt, it, h, pads, max_iter, warm):
     """Post-step twist of a slave on point pads: the exact friction impulse.
@@ -134,10 +143,7 @@ def pads_step(ufx, ufy, ufw, mt, it, h, pads, max_iter, warm):
     """
     n = pads.shape[0]
     if warm[3] != 0.0:
-        gsc = 0.0
-        for i in range(n):
-            gsc += h * pads[i, 5] * (1.0 + math.hypot(pads[i, 3], pads[i, 4]) * math.sqrt(mt / it))
-        gsc = gsc * gsc / mt
+        gsc = _grad_scale(mt, it, h, pads)
         ux, uy, uw, ok, _ = _pads_newton(
             warm[0], warm[1], warm[2], ufx, ufy, ufw, mt, it, h, pads, 0.0, 1e-20 * gsc, 8
         )
@@ -247,11 +253,7 @@ def pads_step(ufx, ufy, ufw, mt, it, h, pads, max_iter, warm):
     # the friction-free speeds down to 1e-10 of them (Newton, warm started), then Newton
     # on the exact objective from there
     phi0 = 0.5 * (mt * (ufx * ufx + ufy * ufy) + it * ufw * ufw)  # the value at rest
-    # gradients are sums of friction impulses: their scale sets the tolerance
-    gsc = 0.0
-    for i in range(n):
-        gsc += h * pads[i, 5] * (1.0 + math.hypot(pads[i, 3], pads[i, 4]) * math.sqrt(mt / it))
-    gsc = gsc * gsc / mt
+    gsc = _grad_scale(mt, it, h, pads)
     vmax = 0.0
     for i in range(n):
         vmax = max(vmax, math.hypot(ufx - ufw * pads[i, 4], ufy + ufw * pads[i, 3]))
