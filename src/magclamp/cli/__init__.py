@@ -12,7 +12,7 @@ import sys
 from collections.abc import Sequence
 
 from ..errors import InputError, MagclampError
-from . import data, follow, models, sweep
+from . import data, follow, models, optimize, sweep
 from ._util import Parser, UsageError, check_outputs
 
 __all__ = ["build_parser", "main"]
@@ -30,6 +30,7 @@ def build_parser() -> argparse.ArgumentParser:
     models.register(sub)
     data.register(sub)
     follow.register(sub)
+    optimize.register(sub)
     sweep.register(sub)
     return p
 

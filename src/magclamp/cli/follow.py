@@ -13,7 +13,8 @@ from ._util import common, csv_bytes, read_params_json, table, to_json
 from .planar import geometry_args, panel_args, planar_params
 
 
-def _params(a: argparse.Namespace) -> tuple[Any, dict[str, str]]:
+def clamp_params(a: argparse.Namespace) -> tuple[Any, dict[str, str]]:
+    """The clamp of ``--panel`` or ``--params``, 1-D or planar by ``--model``, and its sources."""
     from ..magnets import gap_parameters
     from ..parameters import ClampParameters
 
@@ -51,14 +52,12 @@ def _params(a: argparse.Namespace) -> tuple[Any, dict[str, str]]:
 DIALECT_NAMES = ("linuxcnc", "grbl", "fanuc", "mach3", "uccnc", "marlin")
 
 
-def cmd_follow(a: argparse.Namespace) -> str:
-    """Run ``magclamp follow``."""
-    from ..atomic import write_atomic
-    from ..toolpath import follow
+def read_program(a: argparse.Namespace) -> Any:
+    """The program of ``a.path`` (G-code, CSV, DXF) with ``--feed``, ``--tool`` ..."""
     from ..toolpath.sources import read_path
 
-    feed = parse_quantity(a.feed, "velocity", "--feed") if a.feed else None
-    path = read_path(
+    feed = parse_quantity(a.feed, "velocity", "--feed", gt=0.0) if a.feed else None
+    return read_path(
         Path(a.path),
         feed=feed,
         tool=parse_quantity(a.tool, "length", "--tool") if a.tool else None,
@@ -66,20 +65,36 @@ def cmd_follow(a: argparse.Namespace) -> str:
         strategy=a.strategy,
         dialect=a.dialect,
     )
-    params, sources = _params(a)
-    tol = parse_quantity(a.tolerance, "length", "--tolerance") if a.tolerance else None
-    res = follow(
-        path,
-        params,
+
+
+def time_law(a: argparse.Namespace) -> dict[str, Any]:
+    """The time-law keywords of ``follow`` and ``optimize`` from their options, SI."""
+    return dict(
         acceleration=parse_quantity(a.accel, "acceleration", "--accel"),
-        feed=feed if not hasattr(path, "pose") else None,
         rapid=parse_quantity(a.rapid, "velocity", "--rapid") if a.rapid else None,
         corner=a.corner,
         junction_deviation=parse_quantity(a.junction_deviation, "length", "--junction-deviation"),
         blend_radius=parse_quantity(a.blend_radius, "length", "--blend-radius"),
         jerk=parse_quantity(a.jerk, "jerk", "--jerk") if a.jerk else None,
-        tolerance=tol,
         fs=parse_quantity(a.fs, "frequency", "--fs", gt=0.0),
+    )
+
+
+def cmd_follow(a: argparse.Namespace) -> str:
+    """Run ``magclamp follow``."""
+    from ..atomic import write_atomic
+    from ..toolpath import follow
+
+    path = read_program(a)
+    feed = parse_quantity(a.feed, "velocity", "--feed", gt=0.0) if a.feed else None
+    params, sources = clamp_params(a)
+    tol = parse_quantity(a.tolerance, "length", "--tolerance") if a.tolerance else None
+    res = follow(
+        path,
+        params,
+        feed=feed if not hasattr(path, "pose") else None,
+        tolerance=tol,
+        **time_law(a),
     )
     payloads: list[tuple[Path, bytes]] = []
     if a.out is not None:
@@ -125,11 +140,8 @@ def cmd_follow(a: argparse.Namespace) -> str:
     return table(rows)
 
 
-def register(sub: Any) -> None:
-    """Add ``follow`` to the ``magclamp`` subparsers."""
-    s = sub.add_parser(
-        "follow", help="will the slave follow this program (G-code, polyline, trajectory)?"
-    )
+def program_args(s: Any, *, feed_help: str) -> None:
+    """The program, the clamp and the time law: the options ``follow`` and ``optimize`` share."""
     s.add_argument(
         "path", help="G-code (.nc .ngc .gcode .tap ...) or CSV (x,y[,feed] or time,x,y)"
     )
@@ -144,24 +156,32 @@ def register(sub: Any) -> None:
         choices=list(DIALECT_NAMES),
         help="the control the G-code is for: G4 P is seconds (linuxcnc, grbl) or ms",
     )
-    s.add_argument("--feed", default=None, help="feed for every cutting move, e.g. 3000mm/min")
+    s.add_argument("--feed", default=None, help=feed_help)
     s.add_argument("--rapid", default=None, help="speed of G0 moves (default: the feed)")
     s.add_argument("--accel", default="2m/s^2", help="path acceleration limit")
     s.add_argument("--jerk", default=None, help="path jerk limit (S-curves), e.g. 50m/s^3")
     s.add_argument("--corner", default="junction", choices=["exact", "junction", "blend"])
     s.add_argument("--junction-deviation", default="0.01mm", help="grbl's junction deviation")
     s.add_argument("--blend-radius", default="1mm", help="corner radius of --corner blend")
-    s.add_argument("--tolerance", default=None, help="largest acceptable error: also max_feed")
     s.add_argument("--fs", default="10kHz", help="sample rate of the master")
     s.add_argument("--mass", default=None, help="slave mass (default 0.67 kg)")
     s.add_argument("--stiffness", default=None, help=argparse.SUPPRESS)
     s.add_argument("--damping", default=None, help=argparse.SUPPRESS)
     s.add_argument("--friction", default="0", help=argparse.SUPPRESS)
     s.add_argument("--static-friction", default=None, help=argparse.SUPPRESS)
-    s.add_argument("--out", default=None, help="CSV: time, master and slave, error, stuck, line")
-    s.add_argument("--plot", default=None, help="PNG: path, error along it, error against time")
     g = s.add_argument_group("the clamp")
     panel_args(g)
     geometry_args(g)
+
+
+def register(sub: Any) -> None:
+    """Add ``follow`` to the ``magclamp`` subparsers."""
+    s = sub.add_parser(
+        "follow", help="will the slave follow this program (G-code, polyline, trajectory)?"
+    )
+    program_args(s, feed_help="feed for every cutting move, e.g. 3000mm/min")
+    s.add_argument("--tolerance", default=None, help="largest acceptable error: also max_feed")
+    s.add_argument("--out", default=None, help="CSV: time, master and slave, error, stuck, line")
+    s.add_argument("--plot", default=None, help="PNG: path, error along it, error against time")
     common(s)
     s.set_defaults(func=cmd_follow)

@@ -14,12 +14,13 @@ from matplotlib.patches import Patch
 
 from ..atomic import write_atomic
 from ..curves import CurveFit
+from ..errors import InputError
 from ..identification import DecayCurves
 from ..magnets import MagnetCalibration, MagnetForces
 from ..parameters import ClampParameters
 from ..planar import PlanarResult
 from ..slave import AmplitudeSweep, RegimeMap, SimulationResult, frequency_response
-from ..toolpath import FollowResult
+from ..toolpath import FollowResult, OptimizeResult
 
 __all__ = [
     "amplitude_figure",
@@ -166,6 +167,55 @@ def follow_figure(res: FollowResult, *, title: str = "") -> Figure:
     ax_v.plot(tr.t, tr.speed * mm, color="C0", lw=0.8)
     ax_v.set_ylabel("master speed (mm/s)")
     ax_v.set_xlabel("time (s)")
+    return fig
+
+
+def optimize_figure(res: OptimizeResult, *, title: str = "") -> Figure:
+    """The path coloured by the new feed; the error along it, uniform feed and optimised."""
+    from matplotlib.collections import LineCollection
+
+    if res.verification is None or res.uniform is None:
+        raise InputError(f"no optimised program to draw: {res.verdict}.")
+    fig = Figure(figsize=(11, 5), layout="constrained")
+    grid = fig.add_gridspec(1, 2, width_ratios=[1.1, 1.3])
+    ax_p = fig.add_subplot(grid[0, 0])
+    ax_e = fig.add_subplot(grid[0, 1])
+    mm = 1e3
+    tr = res.verification.trajectory
+    xy = tr.pose[:, :2] * mm
+    seg = np.stack([xy[:-1], xy[1:]], axis=1)
+    mid = 0.5 * (tr.speed[:-1] + tr.speed[1:]) * 60e3
+    lc = LineCollection(list(seg[tr.cutting[:-1]]), cmap="viridis", linewidths=2.5)
+    lc.set_array(mid[tr.cutting[:-1]])
+    ax_p.add_collection(lc)
+    ax_p.plot(xy[~tr.cutting, 0], xy[~tr.cutting, 1], ",", color="0.6")
+    fig.colorbar(lc, ax=ax_p, label="master speed, optimised (mm/min)", shrink=0.8)
+    ax_p.autoscale()
+    ax_p.set_aspect("equal", adjustable="datalim")
+    ax_p.set_xlabel("x (mm)")
+    ax_p.set_ylabel("y (mm)")
+    ax_p.set_title(title or "The path, coloured by the optimised speed", fontsize=10)
+    # the slave rings at its natural frequency: draw each run's envelope (the largest error
+    # in blocks of one period), not hundreds of cycles as a striped band
+    p = res.verification.simulation.params
+    period = 2.0 * math.pi / math.sqrt(p.stiffness / p.mass)
+    for r, label, color in ((res.uniform, "uniform feed", "C0"),
+                            (res.verification, "optimised feeds", "k")):  # fmt: skip
+        t = r.trajectory
+        s = np.r_[0.0, np.cumsum(np.hypot(*np.diff(t.pose[:, :2], axis=0).T))] * mm
+        n = max(1, int(period / np.median(np.diff(t.t))))
+        k = r.error.size // n * n
+        env = r.error[:k].reshape(-1, n).max(axis=1) * mm
+        ax_e.plot(s[:k].reshape(-1, n)[:, n // 2], env, color=color, lw=1.0,
+                  label=f"{label} ({t.duration:.2f} s)")  # fmt: skip
+    ax_e.axhline(res.tolerance * mm, color="C3", ls=":", lw=1.0, label="tolerance")
+    ax_e.axhline(res.dead_band * mm, color="C2", ls="--", lw=0.8, label="dead band $\\mu_s N/K$")
+    ax_e.set_xlabel("distance along the path (mm)")
+    ax_e.set_ylabel("largest slave-to-master distance per period (mm)")
+    ax_e.legend(loc="lower right", fontsize=8, framealpha=0.9)
+    sp = res.speedup
+    ax_e.set_title(f"{res.verdict}: speedup {sp:.3f} over the uniform feed" if sp else
+                   res.verdict, fontsize=10)  # fmt: skip
     return fig
 
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -306,7 +307,18 @@ def follow(
                 f"{dead * 1e3:.3g} mm, a floor no feed gets under."
             )
         else:
-            max_feed, note = _max_feed(path, params, u, law, tolerance, feed)
+            ref = (
+                feed
+                if feed is not None
+                else max(m.feed for m in path if not isinstance(m, Dwell) and m.feed)
+            )
+
+            def errors_at(feeds: list[float]) -> list[tuple[float, bool]]:
+                return _errors_at(path, params, u, law, feeds)
+
+            max_feed, note = _max_feed(
+                errors_at, ref, SCAN_HIGH, path.length, fs, tolerance
+            )
             max_feed = None if max_feed is None else float(max_feed)
     return FollowResult(tr, model, sim, err, tolerance, max_feed, note, dead, feed, u)
 
@@ -338,21 +350,21 @@ def _errors_at(
 
 
 def _max_feed(
-    path: Toolpath,
-    params: ClampParameters | PlanarParameters,
-    u: NDArray[np.float64] | None,
-    law: dict[str, Any],
+    errors_at: Callable[[list[float]], list[tuple[float, bool]]],
+    ref: float,
+    high: float,
+    length: float,
+    fs: float,
     tol: float,
-    feed: float | None,
 ) -> tuple[float | None, str]:
-    ref = (
-        feed
-        if feed is not None
-        else max(m.feed for m in path if not isinstance(m, Dwell) and m.feed)
-    )
-    scan = [ref * x for x in np.geomspace(SCAN_LOW, SCAN_HIGH, SCAN)]
+    """The largest feed whose run keeps within ``tol`` (and coupled): a scan, then bisection.
+
+    ``errors_at(feeds)`` gives ``(max_error, lost)`` for each feed; the scan runs from
+    ``SCAN_LOW * ref`` to ``high * ref``.
+    """
+    scan = [ref * x for x in np.geomspace(SCAN_LOW, high, SCAN)]
     # a run is capped by the samples it may have: drop feeds too slow to hold
-    ok_len = [f for f in scan if path.length / f * law["fs"] < 2e7]
+    ok_len = [f for f in scan if length / f * fs < 2e7]
     scan = ok_len or scan[-1:]
     # the answer is the highest feasible feed of the scan: scan from the top, two feeds at
     # a time (the threads), and stop at the first feasible one. The slow feeds, whose runs
@@ -369,7 +381,7 @@ def _max_feed(
     try:
         for top in range(len(scan), 0, -width):
             idx = list(range(max(0, top - width), top))
-            res = _errors_at(path, params, u, law, [scan[i] for i in idx])
+            res = errors_at([scan[i] for i in idx])
             bar.update(len(idx))
             ok = [i for i, (e, lost) in zip(idx, res, strict=True) if e <= tol and not lost]
             if ok:
@@ -384,13 +396,13 @@ def _max_feed(
         )
     if k == len(scan) - 1:
         return scan[k], (
-            f"the largest feed scanned ({SCAN_HIGH:g} x the feed): the tolerance does not "
+            f"the largest feed scanned ({high:g} x the feed): the tolerance does not "
             "limit it below that."
         )
     lo, hi = scan[k], scan[k + 1]
     while hi / lo - 1 > BISECT_REL:
         mid = math.sqrt(lo * hi)
-        ((e, lost),) = _errors_at(path, params, u, law, [mid])
+        ((e, lost),) = errors_at([mid])
         if e <= tol and not lost:
             lo = mid
         else:

@@ -8,7 +8,10 @@ per minute), G4 dwells, modal continuation lines (``X10 Y5`` alone), N words, ``
 place; M, S, T words, tool length and work offsets are ignored with a note. Everything
 else is refused with the file, the line and the feature's name.
 
-Dialects (:data:`DIALECTS`) differ in the dwell's unit: ``G4 P`` is seconds in LinuxCNC
+Dialects (:data:`DIALECTS`) differ in the program number (``O1001`` alone on a line, the
+first line of a Fanuc-style program, is noted and passed over in the fanuc, mach3 and
+uccnc dialects; an O word is a subroutine to LinuxCNC and refused) and in the dwell's
+unit: ``G4 P`` is seconds in LinuxCNC
 and grbl, milliseconds in Fanuc-style controls, Mach3/UCCNC and Marlin (``G4 X`` is
 seconds in Fanuc's, ``G4 S`` in Marlin's).
 
@@ -44,6 +47,10 @@ DIALECTS: dict[str, dict[str, float]] = {
 _WORD = re.compile(r"([A-Za-z])\s*([-+]?(?:\d+\.?\d*|\.\d+))")
 _COMMENT = re.compile(r"\([^)]*\)")
 _OWORD = re.compile(r"^\s*(?:[Nn]\s*\d+\s*)?[Oo]\s*[\d<]")
+#: A Fanuc-style program number: ``O1001`` alone on its line (not a subroutine call).
+_PROGRAM_NUMBER = re.compile(r"^\s*[Oo]\s*\d+\s*$")
+#: Dialects whose programs open with a program number.
+_PROGRAM_NUMBERS = ("fanuc", "mach3", "uccnc")
 #: G codes that change nothing for the slave's in-plane motion (noted, then ignored).
 _IGNORED_G = {
     "G40": "cutter compensation off",
@@ -183,6 +190,9 @@ def parse_gcode(text: str, *, source: str = "<string>", dialect: str = "linuxcnc
         for ch in ("#", "["):
             if ch in line:
                 raise fail(n, _FEATURES[ch])
+        if dialect in _PROGRAM_NUMBERS and _PROGRAM_NUMBER.match(line):
+            note(n, "O", "the program number")
+            continue
         if _OWORD.match(line):
             raise fail(n, _FEATURES["O"])
         if not line or line == "%":

@@ -1,0 +1,731 @@
+"""The fastest feeds that keep the slave within tolerance: a feed per program line.
+
+In the paper's clamp the master is fixed to the spindle, so a program's geometry is given
+and its feeds are free. :func:`optimize_feeds` finds a feed for every feed move (a G-code
+line, a polyline segment, a pocket's segment) such that the slave's error stays within the
+tolerance over the *whole* program under the time law of :func:`follow`, and verifies the
+result by simulating the optimised program once more: a line's error depends on the state
+the lines before it leave, so per-line runs prove nothing.
+
+The search, from above:
+
+1. the uniform feed: :func:`follow`'s ``max_feed`` search for the same tolerance (every
+   in-plane feed move at one feed; rapids and Z moves as in the optimised program). It is
+   the floor of every line, so the answer is never slower than the uniform program;
+2. every feed move starts at the cap (``max_feed``, the machine's limit, or
+   :data:`~magclamp.toolpath.follow.SCAN_HIGH` x the program's feed);
+3. the whole program is simulated (at every corner of the ``margin`` box); each sample
+   whose error exceeds the tolerance blames the feed move it lies on and the one before it
+   when it comes within a natural period of their junction (the slave still carries the
+   previous move's state); each blamed move's feed is cut by the error's excess, down to
+   the floor; repeat until no sample exceeds the tolerance. A violation whose blamed moves
+   are all at the floor widens the blame to every move within five periods, then to the
+   whole program (which is the uniform program: within tolerance by step 1).
+
+Every feed is rounded down to the printed resolution (1 mm/min) as it is set, so the
+program simulated is the program written.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field, replace
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .._validation import check_scalar
+from ..errors import InputError
+from ..parameters import ClampParameters
+from ..planar import PlanarParameters
+from .follow import SCAN_HIGH, FollowResult, _max_feed, follow
+from .geometry import Arc, Line, Move, Toolpath
+from .timelaw import Trajectory, plan
+from .writers import floor_feed
+
+__all__ = ["LIMITS", "FeedChange", "OptimizeResult", "optimize_feeds", "scaled_parameters"]
+
+#: What limits a line's feed (the keys of ``limited_by``): the slave's error, the cap, the
+#: time law (the move never reaches a higher feed: short lines, small arcs), the dead band,
+#: the loss of coupling.
+LIMITS = ("tolerance", "max_feed", "acceleration", "dead_band", "loss_of_coupling")
+#: Whole-program simulations the search may run before it stops (not converged).
+MAX_ITERATIONS = 200
+#: The raises of the search, stage by stage (each stage raises every move not yet held).
+STAGES = (2.0, 1.25, 1.1, 1.03)
+#: Blame reaches back this many natural periods from a violating sample (then 5x).
+WINDOW_PERIODS = 1.0
+
+Params = ClampParameters | PlanarParameters
+
+
+@dataclass(frozen=True)
+class FeedChange:
+    """One feed move's feed before and after, m/s.
+
+    Attributes
+    ----------
+    line : int
+        Source line (G-code line, polyline move, a pocket's pass).
+    move : int
+        Index of the move in the toolpath.
+    old_feed, new_feed : float
+        m/s.
+    limited_by : str
+        One of :data:`LIMITS`.
+    """
+
+    line: int
+    move: int
+    old_feed: float
+    new_feed: float
+    limited_by: str
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready (SI)."""
+        return {
+            "line": self.line,
+            "move": self.move,
+            "old_feed": self.old_feed,
+            "new_feed": self.new_feed,
+            "limited_by": self.limited_by,
+        }
+
+
+@dataclass(frozen=True)
+class OptimizeResult:
+    """The optimised feeds, and the whole-program runs that verify them. SI units.
+
+    Attributes
+    ----------
+    path : Toolpath
+        The program as given.
+    optimised : Toolpath
+        The same moves at the new feeds (None when nothing can follow).
+    feeds : tuple of FeedChange
+        Every feed move, in order.
+    verdict : {"follows", "cannot follow"}
+    tolerance : float
+        m.
+    margin : float
+        Relative half-width of the parameter box the feeds hold on (0: nominal only).
+    verification : FollowResult or None
+        The optimised program simulated once more at the nominal parameters.
+    uniform : FollowResult or None
+        The program at the uniform feed (every feed move at ``uniform_feed``).
+    uniform_feed : float or None
+        :func:`follow`'s ``max_feed`` for the same tolerance (and margin), m/s.
+    max_feed : float
+        The cap on every feed, m/s.
+    program_cycle_time, uniform_cycle_time, cycle_time : float
+        Durations of the program as written, at the uniform feed, optimised, s.
+    worst_error : float
+        Largest error at any corner of the margin box (the nominal's without a margin), m.
+    worst_corner : dict
+        Scale factors of the corner that gave ``worst_error``.
+    converged : bool
+        The search ended with every sample within tolerance and the verification agrees.
+    iterations : int
+        Whole-program simulations of the search (each at every corner of the box).
+    simulations : int
+        Slave simulations in all (the uniform search, the search, the verification).
+    dead_band : float
+        ``mu_s N / K`` (the largest over the box), m.
+    notes : tuple of str
+    rapid : float or None
+        Speed of the rapids in every program compared, m/s.
+    target : float
+        The tolerance the feeds were found for (``tolerance``, or the best effort's), m.
+    """
+
+    path: Toolpath
+    optimised: Toolpath | None
+    feeds: tuple[FeedChange, ...]
+    verdict: str
+    tolerance: float
+    margin: float
+    verification: FollowResult | None
+    uniform: FollowResult | None
+    uniform_feed: float | None
+    max_feed: float
+    program_cycle_time: float
+    uniform_cycle_time: float | None
+    cycle_time: float | None
+    worst_error: float | None
+    worst_corner: dict[str, float]
+    converged: bool
+    iterations: int
+    simulations: int
+    dead_band: float
+    notes: tuple[str, ...] = field(default=())
+    rapid: float | None = None
+    target: float = math.nan
+
+    @property
+    def speedup(self) -> float | None:
+        """``uniform_cycle_time / cycle_time`` (None when either is missing)."""
+        if self.cycle_time is None or self.uniform_cycle_time is None:
+            return None
+        return self.uniform_cycle_time / self.cycle_time
+
+    @property
+    def max_error(self) -> float | None:
+        """Largest error of the optimised program at the nominal parameters, m."""
+        return None if self.verification is None else self.verification.max_error
+
+    @property
+    def max_error_at(self) -> dict[str, float | int] | None:
+        """Time (s) and source line of ``max_error``."""
+        return None if self.verification is None else self.verification.max_error_at
+
+    @property
+    def limited_by(self) -> dict[str, int]:
+        """How many feed moves each limit set."""
+        return {k: sum(f.limited_by == k for f in self.feeds) for k in LIMITS}
+
+    @property
+    def new_feeds(self) -> dict[int, float]:
+        """Source line to its new feed, m/s (the first move's where a line has several)."""
+        out: dict[int, float] = {}
+        for f in self.feeds:
+            out.setdefault(f.line, f.new_feed)
+        return out
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready summary in SI (the keys of ``magclamp optimize --json``)."""
+        return {
+            "verdict": self.verdict,
+            "cycle_time": self.cycle_time,
+            "uniform_cycle_time": self.uniform_cycle_time,
+            "program_cycle_time": self.program_cycle_time,
+            "speedup": self.speedup,
+            "max_error": self.max_error,
+            "max_error_at": self.max_error_at,
+            "worst_error": self.worst_error,
+            "worst_corner": self.worst_corner,
+            "tolerance": self.tolerance,
+            "margin": self.margin,
+            "dead_band": self.dead_band,
+            "uniform_feed": self.uniform_feed,
+            "max_feed": self.max_feed,
+            "feeds": [f.as_dict() for f in self.feeds],
+            "limited_by": self.limited_by,
+            "converged": self.converged,
+            "iterations": self.iterations,
+            "simulations": self.simulations,
+            "notes": list(self.notes),
+        }
+
+    def summary(self) -> str:
+        """The result in a few lines of text (mm, mm/min, s)."""
+        mm = 1e3
+        lines = [f"verdict: {self.verdict}"]
+        if self.cycle_time is not None and self.uniform_cycle_time is not None:
+            lines.append(
+                f"cycle time {self.cycle_time:.3f} s (uniform {self.uniform_cycle_time:.3f} s, "
+                f"as written {self.program_cycle_time:.3f} s): speedup {self.speedup:.3f}"
+            )
+        if self.max_error is not None:
+            lines.append(
+                f"max error {self.max_error * mm:.3f} mm (worst corner "
+                f"{(self.worst_error or 0.0) * mm:.3f} mm) within {self.tolerance * mm:.3f} mm"
+            )
+        lines.append(f"limited by: {self.limited_by}")
+        lines.extend(self.notes)
+        return "\n".join(lines)
+
+
+def scaled_parameters(
+    params: Params,
+    *,
+    stiffness: float = 1.0,
+    friction: float = 1.0,
+    damping: float = 1.0,
+    mass: float = 1.0,
+) -> Params:
+    """The clamp with its stiffness, friction, damping and mass scaled by these factors.
+
+    Rotational terms scale with their translational ones (inertia with mass, rotational
+    stiffness with stiffness ...); both friction forces scale together.
+
+    Parameters
+    ----------
+    params : ClampParameters or PlanarParameters
+    stiffness, friction, damping, mass : float
+        Factors (> 0).
+
+    Raises
+    ------
+    InputError
+        A stiffness factor other than 1 on a slave whose wrench comes from the magnet
+        model (its force curve is not a linear stiffness to scale).
+    """
+    for name, v in (("stiffness", stiffness), ("friction", friction),
+                    ("damping", damping), ("mass", mass)):  # fmt: skip
+        check_scalar(name, v, "", gt=0.0)
+    fs = params.static_friction_force
+    common: dict[str, Any] = {
+        "mass": params.mass * mass,
+        "stiffness": params.stiffness * stiffness,
+        "damping": params.damping * damping,
+        "friction_force": params.friction_force * friction,
+        "static_friction_force": None if fs is None else fs * friction,
+    }
+    if isinstance(params, ClampParameters):
+        return replace(params, **common)
+    if params.magnets is not None and stiffness != 1.0:
+        raise InputError(
+            "a margin on the stiffness of a slave whose wrench comes from the magnet model is "
+            "not defined (its force curve is not a linear stiffness); use the measured source."
+        )
+    km = params.stiffness_matrix
+    return replace(
+        params,
+        **common,
+        inertia=params.inertia * mass,
+        rotational_stiffness=params.rotational_stiffness * stiffness,
+        rotational_damping=params.rotational_damping * damping,
+        stiffness_matrix=None if km is None else km * stiffness,
+    )
+
+
+def _box(params: Params, margin: float) -> list[tuple[dict[str, float], Params]]:
+    """The nominal clamp, then every corner of the +-margin box (K, friction, c, m)."""
+    nominal = {"stiffness": 1.0, "friction": 1.0, "damping": 1.0, "mass": 1.0}
+    out = [(nominal, params)]
+    if margin > 0:
+        keys = list(nominal)
+        for signs in itertools.product((-1.0, 1.0), repeat=len(keys)):
+            f = {k: 1.0 + s * margin for k, s in zip(keys, signs, strict=True)}
+            if isinstance(params, PlanarParameters) and params.magnets is not None:
+                f["stiffness"] = 1.0
+                if signs[0] > 0:
+                    continue  # the stiffness is the magnets': half the corners coincide
+            if params.damping == 0:
+                f["damping"] = 1.0
+                if signs[2] > 0:
+                    continue
+            out.append((f, scaled_parameters(params, **f)))
+    return out
+
+
+def _dead_band(p: Params) -> float:
+    return p.static_friction / p.stiffness
+
+
+def _indexed(path: Toolpath) -> Toolpath:
+    """The path with each move's ``line`` its index + 1 (a pocket's pass holds many)."""
+    return Toolpath(
+        tuple(replace(m, line=i + 1) for i, m in enumerate(path.moves)),
+        path.source,
+        path.notes,
+        path.dialect,
+    )
+
+
+def _with_feeds(path: Toolpath, feeds: dict[int, float]) -> Toolpath:
+    """The (indexed) path with move ``i`` at ``feeds[i]`` m/s."""
+    moves: list[Move] = [
+        replace(m, feed=feeds[i]) if i in feeds else m for i, m in enumerate(path.moves)
+    ]
+    return Toolpath(tuple(moves), path.source, path.notes, path.dialect)
+
+
+def _period(p: Params) -> float:
+    """The slave's natural period, s."""
+    return 2.0 * math.pi / math.sqrt(p.stiffness / p.mass)
+
+
+@dataclass
+class _Runner:
+    """Whole-program runs at every corner of the box, counted."""
+
+    box: list[tuple[dict[str, float], Params]]
+    law: dict[str, Any]
+    direction: NDArray[np.float64] | None
+    runs: int = 0
+
+    def __call__(
+        self, tp: Toolpath, rapid: float
+    ) -> tuple[Trajectory, NDArray[np.float64], bool, list[float]]:
+        """Trajectory, worst error per sample, any loss, each corner's max; rapids at ``rapid``."""
+        from ..planar import PlanarResult
+        from .follow import _simulate
+
+        tr = plan(tp, rapid=rapid, **self.law)
+
+        def one(p: Params) -> tuple[NDArray[np.float64], bool]:
+            sim, err = _simulate(p, tr, self.direction)
+            lost = isinstance(sim, PlanarResult) and bool(sim.lost_coupling)
+            return err, lost
+
+        import numba
+
+        with ThreadPoolExecutor(max_workers=max(1, numba.get_num_threads())) as pool:
+            res = list(pool.map(one, [p for _, p in self.box]))
+        self.runs += len(res)
+        errs = np.vstack([e for e, _ in res])
+        return tr, errs.max(axis=0), any(lo for _, lo in res), [float(e.max()) for e, _ in res]
+
+
+def _active_move(tr: Trajectory, feed_moves: set[int]) -> NDArray[np.int64]:
+    """For each sample, the index of the feed move it lies on or last left (-1 before any)."""
+    idx = tr.line.astype(np.int64) - 1
+    on = np.isin(idx, np.fromiter(feed_moves, dtype=np.int64))
+    pos = np.where(on, np.arange(idx.size), -1)
+    last = np.maximum.accumulate(pos)
+    return np.where(last >= 0, idx[np.maximum(last, 0)], -1)
+
+
+def _blame(
+    tr: Trajectory,
+    err: NDArray[np.float64],
+    tol: float,
+    order: list[int],
+    window: float,
+    feed_moves: set[int],
+) -> dict[int, float]:
+    """Feed moves blamed for the samples beyond ``tol``: move to the largest error / tol."""
+    bad = np.flatnonzero(err > tol)
+    active = _active_move(tr, feed_moves)
+    rank = {m: k for k, m in enumerate(order)}
+    first_t: dict[int, float] = {}
+    for m, t0 in zip(active[::-1], tr.t[::-1], strict=True):  # each move's first sample
+        first_t[int(m)] = float(t0)
+    blamed: dict[int, float] = {}
+    for k in bad:
+        m = int(active[k])
+        if m < 0:
+            continue
+        ratio = float(err[k]) / tol
+        cands = [m]
+        j = rank[m]
+        t = float(tr.t[k])
+        while window > 0 and j > 0 and t - first_t.get(order[j], t) <= window:
+            j -= 1
+            cands.append(order[j])
+        for c in cands:
+            blamed[c] = max(blamed.get(c, 0.0), ratio)
+    return blamed
+
+
+@dataclass
+class _Ascent:
+    """Raise the feeds from the uniform program, every accepted state verified whole.
+
+    Each stage raises every move not yet held by its factor; a raise whose run breaks the
+    tolerance is undone, and the moves its violations blame are held for the stage.
+    """
+
+    run: _Runner
+    indexed: Toolpath
+    moves: list[int]
+    tol: float
+    window: float
+    rapid: float
+    progress: Callable[[int, str], None] | None
+    iterations: int = 0
+
+    def _ok(self, feeds: dict[int, float]) -> tuple[bool, bool, Trajectory, NDArray[np.float64]]:
+        self.iterations += 1
+        tr, err, lost, _ = self.run(_with_feeds(self.indexed, feeds), self.rapid)
+        n_bad = int(np.count_nonzero(err > self.tol))
+        if self.progress is not None:
+            self.progress(self.iterations, f"{n_bad} samples beyond the tolerance")
+        if n_bad == 0 and lost:  # lost within the tolerance: blame its largest errors
+            err = np.where(err >= 0.5 * err.max(), np.inf, 0.0)
+        return n_bad == 0 and not lost, lost, tr, err
+
+    def __call__(self, floor: float, cap: float) -> tuple[dict[int, float], dict[int, str], bool]:
+        """Feeds, what limits each, and whether every stage ended within the budget."""
+        feeds = dict.fromkeys(self.moves, floor)
+        limit = dict.fromkeys(self.moves, "tolerance")
+        ok, *_ = self._ok(feeds)
+        if not ok:  # the uniform program itself: the caller's search said it holds
+            return feeds, limit, False
+        order = set(self.moves)
+        for step in STAGES:
+            frozen: set[int] = set()
+            while True:
+                raise_ = [i for i in self.moves if i not in frozen and feeds[i] < cap]
+                if not raise_:
+                    break
+                if self.iterations >= MAX_ITERATIONS:
+                    return feeds, _limits(feeds, limit, cap), False
+                trial = dict(feeds)
+                for i in raise_:
+                    trial[i] = min(cap, floor_feed(feeds[i] * step))
+                ok, lost, tr, err = self._ok(trial)
+                if ok:
+                    feeds = trial
+                    continue
+                raised = {i for i in raise_ if trial[i] != feeds[i]}
+                blamed: set[int] = set()
+                for w in (self.window, 5 * self.window):
+                    blamed = set(_blame(tr, err, self.tol, self.moves, w, order)) & raised
+                    if blamed:
+                        break
+                for i in blamed or raised:
+                    frozen.add(i)
+                    limit[i] = "loss_of_coupling" if lost else "tolerance"
+        return feeds, _limits(feeds, limit, cap), True
+
+
+def _reached(
+    indexed: Toolpath,
+    feeds: dict[int, float],
+    limit: dict[int, str],
+    floor: float,
+    rapid: float,
+    law: dict[str, Any],
+) -> tuple[dict[int, float], dict[int, str]]:
+    """Each feed lowered to the speed its move reaches (not below ``floor``).
+
+    There the time law's acceleration limit binds, not the feed.
+    """
+    tr = plan(_with_feeds(indexed, feeds), rapid=rapid, **law)
+    idx = tr.line.astype(np.int64) - 1
+    peak = np.zeros(len(indexed.moves))
+    np.maximum.at(peak, idx[idx >= 0], tr.speed[idx >= 0])
+    out, lim = dict(feeds), dict(limit)
+    for i, f in feeds.items():
+        reach = max(floor, floor_feed(float(peak[i])))
+        if reach < f:
+            out[i], lim[i] = reach, "acceleration"
+    return out, lim
+
+
+def _limits(feeds: dict[int, float], limit: dict[int, str], cap: float) -> dict[int, str]:
+    return {i: "max_feed" if feeds[i] >= cap else limit[i] for i in feeds}
+
+
+def optimize_feeds(
+    path: Toolpath,
+    params: Params,
+    tolerance: float,
+    *,
+    max_feed: float | None = None,
+    margin: float = 0.0,
+    acceleration: float = 2.0,
+    rapid: float | None = None,
+    corner: Literal["exact", "junction", "blend"] = "junction",
+    junction_deviation: float = 0.01e-3,
+    blend_radius: float = 1e-3,
+    jerk: float | None = None,
+    fs: float = 1e4,
+    settle: float = 0.5,
+    best_effort: bool = False,
+    progress: Callable[[int, str], None] | None = None,
+) -> OptimizeResult:
+    r"""A feed per feed move, as fast as the slave's tolerance allows; verified whole.
+
+    Parameters
+    ----------
+    path : Toolpath
+        The program (its geometry is kept; only the feeds change).
+    params : ClampParameters or PlanarParameters
+        The clamp (1-D: straight programs only) or the planar slave.
+    tolerance : float
+        Largest acceptable slave-to-master distance, m (> 0).
+    max_feed : float, optional
+        The machine's feed limit, m/s (default :data:`SCAN_HIGH` x the program's feed).
+    margin : float
+        Hold the tolerance at every corner of the box of stiffness, friction, damping and
+        mass scaled by ``1 +- margin`` (0 <= margin < 0.5), not only at the nominal clamp.
+    acceleration, rapid, corner, junction_deviation, blend_radius, jerk, fs, settle
+        The time law, as :func:`follow`. Rapids run at ``rapid``; without it, at the feed
+        as :func:`follow` runs them: at the uniform feed in the search for it, and in the
+        optimised program (the rapid's start from rest is then the uniform program's).
+    best_effort : bool
+        Where the tolerance is below the dead band, optimise for the smallest of 1.2, 1.5,
+        2, 3 x the dead band that the uniform feed holds, and say so.
+    progress : callable, optional
+        Called as ``progress(iteration, message)`` after each whole-program run.
+
+    Returns
+    -------
+    OptimizeResult
+        ``verdict`` "cannot follow" (and no ``optimised`` program) where no feed meets the
+        tolerance.
+
+    Examples
+    --------
+    >>> from magclamp.planar import PlanarParameters
+    >>> from magclamp.toolpath import optimize_feeds, parse_gcode
+    >>> prog = parse_gcode("G21 G90\nG1 X40 F3000\\nG1 Y2\\nG1 X0\\nG1 Y0")
+    >>> params, _ = PlanarParameters.for_panel(2.54e-3)
+    >>> r = optimize_feeds(prog, params, params.dead_band + 0.3e-3)  # doctest: +SKIP
+    >>> r.verdict, r.max_error <= r.tolerance  # doctest: +SKIP
+    ('follows', True)
+    """
+    from .follow import _direction_1d
+
+    if not isinstance(path, Toolpath):
+        raise InputError("`path` must be a Toolpath (a time-stamped trajectory has no feeds).")
+    if not isinstance(params, PlanarParameters | ClampParameters):
+        raise InputError("`params` must be ClampParameters (1-D) or PlanarParameters.")
+    tol = check_scalar("tolerance", tolerance, "m", gt=0.0)
+    margin = check_scalar("margin", margin, "", ge=0.0)
+    if margin >= 0.5:
+        raise InputError(f"`margin` must be < 0.5 (50 %); got {margin!r}.")
+    feed_moves = [
+        i for i, m in enumerate(path.moves) if isinstance(m, Line | Arc) and m.feed is not None
+    ]
+    if not feed_moves:
+        raise InputError(f"{path.source}: the program has no feed move in the plane.")
+    ref = max(float(path.moves[i].feed or 0.0) for i in feed_moves)
+    cap = SCAN_HIGH * ref if max_feed is None else check_scalar("max_feed", max_feed, "m/s",
+                                                                 gt=0.0)  # fmt: skip
+    if rapid is not None:
+        check_scalar("rapid", rapid, "m/s", gt=0.0)
+    law = dict(acceleration=acceleration, corner=corner,
+               junction_deviation=junction_deviation, blend_radius=blend_radius, jerk=jerk,
+               fs=fs, settle=settle)  # fmt: skip
+    box = _box(params, margin)
+    u = None if isinstance(params, PlanarParameters) else _direction_1d(path)
+    run = _Runner(box, law, u)
+    indexed = _indexed(path)
+    dead = max(_dead_band(p) for _, p in box)
+    program_time = plan(path, rapid=rapid, **law).duration  # type: ignore[arg-type]
+    notes: list[str] = []
+    old = {i: float(path.moves[i].feed) for i in feed_moves}  # type: ignore[arg-type]
+
+    def cannot(limit: str, why: str, sims: int = 0) -> OptimizeResult:
+        changes = tuple(
+            FeedChange(path.moves[i].line, i, old[i], old[i], limit) for i in feed_moves
+        )
+        return OptimizeResult(
+            path, None, changes, "cannot follow", tol, margin, None, None, None, cap,
+            program_time, None, None, None, {}, False, 0, sims, dead, (*notes, why), rapid,
+            target,
+        )  # fmt: skip
+
+    target = tol
+    if tol <= dead:
+        why = (
+            f"the tolerance {tol * 1e3:.4g} mm is below the friction dead band mu_s N/K = "
+            f"{dead * 1e3:.4g} mm on every line: the slave may rest anywhere within it, and "
+            "no feed gets under it."
+        )
+        if not best_effort:
+            return cannot("dead_band", why)
+        notes.append(why)
+        target = math.nan
+    # the uniform feed: follow's search over the same family of programs
+    uniform_feed, target, u_note = _uniform(indexed, feed_moves, run, law, ref, cap, target,
+                                            dead, best_effort, rapid)  # fmt: skip
+    if target != tol:
+        notes.append(
+            f"best effort: optimised for a tolerance of {target * 1e3:.4g} mm "
+            f"({target / dead:.2g} x the dead band), the smallest the uniform feed holds."
+        )
+    if uniform_feed is None:
+        return cannot("tolerance", f"no uniform feed holds the tolerance: {u_note}", run.runs)
+    floor = floor_feed(uniform_feed)
+    rapid_v = uniform_feed if rapid is None else rapid
+    if floor <= 0:
+        return cannot("tolerance", "the uniform feed rounds to 0 mm/min.", run.runs)
+    window = WINDOW_PERIODS * max(_period(p) for _, p in box)
+    search = _Ascent(run, indexed, feed_moves, target, window, rapid_v, progress)
+    feeds, limit, converged = search(floor, floor_feed(cap))
+    it = search.iterations
+    if not converged:
+        notes.append(
+            f"the search stopped after {MAX_ITERATIONS} whole-program runs; the feeds are the "
+            "last ones verified."
+        )
+    # a feed above the speed its move reaches (the acceleration limit binds first) would let
+    # a machine that accelerates harder than the time law run faster than was verified
+    capped, climit = _reached(indexed, feeds, limit, floor, rapid_v, law)
+    for trial_feeds, _ in ((capped, climit), (feeds, limit)):
+        optimised = _with_feeds(path, trial_feeds)
+        # verification: the optimised program once more, at the nominal and every corner
+        ver = follow(optimised, params, rapid=rapid_v, tolerance=target, **law)  # type: ignore[arg-type]
+        _, werr, wlost, per_corner = run(_with_feeds(indexed, trial_feeds), rapid_v)
+        worst = int(np.argmax(per_corner))
+        ok = bool(werr.max() <= target and not wlost and ver.verdict == "follows")
+        if ok:
+            break
+    limit = climit if trial_feeds is capped else limit
+    feeds = trial_feeds
+    if converged and not ok:
+        notes.append("the verification run disagrees with the search's last run.")
+    uniform = follow(
+        _with_feeds(path, dict.fromkeys(feed_moves, uniform_feed)), params, rapid=rapid_v,
+        tolerance=target, **law,  # type: ignore[arg-type]
+    )  # fmt: skip
+    sims = run.runs + 2
+    changes = tuple(
+        FeedChange(path.moves[i].line, i, old[i], feeds[i], limit[i]) for i in feed_moves
+    )
+    if not (converged and ok) and not best_effort:
+        return replace(cannot("tolerance", "the search did not reach a verified program.",
+                              sims), feeds=changes, iterations=it)  # fmt: skip
+    return OptimizeResult(
+        path=path,
+        optimised=optimised,
+        feeds=changes,
+        verdict="follows" if converged and ok else "cannot follow",
+        tolerance=tol,
+        margin=margin,
+        verification=ver,
+        uniform=uniform,
+        uniform_feed=uniform_feed,
+        max_feed=cap,
+        program_cycle_time=program_time,
+        uniform_cycle_time=uniform.trajectory.duration,
+        cycle_time=ver.trajectory.duration,
+        worst_error=float(per_corner[worst]),
+        worst_corner=dict(box[worst][0]),
+        converged=converged and ok,
+        iterations=it,
+        simulations=sims,
+        dead_band=dead,
+        notes=(*notes, f"uniform feed: {u_note}"),
+        rapid=rapid_v,
+        target=target,
+    )
+
+
+def _uniform(
+    indexed: Toolpath,
+    feed_moves: Sequence[int],
+    run: _Runner,
+    law: dict[str, Any],
+    ref: float,
+    cap: float,
+    target: float,
+    dead: float,
+    best_effort: bool,
+    rapid: float | None,
+) -> tuple[float | None, float, str]:
+    """Follow's max-feed search on the program with every feed move at one feed (capped).
+
+    With ``best_effort``, for the smallest tolerance of the ladder that it holds.
+    """
+
+    def errors(tol: float) -> Callable[[list[float]], list[tuple[float, bool]]]:
+        def one(f: float) -> tuple[float, bool]:
+            tp = _with_feeds(indexed, dict.fromkeys(feed_moves, f))
+            _, err, lost, _ = run(tp, f if rapid is None else rapid)
+            return float(err.max()), lost
+
+        def at(fs_: list[float]) -> list[tuple[float, bool]]:
+            with ThreadPoolExecutor(max_workers=len(fs_)) as pool:
+                return list(pool.map(one, fs_))
+
+        return at
+
+    ladder = [target] if math.isfinite(target) else [k * dead for k in (1.2, 1.5, 2.0, 3.0)]
+    note = ""
+    for tol in ladder:
+        f, note = _max_feed(errors(tol), ref, cap / ref, indexed.length, law["fs"], tol)
+        if f is not None:
+            return min(f, cap), tol, note
+        if not best_effort:
+            break
+    return None, ladder[-1], note
