@@ -45,6 +45,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_planar.py
 	$(BIN)/python benchmarks/bench_planar_mujoco.py
 	$(BIN)/python benchmarks/bench_follow.py
+	$(BIN)/python benchmarks/bench_optimize.py
 	$(BIN)/python benchmarks/bench_sweep.py
 	$(BIN)/python benchmarks/bench_startup.py
 

@@ -46,7 +46,7 @@ def site(tmp_path_factory):
 
 def test_every_tutorial_ran_and_drew_its_figures(site):
     pages = sorted((site / "tutorials_gallery").glob("tut_*.html"))
-    assert len(pages) == 6
+    assert len(pages) == 7
     for page in pages:
         html = page.read_text()
         assert "sphx-glr-single-img" in html or "sphx-glr-multi-img" in html, page.name

@@ -316,9 +316,7 @@ def follow(
             def errors_at(feeds: list[float]) -> list[tuple[float, bool]]:
                 return _errors_at(path, params, u, law, feeds)
 
-            max_feed, note = _max_feed(
-                errors_at, ref, SCAN_HIGH, path.length, fs, tolerance
-            )
+            max_feed, note = _max_feed(errors_at, ref, SCAN_HIGH, path.length, fs, tolerance)
             max_feed = None if max_feed is None else float(max_feed)
     return FollowResult(tr, model, sim, err, tolerance, max_feed, note, dead, feed, u)
 

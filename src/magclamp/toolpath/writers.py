@@ -39,13 +39,22 @@ def floor_feed(feed: float, unit: str = "mm") -> float:
     return math.floor(per_min / step + 1e-9) * step * metre / 60.0
 
 
-def _format(feed: float, unit: str) -> str:
-    """F word value for ``feed`` m/s in ``unit`` per minute, already on the resolution."""
+def _format(feed: float, unit: str, like: str | None = None) -> str:
+    """F word value for ``feed`` m/s in ``unit`` per minute, rounded down to the resolution.
+
+    In the style of the F value ``like``: ``2500.`` keeps its point, ``2500.0`` a decimal.
+    """
     step, metre = FEED_RESOLUTION[unit]
     per_min = math.floor(feed * 60.0 / metre / step + 1e-6) * step
     digits = 0 if step >= 1 else round(-math.log10(step))
     s = f"{per_min:.{digits}f}"
-    return s.rstrip("0").rstrip(".") if "." in s else s
+    s = s.rstrip("0").rstrip(".") if "." in s else s
+    if like is not None and "." in like:
+        shown = len(like.split(".", 1)[1])
+        whole, _, frac = s.partition(".")
+        frac = (frac + "0" * shown)[: max(shown, len(frac))]
+        s = f"{whole}.{frac}"
+    return s
 
 
 def _code_spans(raw: str) -> list[tuple[int, int]]:
@@ -112,7 +121,8 @@ def rewrite_gcode_feeds(
         if f_word is not None:
             modal_in = f_word[1]
         if n in moving:
-            want = _format(feeds[n], unit) if n in feeds else modal_in
+            like = f_word[1] if f_word is not None else modal_in
+            want = _format(feeds[n], unit, like) if n in feeds else modal_in
             assert want is not None  # a feed move has a feed
             if f_word is not None:
                 if float(want) != float(f_word[1]):
