@@ -319,3 +319,38 @@ print(json.dumps([one.as_dict(), two.as_dict()]))
     one, two = json.loads(out.stdout)
     assert len(one["hits"]) == 4 and any("double hit" in w for w in one["warnings"])
     assert one == two
+
+
+def _two_hit_free_decay(p, gap=4.0, fs=10_000.0, noise=0.01, seed=3):
+    """A record of two hits ``gap`` s apart, no hammer channel: the analytic impulse
+    response of the linear clamp, x = A exp(-sigma t) sin(omega_d t), twice, superposed
+    (the second hit arrives while the first still rings at exp(-sigma gap))."""
+    from magclamp.recordings import Recording
+
+    t = np.arange(int((2 * gap + 0.2) * fs)) / fs
+    sig, wd = p.zeta * p.omega_n, p.omega_d
+    a = np.zeros_like(t)
+    for t0 in (0.2, 0.2 + gap):
+        s = np.clip(t - t0, 0.0, None)
+        on = t >= t0
+        a += np.where(on, np.exp(-sig * s) * ((sig**2 - wd**2) * np.sin(wd * s)
+                                              - 2 * sig * wd * np.cos(wd * s)), 0.0)  # fmt: skip
+    a *= 0.01 / wd  # a 10 mm/s impulse velocity
+    a += noise * np.abs(a).max() * np.random.default_rng(seed).standard_normal(t.size)
+    return Recording(t, {"slave": a}, {"slave": "m/s^2"}, "two hits, analytic")
+
+
+def test_two_hits_without_hammer_each_found():
+    # issue 20, point 2: the demo's impact_5mm.tdms without --hammer fitted one decay over
+    # both hits: zeta 0.00105 for 0.00454. Oracle: the analytic impulse response's zeta
+    row = next(r for r in paper.TABLE1 if r.gap == pytest.approx(5e-3))
+    p = ClampParameters(mass=MASS, stiffness=row.stiffness, damping=row.damping)
+    rec = _two_hit_free_decay(p)
+    res = identify(rec, MASS, channel="slave")
+    assert len(res.hits) == 2
+    assert [h.impact.time for h in res.hits] == pytest.approx([0.2, 4.2], abs=2e-3)
+    assert res.zeta == pytest.approx(p.zeta, rel=0.03)
+    assert res.damping == pytest.approx(p.damping, rel=0.03)
+    assert res.r_squared > 0.95
+    # the second hit's record starts with the first still ringing: said, not hidden
+    assert any("still vibrating" in w for w in res.warnings)

@@ -203,13 +203,14 @@ def locate_impacts(
     *,
     pre_trigger: float = 0.05,
 ) -> list[Impact]:
-    """The hits of a recording: on the hammer channel, or the one spike of a free decay.
+    """The hits of a recording: on the hammer channel, or each ring-down onset of the response.
 
     Raises
     ------
     RecordingError
         No impact on the hammer channel, or (without one) no quiet lead-in before the
-        largest spike: then the recording is not an impact test.
+        largest spike: then the recording is not an impact test. Without a hammer channel
+        each ring-down onset is a hit (:func:`_response_onsets`).
     """
     t, fs, src = recording.t, recording.fs, recording.source
     if force is not None:
@@ -227,7 +228,51 @@ def locate_impacts(
             f"{src}: no impact found: before its largest spike the signal is not "
             f"quiet ({quiet:.0%} of the peak); is this an impact test? Give --hammer."
         )
-    return [Impact(lo, float(t[lo]), i + 1, float("nan"), float(t[i] - t[lo]))]
+    first = Impact(lo, float(t[lo]), i + 1, float("nan"), float(t[i] - t[lo]))
+    return _response_onsets(t, a0, first, pre_trigger)
+
+
+#: Without a hammer channel, a hit is where the response's envelope jumps by this factor
+#: above its largest value over the pre-trigger before (a free decay only falls) ...
+ONSET_JUMP = 3.0
+#: ... to at least this share of the record's largest spike.
+ONSET_SHARE = 0.2
+#: Hits closer than this (s) to the one before are one double hit, as on a hammer channel.
+MIN_SEPARATION = 0.5
+
+
+def _response_onsets(
+    t: NDArray[np.float64], a0: NDArray[np.float64], largest: Impact, pre_trigger: float
+) -> list[Impact]:
+    """Every ring-down onset of a free-decay record without a hammer channel.
+
+    The envelope (the largest ``|a|`` in blocks of a fifth of the pre-trigger) of a free
+    decay never grows; each block that jumps :data:`ONSET_JUMP` x above the blocks of the
+    pre-trigger before it, to :data:`ONSET_SHARE` of the largest spike, starts a hit.
+    """
+    fs = 1.0 / float(np.median(np.diff(t[: min(t.size, 1000)])))
+    blk = max(1, int(round(pre_trigger * fs / 5)))
+    nb = a0.size // blk
+    if nb < 2:
+        return [largest]
+    env = np.abs(a0[: nb * blk]).reshape(nb, blk).max(axis=1)
+    peak = float(env.max())
+    hits: list[Impact] = []
+    for j in range(nb):
+        before = float(env[max(0, j - 5) : j].max()) if j else 0.0
+        if env[j] < ONSET_SHARE * peak or env[j] <= ONSET_JUMP * before:
+            continue
+        seg = slice(j * blk, min(a0.size, (j + 2) * blk))
+        i = seg.start + int(np.argmax(np.abs(a0[seg])))
+        lo, _, _ = pulse_extent(a0, i, i + 1)
+        if hits and t[lo] - hits[-1].time < MIN_SEPARATION:
+            last = hits[-1]
+            if t[lo] - last.time > 2 * pre_trigger:  # a rebound inside its decay
+                hits[-1] = Impact(last.index, last.time, last.end_index, last.peak_force,
+                                  last.width, True, last.overload)  # fmt: skip
+            continue
+        hits.append(Impact(int(lo), float(t[lo]), i + 1, float("nan"), float(t[i] - t[lo])))
+    return hits or [largest]
 
 
 def hit_windows(

@@ -124,7 +124,7 @@ def read_recording(
     return fmt.reader(p, **kw)
 
 
-def write_recording(rec: Recording, path: Path) -> None:
+def write_recording(rec: Recording, path: Path | str) -> None:
     """Write a recording in the format of ``path``'s suffix, atomically.
 
     Parameters
@@ -134,6 +134,7 @@ def write_recording(rec: Recording, path: Path) -> None:
     path : Path or str
         Destination; its suffix chooses the format. Written atomically.
     """
+    path = Path(path)
     fmt = format_for(path)
     if fmt is None or fmt.writer is None:
         writable = ", ".join(s for f in FORMATS if f.writer for s in f.suffixes)
