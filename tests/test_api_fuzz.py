@@ -15,6 +15,7 @@ Run with ``--hypothesis-show-statistics`` to see the share of answers and refusa
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -33,7 +34,7 @@ from magclamp.planar import (
 )
 from magclamp.recordings import SUFFIXES, read_recording
 from magclamp.sweep import parse_spec
-from magclamp.toolpath import parse_gcode
+from magclamp.toolpath import optimize_feeds, parse_gcode, plan, rewrite_gcode_feeds
 from magclamp.units import parse_quantity
 
 FUZZ = settings(
@@ -237,6 +238,84 @@ def test_any_gcode_is_a_toolpath_or_refused_naming_the_line(lines):
         return
     event("parsed")
     assert math.isfinite(tp.length) and tp.length >= 0
+
+
+comment = st.sampled_from(["", " (F99 in a comment)", " ; F5 after a semicolon", " (cut)"])
+
+
+@FUZZ
+@given(
+    st.lists(st.tuples(gcode_word.filter(lambda w: w[0] != "F"), comment), max_size=10),
+    st.lists(st.floats(1e-4, 1.0), min_size=10, max_size=10),
+    st.sampled_from(["\n", "\r\n"]),
+)
+def test_rewritten_feeds_change_only_f_words_and_read_back(lines, feeds, eol):
+    # any program the reader takes: the rewrite's only change is F words, and every feed
+    # line reads back at its new feed (rounded down to 1 mm/min)
+    import re
+
+    body = ["G21 G90 F1000", *(w + c for w, c in lines)]
+    text = eol.join(body) + eol
+    try:
+        tp = parse_gcode(text, source="fuzz.nc")
+    except InputError:
+        return
+    moving = sorted({m.line for m in tp if m.feed is not None})
+    new = {n: f for n, f in zip(moving, feeds, strict=False)}
+    out = rewrite_gcode_feeds(text, new)
+    strip = re.compile(r"\s*F\s*[-+]?(?:\d+\.?\d*|\.\d+)(?![^(]*\))", re.IGNORECASE)
+
+    def code_only(t: str) -> list[str]:
+        return [strip.sub("", ln.split(";")[0]) + ";" + ln.partition(";")[2]
+                for ln in t.splitlines(keepends=True)]  # fmt: skip
+
+    assert code_only(out) == code_only(text)
+    back = {m.line: m.feed for m in parse_gcode(out, source="fuzz.nc")}
+    for n, f in new.items():
+        want = math.floor(f * 60e3 + 1e-9) / 60e3
+        if want > 0:
+            assert back[n] == pytest.approx(want, abs=1e-12)
+
+
+law_value = st.one_of(any_float, st.floats(1e-3, 1e3))
+
+
+@FUZZ
+@given(law_value, law_value, st.sampled_from(["exact", "junction", "blend", "round"]),
+       law_value, st.one_of(st.none(), law_value))  # fmt: skip
+def test_the_time_law_answers_within_its_limits_or_refuses(accel, fs, corner, jd, jerk):
+    tp = parse_gcode("G21 G90\nG1 X10 F600\nG3 X20 Y10 I0 J10\nG1 Y20\nG1 X0 F1200\n")
+    try:
+        tr = plan(tp, acceleration=accel, fs=fs, corner=corner, junction_deviation=jd,
+                  jerk=jerk)  # fmt: skip
+    except MagclampError as exc:
+        event("refused")
+        assert "\n" not in str(exc)
+        return
+    event("planned")
+    assert np.isfinite(tr.pose).all() and np.all(np.diff(tr.t) > 0)
+    assert tr.speed.max() <= 1200 / 60e3 * (1 + 1e-9)
+
+
+@functools.cache
+def _clamp() -> PlanarParameters:
+    return PlanarParameters.for_panel(2.54e-3)[0]
+
+
+@FUZZ
+@given(any_float, any_float, st.one_of(st.none(), any_float))
+def test_optimize_arguments_are_checked_before_any_work(tolerance, margin, max_feed):
+    tp = parse_gcode("G21 G90\nG1 X10 F600\n")
+    params = _clamp()
+    ok = (
+        math.isfinite(tolerance) and tolerance > 0 and math.isfinite(margin)
+        and 0 <= margin < 0.5
+        and (max_feed is None or (math.isfinite(max_feed) and max_feed > 0))
+    )  # fmt: skip
+    assume(not ok)  # a valid call runs the search: the optimize tests cover it
+    with pytest.raises(MagclampError) as exc:
+        optimize_feeds(tp, params, tolerance, margin=margin, max_feed=max_feed)
+    assert "\n" not in str(exc.value)
 
 
 VALID_SPEC = {

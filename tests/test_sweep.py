@@ -198,6 +198,8 @@ stiffness = {{ dist = "lognormal", median = "14967N/m", sigma = 0.05 }}
         (("damping = 0.909", "dampng = 0.909"), r"\[clamp\] dampng: unknown key"),
         (('stiffness = "14967N/m"', 'stiffness = "14967N"'), r"\[clamp\] stiffness"),
         (("num = 4", "num = 0"), r"\[sweep\] friction_force: num"),
+        # issue 21, point 10: refused before the axis is built (1e10 floats are 80 GB)
+        (("num = 4", "num = 10000000000"), r"friction_force: num 1e\+10 exceeds"),
         (
             ('frequency = ["2Hz", "5Hz", "20Hz"]', "frequency = []"),
             r"\[sweep\] frequency: an empty",
@@ -213,12 +215,21 @@ def test_bad_specs_fail_naming_the_key(edit, match):
         parse_spec(SPEC.replace(*edit))
 
 
-def test_negative_sample_count_fails_naming_the_key():
+@pytest.mark.parametrize(
+    ("n", "match"),
+    [
+        ("-3", r"\[random\] n: the number"),
+        ("1e9", r"\[random\] n: the number"),  # TOML's float, not a count
+        # issue 21, point 10: 1e9 samples were drawn (7.8 GB) before the count was checked
+        ("1000000000", r"\[random\] n: 1e\+09 samples exceed"),
+    ],
+)
+def test_bad_sample_counts_fail_naming_the_key(n, match):
     bad = (
         SPEC.split("[sweep]")[0]
-        + '[random]\nn = -3\nfriction_force = { dist = "uniform", low = 1, high = 2 }\n'
+        + f'[random]\nn = {n}\nfriction_force = {{ dist = "uniform", low = 1, high = 2 }}\n'
     )
-    with pytest.raises(InputError, match=r"\[random\] n"):
+    with pytest.raises(InputError, match=match):
         parse_spec(bad)
 
 

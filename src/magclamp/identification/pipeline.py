@@ -251,7 +251,7 @@ def _response_onsets(
     pre-trigger before it, to :data:`ONSET_SHARE` of the largest spike, starts a hit.
     """
     fs = 1.0 / float(np.median(np.diff(t[: min(t.size, 1000)])))
-    blk = max(1, int(round(pre_trigger * fs / 5)))
+    blk = max(1, round(pre_trigger * fs / 5))
     nb = a0.size // blk
     if nb < 2:
         return [largest]

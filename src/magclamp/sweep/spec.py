@@ -210,6 +210,8 @@ def _axis(key: str, v: Any) -> NDArray[np.float64]:
         num = v["num"]
         if isinstance(num, bool) or not isinstance(num, int) or num < 1:
             raise InputError(f"{name}: num must be a whole number >= 1; got {num!r}.")
+        if num > MAX_CASES:  # before the axis is built
+            raise InputError(f"{name}: num {num:.3g} exceeds {MAX_CASES:.3g} cases.")
         a, b = _value("sweep", key, v["start"]), _value("sweep", key, v["stop"])
         if v.get("log", False):
             if a <= 0 or b <= 0:
@@ -238,6 +240,8 @@ def _random(table: dict[str, Any]) -> dict[str, NDArray[np.float64]]:
         raise InputError(
             f"[random] n: the number of samples must be a whole number >= 1; got {n!r}."
         )
+    if n > MAX_CASES:  # before drawing: 1e9 samples of a few keys are gigabytes
+        raise InputError(f"[random] n: {n:.3g} samples exceed {MAX_CASES:.3g} cases.")
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise InputError(f"[random] seed: a whole number >= 0; got {seed!r}.")
     if method not in METHODS:

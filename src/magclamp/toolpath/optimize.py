@@ -556,11 +556,11 @@ def optimize_feeds(
     --------
     >>> from magclamp.planar import PlanarParameters
     >>> from magclamp.toolpath import optimize_feeds, parse_gcode
-    >>> prog = parse_gcode("G21 G90\nG1 X40 F3000\\nG1 Y2\\nG1 X0\\nG1 Y0")
+    >>> prog = parse_gcode("G21 G90\nG1 X40 F3000\nG1 Y2\nG1 X0\nG1 Y0")
     >>> params, _ = PlanarParameters.for_panel(2.54e-3)
-    >>> r = optimize_feeds(prog, params, params.dead_band + 0.3e-3)  # doctest: +SKIP
-    >>> r.verdict, r.max_error <= r.tolerance  # doctest: +SKIP
-    ('follows', True)
+    >>> r = optimize_feeds(prog, params, params.dead_band + 0.3e-3)
+    >>> r.verdict, r.max_error <= r.tolerance, r.speedup >= 1.0
+    ('follows', True, True)
     """
     from .follow import _direction_1d
 

@@ -51,6 +51,8 @@ NEAR_TANGENT = 1e-3
 #: limit in one sample (its speed is capped to keep it so).
 KINK_SHARE = 0.05
 _SQRT_HALF = math.sqrt(0.5)
+#: Longest motion a program may take, s (eleven days: beyond it the units are wrong).
+MAX_DURATION = 1e6
 
 
 @dataclass(frozen=True)
@@ -420,7 +422,23 @@ def _sample(
     durations = np.array([sum(d for d, _, _ in segs) for segs in profiles])
     starts = np.r_[0.0, np.cumsum(durations)]
     total = float(starts[-1])
-    n = math.ceil((total + settle) * fs - 1e-9) + 1  # the last sample at or after the end
+    if not total <= MAX_DURATION:  # a denormal acceleration or feed: centuries of motion
+        raise InputError(
+            f"{path.source}: the time law gives {total:.3g} s of motion, more than "
+            f"{MAX_DURATION:.3g} s; check the acceleration, the jerk and the feeds."
+        )
+    n_float = (total + settle) * fs
+    if not n_float <= MAX_SAMPLES:
+        raise InputError(
+            f"{path.source}: {total:.4g} s of motion at {fs:g} Hz is {n_float:.3g} samples, "
+            f"more than {MAX_SAMPLES:.3g}; lower the sample rate or shorten the program."
+        )
+    n = math.ceil(n_float - 1e-9) + 1  # the last sample at or after the end
+    if n < 3:
+        raise InputError(
+            f"{path.source}: {total:.4g} s of motion at {fs:g} Hz gives {n} samples; "
+            "raise the sample rate."
+        )
     if n > MAX_SAMPLES:
         raise InputError(
             f"{path.source}: {total:.4g} s of motion at {fs:g} Hz is {n:.3g} samples, more "
