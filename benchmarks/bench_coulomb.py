@@ -133,7 +133,7 @@ def part1():
 
 
 def part1b():
-    from magclamp.slave._reference import simulate_reference
+    from magclamp.slave.reference import simulate_reference
 
     dur = 1.0
     t = np.arange(round(dur * 10_000) + 1) / 10_000.0

@@ -57,7 +57,7 @@ def why_pocket(prog, r, params, tol) -> None:
 
 def main() -> None:
     params, _ = PlanarParameters.for_panel(2.54e-3)
-    tol = params.dead_band + 0.3e-3
+    tol = params.static_dead_band + 0.3e-3
     run("bracket.nc", "fanuc", params, tol)  # compiles the kernels first
     t0 = time.perf_counter()
     run("bracket.nc", "fanuc", params, tol)

@@ -36,7 +36,8 @@ def main() -> list[dict[str, object]]:
         d = r.summary()
         mf = d["max_feed"]
         print(
-            f"{panel * 1e3:5.2f}mm {d['dead_band'] * 1e3:8.3f}mm {d['max_error'] * 1e3:8.3f}mm "
+            f"{panel * 1e3:5.2f}mm {d['static_dead_band'] * 1e3:8.3f}mm "
+            f"{d['max_error'] * 1e3:8.3f}mm "
             f"{d['max_error_at']['line']:>8} {d['residual_offset'] * 1e3:7.3f}mm "
             f"{'-' if mf is None else f'{mf * 60e3:.0f} mm/min':>13}  {d['verdict']}"
         )

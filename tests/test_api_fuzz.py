@@ -543,3 +543,19 @@ def test_limit_surface_functions_answer_finitely_or_refuse(rows, contact, fn):
 def test_library_calls_are_validated(call, match):
     with pytest.raises(MagclampError, match=match):
         call()
+
+
+@pytest.mark.parametrize(
+    ("text", "kind", "si"),
+    [
+        # issue 22: g is standard gravity wherever an acceleration is read (CGPM 1901:
+        # 9.80665 m/s^2), and a mass keeps its gram
+        ("0.2g", "acceleration", 0.2 * 9.80665),
+        ("2 g", "acceleration", 2 * 9.80665),
+        ("50g/s", "jerk", 50 * 9.80665),
+        ("670g", "mass", 0.67),
+        ("2kg", "mass", 2.0),
+    ],
+)
+def test_g_is_gravity_for_accelerations_and_a_gram_for_masses(text, kind, si):
+    assert parse_quantity(text, kind, "--x") == pytest.approx(si, rel=1e-12)

@@ -159,3 +159,89 @@ def test_import_magclamp_reaches_every_subpackage_lazily():
         "magclamp.simulate; from magclamp import ClampParameters"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def _raised_strings(tree: ast.AST) -> list[tuple[int, str]]:
+    """(line, text) of the string literals inside ``raise`` statements and warnings."""
+    out = []
+    for node in ast.walk(tree):
+        call = node.exc if isinstance(node, ast.Raise) else node
+        if isinstance(node, ast.Raise) or (
+            isinstance(node, ast.Call)
+            and getattr(node.func, "attr", getattr(node.func, "id", "")) == "warn"
+        ):
+            for sub in ast.walk(call) if call is not None else []:
+                if isinstance(sub, ast.Constant) and isinstance(sub.value, str):
+                    out.append((sub.lineno, sub.value))
+    return out
+
+
+def test_library_errors_speak_of_parameters_not_flags():
+    # issue 22: a Python user was told to pass --mode, --fs ...; the library names its
+    # parameters (in backticks) and the command line maps them to its flags (cli.FLAGS)
+    import re
+
+    flag = re.compile(r"(?<![\w-])--[a-z][a-z-]+")
+    found = []
+    for path in SRC.rglob("*.py"):
+        if "cli" in path.relative_to(SRC).parts:
+            continue
+        for line, text in _raised_strings(ast.parse(path.read_text())):
+            if flag.search(text):
+                found.append(f"{path.relative_to(SRC)}:{line}: {text!r}")
+    assert not found, "\n".join(found)
+
+
+def test_the_command_line_shows_its_flags_for_library_parameters():
+    from magclamp.cli import FLAGS, in_flags
+
+    assert in_flags("give the sample rate (`fs`).") == "give the sample rate (--fs)."
+    assert (
+        in_flags("`static_friction_force` must be >= 0") == "`static_friction_force` must be >= 0"
+    )
+    assert all(v == "--" + k.replace("_", "-") for k, v in FLAGS.items())
+
+
+#: Private modules of the ground floor that every unit may use (its checker, lazy names).
+SHARED_PRIVATE = ("_validation", "_lazy")
+
+
+def private_imports(module: str, source: str, is_package: bool = False) -> list[str]:
+    """Imports by ``module`` of another unit's private module or name (``unit._name``)."""
+    own = _unit(module)
+    pkg = module.split(".") if is_package else module.split(".")[:-1]
+    bad = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = pkg[: len(pkg) - node.level + 1]
+                stem = ".".join(base + ([node.module] if node.module else []))
+            else:
+                stem = node.module or ""
+            names = [stem] + [f"{stem}.{a.name}" for a in node.names]
+        elif isinstance(node, ast.Import):
+            names = [a.name for a in node.names]
+        else:
+            continue
+        for name in names:
+            parts = name.split(".")
+            if len(parts) < 3 or parts[0] != "magclamp" or parts[1] in (own, *SHARED_PRIVATE):
+                continue
+            if any(p.startswith("_") and not p.startswith("__") for p in parts[2:]):
+                bad.append(f"{module}:{node.lineno} imports {name}")
+    return sorted(set(bad))
+
+
+@pytest.mark.parametrize("module,path,is_pkg", _modules(), ids=lambda v: str(v))
+def test_no_unit_imports_another_units_private_module(module, path, is_pkg):
+    # issue 22: planar/wrench.py reached into magnets._pair, synth into slave._reference
+    if _unit(module) is None:
+        return
+    assert private_imports(module, path.read_text(encoding="utf-8"), is_pkg) == []
+
+
+def test_the_private_rule_catches_a_reach_into_another_unit():
+    assert private_imports("magclamp.planar.fake", "from ..magnets._pair import f\n")
+    assert private_imports("magclamp.planar.fake", "from ..magnets import forces\n") == []
+    assert private_imports("magclamp.planar.fake", "from ._kernels import k\n") == []
+    assert private_imports("magclamp.planar.fake", "from .._validation import c\n") == []

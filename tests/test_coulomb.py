@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from magclamp import ClampParameters, simulate, simulate_batch
-from magclamp.slave._reference import simulate_reference
+from magclamp.slave.reference import simulate_reference
 
 
 def _compare(p, t, u):

@@ -39,7 +39,7 @@ def test_will_it_follow_pocket(capsys):
         if r["max_feed"] is not None:
             assert r["max_feed"] > 0
     # thicker panels: weaker magnets, a wider dead band and a larger error
-    assert [r["dead_band"] for r in rows] == sorted(r["dead_band"] for r in rows)
+    assert [r["static_dead_band"] for r in rows] == sorted(r["static_dead_band"] for r in rows)
     assert rows[-1]["max_error"] > rows[0]["max_error"]
 
 

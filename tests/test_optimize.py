@@ -45,7 +45,7 @@ def clamp() -> PlanarParameters:
 @pytest.fixture(scope="module")
 def bracket(clamp: PlanarParameters):
     prog = read_gcode(BRACKET, dialect="fanuc")
-    return prog, optimize_feeds(prog, clamp, clamp.dead_band + 0.3e-3)
+    return prog, optimize_feeds(prog, clamp, clamp.static_dead_band + 0.3e-3)
 
 
 _CODE_F = re.compile(r"\s*F\s*[-+]?(?:\d+\.?\d*|\.\d+)", re.IGNORECASE)
@@ -64,7 +64,7 @@ def _without_f(text: str) -> list[str]:
 
 def test_bracket_speedup_and_verified_whole(bracket, clamp, tmp_path):
     prog, r = bracket
-    tol = clamp.dead_band + 0.3e-3
+    tol = clamp.static_dead_band + 0.3e-3
     assert r.verdict == "follows" and r.converged
     # the issue's bar: 1.25 x the uniform max_feed program
     assert r.speedup >= 1.25, r.summary()
@@ -128,7 +128,7 @@ def test_pocket_never_slower_and_why(clamp):
     the start from it sets the error; raising any one line by half breaks the tolerance on
     most of them, so the speed-up stays small (the benchmark prints this)."""
     prog = read_gcode(POCKET)
-    tol = clamp.dead_band + 0.3e-3
+    tol = clamp.static_dead_band + 0.3e-3
     r = optimize_feeds(prog, clamp, tol)
     assert r.verdict == "follows"
     assert r.speedup >= 1.0
@@ -139,20 +139,20 @@ def test_pocket_never_slower_and_why(clamp):
 
 def test_dead_band_refused_and_best_effort(clamp):
     prog = parse_gcode("G21 G90\nG1 X40 F3000\nG1 Y10\nG1 X0\n")
-    r = optimize_feeds(prog, clamp, 0.5 * clamp.dead_band)
+    r = optimize_feeds(prog, clamp, 0.5 * clamp.static_dead_band)
     assert r.verdict == "cannot follow" and r.optimised is None
     assert set(r.limited_by) >= {"dead_band"} and r.limited_by["dead_band"] == 3
     assert "dead band" in r.notes[-1]
-    b = optimize_feeds(prog, clamp, 0.5 * clamp.dead_band, best_effort=True)
+    b = optimize_feeds(prog, clamp, 0.5 * clamp.static_dead_band, best_effort=True)
     assert b.optimised is not None
     assert any("best effort" in n for n in b.notes)
-    assert b.target > clamp.dead_band
+    assert b.target > clamp.static_dead_band
     assert follow(b.optimised, clamp, rapid=b.rapid).max_error <= b.target
 
 
 def test_margin_holds_at_every_corner(clamp):
     prog = parse_gcode("G21 G90\nG1 X30 F3000\nG3 X40 Y10 I0 J10\nG1 Y40\n")
-    tol = clamp.dead_band * 1.05 + 0.3e-3
+    tol = clamp.static_dead_band * 1.05 + 0.3e-3
     r = optimize_feeds(prog, clamp, tol, margin=0.1)
     assert r.verdict == "follows"
     checked = 0

@@ -19,7 +19,7 @@ from magclamp.planar import PlanarParameters, simulate_planar
 from magclamp.planar import _kernels as K
 from magclamp.planar import _limit as L
 from magclamp.planar import simulation as S
-from magclamp.slave._reference import simulate_reference
+from magclamp.slave.reference import simulate_reference
 
 # the paper's clamp at the 5 mm gap (physics notes, section 2) with a 40 mm pad
 M, KR, C, FK = 0.67, 14967.0, 0.909, 11.3

@@ -184,7 +184,7 @@ def test_phase_exact_is_the_first_harmonic_of_the_exact_response():
     # from rest on a stick-slip orbit (each stop forgets the start), the fundamental of its
     # last two cycles by least squares
     from magclamp import ClampParameters
-    from magclamp.slave._reference import simulate_reference
+    from magclamp.slave.reference import simulate_reference
 
     p = ClampParameters(mass=0.67, stiffness=14967.0, damping=0.909, friction_force=11.3)
     y, f = 5e-3, 5.0

@@ -18,7 +18,7 @@ from magclamp.validation import validate
 
 @pytest.fixture(scope="module", params=[5.04e-3, 7.55e-3], ids=["5.04mm", "7.55mm"])
 def hand(request):
-    # the slave moved by the independent solve_ivp integrator (slave/_reference.py), not
+    # the slave moved by the independent solve_ivp integrator (slave/reference.py), not
     # by the kernel that validate() scores: evidence that does not come from the code it
     # checks (the two agree to 1e-14 of the acceleration on these recordings anyway)
     p = paper_gap_parameters(request.param).params

@@ -25,7 +25,7 @@ from magclamp.toolpath import optimize_feeds, read_gcode, rewrite_gcode_feeds
 bracket = Path(magclamp.__file__).parents[2] / "examples" / "bracket.nc"  # the repository's
 program = read_gcode(bracket, dialect="fanuc")
 params, _ = PlanarParameters.for_panel(2.54e-3)
-tolerance = params.dead_band + 0.3e-3
+tolerance = params.static_dead_band + 0.3e-3
 res = optimize_feeds(program, params, tolerance)
 print(res.summary())
 

@@ -109,8 +109,16 @@ class ClampParameters:
 
     @property
     def dead_band(self) -> float:
-        """Largest static lag ``F_k / K`` in m: the slave stays put within it."""
+        """``F_k / K`` in m: the lag of quasi-static sliding (:ref:`glossary <dead-band>`)."""
         return self.friction_force / self.stiffness
+
+    @property
+    def static_dead_band(self) -> float:
+        """``F_s / K`` in m: the offset static friction holds (:ref:`glossary <dead-band>`).
+
+        A slave at rest may stay anywhere within it, so no tolerance below it can be met.
+        """
+        return self.static_friction / self.stiffness
 
     @property
     def breakaway_amplitude(self) -> float:
@@ -139,5 +147,6 @@ class ClampParameters:
             "zeta": self.zeta,
             "omega_d": self.omega_d,
             "dead_band": self.dead_band,
+            "static_dead_band": self.static_dead_band,
             "breakaway_amplitude": self.breakaway_amplitude,
         }

@@ -60,7 +60,7 @@ def _slave_motion(
     if integrator == "kernel":
         res = simulate(params, t, r1, "coulomb", force=force)
         return res.r2, res.acceleration(v1, force)
-    from .slave._reference import simulate_reference
+    from .slave.reference import simulate_reference
 
     ref = simulate_reference(params, t, r1, rtol=1e-10, atol=1e-13, force=force)
     assert ref.modes is not None

@@ -9,7 +9,7 @@ from typing import Any
 
 from .errors import InputError
 
-__all__ = ["parse_quantity"]
+__all__ = ["GRAVITY_KINDS", "as_gravity", "parse_quantity", "registry"]
 
 #: SI unit of each kind of quantity the command line takes, as pint understands it.
 SI_UNITS = {
@@ -37,6 +37,25 @@ _NUMBER_FIRST = re.compile(r"^[-+]?(\d|\.\d)")
 #: Powers that would make pint compute for ever (``9**9**9``) or overflow.
 _POWERS = re.compile(r"(\*\*|\^)[^*^]*(\*\*|\^)|(\*\*|\^)\s*\(?\s*[-+]?\d{3,}")
 _ANGLES = ("radian", "revolution", "degree", "turn", "cycle", "revolutions_per_minute")
+#: ``g`` alone (not ``kg``, ``gf`` or ``g0``): standard gravity where an acceleration is read.
+_BARE_G = re.compile(r"(?<![A-Za-z_])g(?![A-Za-z_0-9])")
+#: Kinds in which a bare ``g`` is standard gravity (9.80665 m/s^2), never the gram.
+GRAVITY_KINDS = ("acceleration", "jerk")
+
+
+def as_gravity(text: str) -> str:
+    """``text`` with each bare ``g`` written as pint's standard gravity ``g_0``.
+
+    The one place where ``g`` becomes gravity: accelerations on the command line
+    (``--accel 0.2g``), sensitivities (``10mV/g``) and unit labels of recordings
+    (``slave [g]``). A mass keeps its gram (``--mass 670g``).
+
+    Examples
+    --------
+    >>> as_gravity("10mV/g"), as_gravity("0.2 g"), as_gravity("2kg")
+    ('10mV/g_0', '0.2 g_0', '2kg')
+    """
+    return _BARE_G.sub("g_0", text)
 
 
 def unit_text(text: str, name: str) -> str:
@@ -69,7 +88,7 @@ def _is_angular(q: Any) -> bool:
 
 
 @functools.cache
-def _registry() -> Any:
+def registry() -> Any:
     """The one unit registry, its parsed definitions cached on disk by pint itself.
 
     Parsing pint's definitions costs 0.6 s a process (most of a one-line command); with
@@ -122,6 +141,8 @@ def parse_quantity(
     """
     unit = SI_UNITS[kind]
     s = str(text).strip()
+    if kind in GRAVITY_KINDS:
+        s = as_gravity(s)
     what = kind.replace("_", " ")
     if "," in s:
         raise InputError(f"{name}: {s!r} has a comma; write a decimal point (2.54mm, not 2,54mm).")
@@ -141,7 +162,7 @@ def parse_quantity(
     if value is None:
         import pint
 
-        ureg = _registry()
+        ureg = registry()
         try:
             q = ureg.Quantity(s)
             if kind == "frequency" and _is_angular(q):

@@ -192,7 +192,7 @@ def fit_parameters(
     """
     bad = [w for w in which if w not in FITTABLE]
     if bad or not which:
-        raise InputError(f"--fit takes {', '.join(FITTABLE)}; got {', '.join(which) or 'none'}.")
+        raise InputError(f"`fit` takes {', '.join(FITTABLE)}; got {', '.join(which) or 'none'}.")
     ratio = params.static_friction / params.friction_force if params.friction_force > 0 else 1.0
     x0 = np.array(
         [

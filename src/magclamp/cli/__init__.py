@@ -35,8 +35,32 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+#: Library parameters that messages name (in backticks) and the command-line flag of each:
+#: the library speaks of its parameters, the command line of its options.
+FLAGS = {
+    "band": "--band",
+    "channel": "--channel",
+    "corner": "--corner",
+    "fit": "--fit",
+    "fs": "--fs",
+    "hammer": "--hammer",
+    "method": "--method",
+    "mode": "--mode",
+    "resume": "--resume",
+    "scheduler": "--scheduler",
+    "time": "--time",
+}
+
+
+def in_flags(text: str) -> str:
+    """``text`` with each library parameter of :data:`FLAGS` in backticks as its flag."""
+    for name, flag in FLAGS.items():
+        text = text.replace(f"`{name}`", flag)
+    return text
+
+
 def _one_line_warning(message, category, filename, lineno, file=None, line=None):  # type: ignore[no-untyped-def]
-    print(f"warning: {str(message).splitlines()[0]}", file=sys.stderr)
+    print(f"warning: {in_flags(str(message).splitlines()[0])}", file=sys.stderr)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -81,7 +105,7 @@ def _main(args_list: list[str], debug: bool) -> int:
     except (UsageError, MagclampError, InputError) as exc:
         if debug:
             raise
-        msg = str(exc).replace("\n", " ")
+        msg = in_flags(str(exc).replace("\n", " "))
         print(f"error: {msg}", file=sys.stderr)
         return EXIT_USAGE
     except Exception as exc:
@@ -92,6 +116,8 @@ def _main(args_list: list[str], debug: bool) -> int:
             file=sys.stderr,
         )
         return EXIT_INTERNAL
+    if not getattr(args, "json", False):
+        out = in_flags(out)
     try:
         print(out)
         sys.stdout.flush()

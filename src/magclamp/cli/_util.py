@@ -248,7 +248,14 @@ def check_outputs(a: argparse.Namespace) -> None:
 
 #: The fields a parameter file gives the clamp (SI), and what it may carry derived from them.
 PARAM_FIELDS = ("mass", "stiffness", "damping", "friction_force", "static_friction_force")
-DERIVED_FIELDS = ("omega_n", "zeta", "omega_d", "dead_band", "breakaway_amplitude")
+DERIVED_FIELDS = (
+    "omega_n",
+    "zeta",
+    "omega_d",
+    "dead_band",
+    "static_dead_band",
+    "breakaway_amplitude",
+)
 
 
 def read_params_json(path: str) -> dict[str, float]:

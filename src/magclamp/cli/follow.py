@@ -129,7 +129,7 @@ def cmd_follow(a: argparse.Namespace) -> str:
         ("max rotation", math.degrees(d["max_rotation"]), "deg"),
         ("stick fraction", d["stick_fraction"], ""),
         ("lost coupling", d["lost_coupling"], ""),
-        ("dead band mu_s N/K", d["dead_band"] * mm, "mm"),
+        ("static dead band mu_s N/K", d["static_dead_band"] * mm, "mm"),
     ]
     if tol is not None:
         mf = d["max_feed"]

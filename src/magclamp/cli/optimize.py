@@ -129,7 +129,7 @@ def _text(d: dict[str, Any], a: argparse.Namespace) -> str:
     rows: list[tuple[str, Any, str]] = [
         ("verdict", d["verdict"], ""),
         ("tolerance", d["tolerance"] * mm, "mm"),
-        ("dead band mu_s N/K", d["dead_band"] * mm, "mm"),
+        ("static dead band mu_s N/K", d["static_dead_band"] * mm, "mm"),
     ]
     if d["cycle_time"] is not None:
         rows += [

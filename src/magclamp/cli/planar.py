@@ -239,7 +239,7 @@ def cmd_simulate_planar(a: argparse.Namespace) -> str:
         ("residual offset", summ["residual_offset"] * mm, "mm"),
         ("stick fraction", summ["stick_fraction"], ""),
         ("lost coupling", summ["lost_coupling"], ""),
-        ("dead band mu_s N/K", params.dead_band * mm, "mm"),
+        ("static dead band mu_s N/K", params.static_dead_band * mm, "mm"),
         (
             "pull-out offset",
             None if params.pull_out_offset is None else params.pull_out_offset * mm,

@@ -204,7 +204,7 @@ def hilbert(
     if sel.size < 32 or cycles < 3:
         raise RecordingError(
             f"the decay is too short for a Hilbert envelope ({cycles:.1f} cycles above a "
-            "tenth of its peak; it needs 3): a frictional stop? Use --method auto."
+            "tenth of its peak; it needs 3): a frictional stop? Use `method` auto."
         )
     (slope, _), cs = np.polyfit(t[sel], np.log(env[sel]), 1, cov=True)
     (wd, _), cw = np.polyfit(t[sel], ph[sel], 1, cov=True)
@@ -212,7 +212,7 @@ def hilbert(
         raise RecordingError(
             f"the Hilbert phase turns at {wd / (2 * math.pi):.4g} Hz, outside the band "
             f"around the spectrum's peak at {f0:.4g} Hz: the signal is not one decaying "
-            "sinusoid. Use --method auto."
+            "sinusoid. Use `method` auto."
         )
     # the samples are correlated over about one period: inflate the variances
     corr = (f0 * (t[1] - t[0])) ** -1
@@ -350,7 +350,7 @@ def frf(
     ``H(omega) = -omega^2 / (m_modal (omega_n^2 - omega^2 + 2 i zeta omega_n omega))``.
     """
     if force is None:
-        raise RecordingError("the FRF method needs the hammer channel (--hammer).")
+        raise RecordingError("the FRF method needs the hammer channel (`hammer`).")
     tt = t - t[0]
     tau = tt[-1] / math.log(100.0)
     w = np.exp(-tt / tau)

@@ -220,7 +220,7 @@ def choose_mode(
     if band is not None:
         lo, hi = max(lo, band[0]), min(hi, band[1])
     asked = mode is not None or band is not None
-    how = "asked for" if asked else "the lowest; --mode or --band chooses another"
+    how = "asked for" if asked else "the lowest; `mode` or `band` chooses another"
     note = (
         f"{len(modes)} modes, at "
         + ", ".join(f"{f:.0f}" for f in freqs)

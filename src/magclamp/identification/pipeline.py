@@ -226,7 +226,7 @@ def locate_impacts(
     if quiet > 0.1:
         raise RecordingError(
             f"{src}: no impact found: before its largest spike the signal is not "
-            f"quiet ({quiet:.0%} of the peak); is this an impact test? Give --hammer."
+            f"quiet ({quiet:.0%} of the peak); is this an impact test? Give the `hammer` channel."
         )
     first = Impact(lo, float(t[lo]), i + 1, float("nan"), float(t[i] - t[lo]))
     return _response_onsets(t, a0, first, pre_trigger)
@@ -544,7 +544,7 @@ def identify(
             raise RecordingError(
                 f"{rec.source}: the fit of the mode isolated in {within[0]:.0f}-"
                 f"{within[1]:.0f} Hz landed at {f:.0f} Hz, outside it: that mode's decay is "
-                "too weak or too short to identify; choose another with --mode or --band."
+                "too weak or too short to identify; choose another with `mode` or `band`."
             )
         return res
 
@@ -617,7 +617,7 @@ def identify(
     if res.zeta < 0:
         raise RecordingError(
             f"{rec.source}: the fitted decay grows (zeta = {res.zeta:.3g}): no damping can "
-            "be identified from it; choose the mode with --mode or --band."
+            "be identified from it; choose the mode with `mode` or `band`."
         )
     if res.omega_n / (2 * math.pi) > 0.45 * rec.fs:
         raise RecordingError(
@@ -722,5 +722,5 @@ def _name_other_modes(res: IdentificationResult, modes: tuple[Mode, ...], where:
         res.warnings.append(
             f"the {where} has other peaks, at "
             + ", ".join(f"{x:.0f}" for x in others)
-            + f" Hz; this fit is of the mode at {f:.0f} Hz (--mode N or --band picks another)."
+            + f" Hz; this fit is of the mode at {f:.0f} Hz (`mode` N or `band` picks another)."
         )

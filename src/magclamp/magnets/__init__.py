@@ -1,11 +1,14 @@
 """Magnetics of the clamp: cylinder-pair integrals, layouts, forces and calibration.
 
 ``magclamp.magnets.CylinderMagnet``, ``MagnetLayout`` and ``magnet_forces`` are the names
-users script against; the pure pair integrals live in :mod:`magclamp.magnets._pair`.
+users script against; the pure pair integrals live in :mod:`magclamp.magnets._pair`, and
+:func:`pair_profiles` (one pair's force table along many axis distances) is the public
+table the planar wrench builds on.
 """
 
 from __future__ import annotations
 
+from ._pair import pair_profiles
 from .calibration import (
     GapParameters,
     MagnetCalibration,
@@ -27,5 +30,6 @@ __all__ = [
     "calibrate_magnets",
     "gap_parameters",
     "magnet_forces",
+    "pair_profiles",
     "paper_gap_parameters",
 ]

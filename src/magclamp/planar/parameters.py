@@ -289,6 +289,7 @@ class PlanarParameters:
             "gravity": list(self.gravity),
             "coupling": self.coupling,
             "dead_band": self.dead_band,
+            "static_dead_band": self.static_dead_band,
             "pull_out_offset": self.pull_out_offset,
             "skip_angle": self.skip_angle,
             "wrench": "linear" if self.magnets is None else "nonlinear",
@@ -354,7 +355,15 @@ class PlanarParameters:
 
     @property
     def dead_band(self) -> float:
-        """``mu_s N / K``: the offset static friction can hold against the magnets, m."""
+        """``mu_k N / K`` in m: the lag of quasi-static sliding (:ref:`glossary <dead-band>`)."""
+        return self.friction_force / self.stiffness
+
+    @property
+    def static_dead_band(self) -> float:
+        """``mu_s N / K`` in m: the offset static friction holds (:ref:`glossary <dead-band>`).
+
+        A slave at rest may stay anywhere within it, so no tolerance below it can be met.
+        """
         return self.static_friction / self.stiffness
 
     @classmethod

@@ -22,8 +22,7 @@ from scipy import optimize
 
 from .._validation import check_scalar
 from ..errors import InputError
-from ..magnets import MagnetLayout
-from ..magnets._pair import pair_profiles
+from ..magnets import MagnetLayout, pair_profiles
 from ..magnets.layout import MU0
 from . import _magnet_kernels
 

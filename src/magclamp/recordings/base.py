@@ -7,7 +7,6 @@ them); a reader builds its channels and hands them to :func:`checked`.
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -81,7 +80,7 @@ class Recording:
         if name is None:
             if len(self.channels) != 1:
                 raise RecordingError(
-                    f"{self.source}: choose a channel with --channel; it holds "
+                    f"{self.source}: choose a channel (`channel`); it holds "
                     f"{', '.join(self.channels) or 'none'}."
                 )
             name = next(iter(self.channels))
@@ -144,10 +143,10 @@ def time_factor(src: str, unit: str) -> float:
         return 1.0
     import pint
 
-    from ..units import _registry
+    from ..units import registry
 
     try:
-        return float(_registry().Quantity(1.0, _pint_unit(unit)).to("s").magnitude)
+        return float(registry().Quantity(1.0, _pint_unit(unit)).to("s").magnitude)
     except (pint.UndefinedUnitError, pint.DimensionalityError, ValueError, TypeError):
         raise RecordingError(
             f"{src}: the time column is in {unit!r}, not a unit of time."
@@ -157,15 +156,15 @@ def time_factor(src: str, unit: str) -> float:
 def time_base(src: str, n: int, fs: float | None, what: str) -> NDArray[np.float64]:
     """``n`` sample times at ``fs`` Hz, or a refusal naming what the file lacks."""
     if fs is None:
-        raise RecordingError(f"{src}: no {what}; give the sample rate with --fs.")
+        raise RecordingError(f"{src}: no {what}; give the sample rate (`fs`).")
     return np.arange(n) / fs
 
 
 def _pint_unit(text: str) -> str:
-    from ..units import unit_text
+    from ..units import as_gravity, unit_text
 
     # "g" on its own is standard gravity in a sensitivity or a unit label, not the gram
-    return re.sub(r"(?<![A-Za-z_])g(?![A-Za-z_0-9])", "g_0", unit_text(text, "unit"))
+    return as_gravity(unit_text(text, "unit"))
 
 
 def parse_sensitivity(text: str, kind: str, name: str = "--sensitivity") -> float:
@@ -189,9 +188,9 @@ def parse_sensitivity(text: str, kind: str, name: str = "--sensitivity") -> floa
     """
     import pint
 
-    from ..units import _registry
+    from ..units import registry
 
-    ureg = _registry()
+    ureg = registry()
     target = f"V/({SI_OF_KIND[kind].replace('^', '**')})"
     try:
         q = ureg.Quantity(_pint_unit(text.strip()))
@@ -234,7 +233,7 @@ def channel_si(
     """
     import pint
 
-    from ..units import _registry
+    from ..units import registry
 
     key, x = rec.channel(name)
     unit = rec.units.get(key, "")
@@ -255,7 +254,7 @@ def channel_si(
         # lower case ("newtons"), never guessing further
         for label in dict.fromkeys((unit, unit.lower())):
             try:
-                q = _registry().Quantity(1.0, _pint_unit(label))
+                q = registry().Quantity(1.0, _pint_unit(label))
                 factor = float(q.to(SI_OF_KIND[kind].replace("^", "**")).magnitude)
                 break
             except pint.UndefinedUnitError:

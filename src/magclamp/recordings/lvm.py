@@ -58,7 +58,7 @@ def read_lvm(path: Path, *, fs: float | None = None) -> Recording:
         x0 = _header_number(src, seg, "X0", 0.0) or 0.0
         if dx is None or not np.isfinite(dx) or dx <= 0:
             if fs is None:
-                raise RecordingError(f"{src}: no Delta_X; give the sample rate with --fs.")
+                raise RecordingError(f"{src}: no Delta_X; give the sample rate (`fs`).")
             dx = 1.0 / fs
         t = np.arange(arr.shape[0], dtype=np.float64) * float(dx) + float(
             x0 if np.isfinite(x0) else 0.0

@@ -117,7 +117,7 @@ def read_recording(
     if time is not None:
         if not fmt.names_time:
             raise RecordingError(
-                f"{p}: --time names the time column of a CSV or MAT file; a {fmt.name} "
+                f"{p}: `time` names the time column of a CSV or MAT file; a {fmt.name} "
                 "file carries its own time base."
             )
         kw["time"] = time

@@ -123,7 +123,7 @@ def build_report(
                 ("static friction", p.static_friction, "N"),
                 ("omega_n", p.omega_n, "rad/s"),
                 ("zeta", p.zeta, "-"),
-                ("dead band", p.dead_band * 1e3, "mm"),
+                ("dead band F_k/K", p.dead_band * 1e3, "mm"),
                 ("breakaway amplitude", p.breakaway_amplitude * 1e3, "mm"),
             )
         ],

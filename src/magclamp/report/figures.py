@@ -94,7 +94,7 @@ def planar_figure(res: PlanarResult, *, title: str = "") -> Figure:
     ax_p.plot(res.master[:, 0] * mm, res.master[:, 1] * mm, color="C0", lw=1.0, label="master")
     ax_p.plot(res.pose[:, 0] * mm, res.pose[:, 1] * mm, color="C3", lw=1.0, label="slave")
     ax_p.plot(*(res.pose[-1, :2] * mm), "o", color="C3", ms=4)
-    band = res.params.dead_band * mm
+    band = res.params.static_dead_band * mm
     phi = np.linspace(0, 2 * np.pi, 181)
     end = res.master[-1, :2] * mm
     ax_p.plot(
@@ -103,7 +103,7 @@ def planar_figure(res: PlanarResult, *, title: str = "") -> Figure:
         color="C2",
         ls="--",
         lw=0.8,
-        label="dead band $\\mu_s N/K$ at the end",
+        label="static dead band $\\mu_s N/K$ at the end",
     )
     ax_p.set_aspect("equal", adjustable="datalim")
     ax_p.set_xlabel("x (mm)")
@@ -113,7 +113,7 @@ def planar_figure(res: PlanarResult, *, title: str = "") -> Figure:
     err = np.hypot(res.error[:, 0], res.error[:, 1]) * mm
     _shade_stuck(ax_e, res.t, res.stuck)
     ax_e.plot(res.t, err, color="k", lw=0.8)
-    ax_e.axhline(band, color="C2", ls="--", lw=0.8, label="dead band")
+    ax_e.axhline(band, color="C2", ls="--", lw=0.8, label="static dead band")
     if res.params.pull_out_offset:
         ax_e.axhline(res.params.pull_out_offset * mm, color="C3", ls=":", lw=0.8, label="pull-out")
     for tk in res.events.time[np.isin(res.events.names(), ["lost coupling", "rotational skip"])]:
@@ -158,7 +158,8 @@ def follow_figure(res: FollowResult, *, title: str = "") -> Figure:
     ax_p.set_title(title or "The path, coloured by the slave's error", fontsize=10)
     _shade_stuck(ax_e, tr.t, np.asarray(sim.stuck))
     ax_e.plot(tr.t, err, color="k", lw=0.8)
-    ax_e.axhline(res.dead_band * mm, color="C2", ls="--", lw=0.8, label="dead band $\\mu_s N/K$")
+    ax_e.axhline(res.static_dead_band * mm, color="C2", ls="--", lw=0.8,
+                 label="static dead band $\\mu_s N/K$")  # fmt: skip
     if res.tolerance is not None:
         ax_e.axhline(res.tolerance * mm, color="C3", ls=":", lw=1.0, label="tolerance")
     ax_e.set_ylabel("error (mm)")
@@ -209,7 +210,8 @@ def optimize_figure(res: OptimizeResult, *, title: str = "") -> Figure:
         ax_e.plot(s[:k].reshape(-1, n)[:, n // 2], env, color=color, lw=1.0,
                   label=f"{label} ({t.duration:.2f} s)")  # fmt: skip
     ax_e.axhline(res.tolerance * mm, color="C3", ls=":", lw=1.0, label="tolerance")
-    ax_e.axhline(res.dead_band * mm, color="C2", ls="--", lw=0.8, label="dead band $\\mu_s N/K$")
+    ax_e.axhline(res.static_dead_band * mm, color="C2", ls="--", lw=0.8,
+                 label="static dead band $\\mu_s N/K$")  # fmt: skip
     ax_e.set_xlabel("distance along the path (mm)")
     ax_e.set_ylabel("largest slave-to-master distance per period (mm)")
     ax_e.legend(loc="lower right", fontsize=8, framealpha=0.9)

@@ -28,7 +28,7 @@ def add_follow(
         "the cutting feed) and the planar slave follows it: the paper's clamp from its "
         "measured tables at each panel thickness, a 40 mm pad, the magnets' pull-out "
         f"offset. Tolerance {tolerance * 1e3:g} mm; the maximum feed is found by a scan of "
-        "feeds and bisection. The dead band mu_s N/K is a floor no feed gets under."
+        "feeds and bisection. The static dead band mu_s N/K is a floor no feed gets under."
     )
     rows = []
     first = None
@@ -48,7 +48,7 @@ def add_follow(
                     f"{d['max_error_at']['line']} ({d['max_error_at']['time']:.3g} s)",
                     d["residual_offset"] * 1e3,
                     math.degrees(d["max_rotation"]),
-                    d["dead_band"] * 1e3,
+                    d["static_dead_band"] * 1e3,
                     "-" if mf is None else mf * 60e3,
                     d["verdict"],
                 ]
@@ -58,7 +58,7 @@ def add_follow(
     rep.table(
         f"Programs at each panel thickness, tolerance {tolerance * 1e3:g} mm.",
         ["program", "panel (mm)", "length (mm)", "duration (s)", "max error (mm)",
-         "at line (time)", "residual (mm)", "max rotation (deg)", "dead band (mm)",
+         "at line (time)", "residual (mm)", "max rotation (deg)", "static dead band (mm)",
          "max feed (mm/min)", "verdict"],
         rows,
         left=1,

@@ -51,7 +51,7 @@ def add_planar(rep: Report, layout: MagnetLayout, gap: float, *, inertia: float 
         f"{gap * 1e3:.2f} mm gap, a 40 mm uniform pad (exact limit surface), inertia "
         f"{inertia:g} kg m^2 (assumed: the paper gives none). Its stiffness is the magnet "
         f"model's, {p.stiffness:.0f} N/m, below Table 1's (see the magnets section), so its "
-        f"friction dead band mu_s N/K is {p.dead_band * 1e3:.2f} mm. The master runs a 20 mm "
+        f"static dead band mu_s N/K is {p.static_dead_band * 1e3:.2f} mm. The master runs a 20 mm "
         "radius circle and a 40 mm square at constant feed, turning the square's corners at "
         "full speed (no time law). 'linear': the 3x3 stiffness at alignment; 'nonlinear': "
         "the 81 magnet pairs at their actual offsets, the friction following the attraction. "

@@ -236,7 +236,7 @@ def _dask(
         try:
             client = Client(scheduler, timeout=10)
         except OSError as exc:
-            raise InputError(f"--scheduler {scheduler}: cannot connect ({exc}).") from None
+            raise InputError(f"`scheduler` {scheduler}: cannot connect ({exc}).") from None
     try:
         shared = client.scatter(spec, broadcast=True)
         groups = _groups(todo, workers)
@@ -332,7 +332,7 @@ def run(
         assert path is not None
         if path.exists():
             if not resume:
-                raise InputError(f"{path}: exists; resume it (--resume) or choose another name.")
+                raise InputError(f"{path}: exists; resume it (`resume`) or choose another name.")
             old = xr.open_zarr(path)
             if old.attrs.get("spec_values") != spec.as_json():
                 raise InputError(f"{path}: holds the results of another spec; cannot resume.")

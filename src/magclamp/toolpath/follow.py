@@ -54,8 +54,8 @@ class FollowResult:
         tolerance, or when none does).
     max_feed_note : str
         How ``max_feed`` was found, or why there is none.
-    dead_band : float
-        ``mu_s N / K``, m.
+    static_dead_band : float
+        ``mu_s N / K``, m: no tolerance below it can be met (:ref:`glossary <dead-band>`).
     feed : float or None
         The feed the program ran at (None: its own F words).
     direction : ndarray or None
@@ -69,9 +69,15 @@ class FollowResult:
     tolerance: float | None
     max_feed: float | None
     max_feed_note: str
-    dead_band: float
+    static_dead_band: float
     feed: float | None
     direction: NDArray[np.float64] | None = None
+
+    @property
+    def dead_band(self) -> float:
+        """``mu_k N / K``, m: the lag of quasi-static sliding (:ref:`glossary <dead-band>`)."""
+        p = self.simulation.params
+        return p.friction_force / p.stiffness
 
     @property
     def slave_pose(self) -> NDArray[np.float64]:
@@ -151,11 +157,11 @@ class FollowResult:
             return "the slave's offset passed the magnets' pull-out (or its rotation the skip)."
         if self.tolerance is None:
             return f"no tolerance given; the largest error is {self.max_error * mm:.3g} mm."
-        if self.tolerance < self.dead_band:
+        if self.tolerance < self.static_dead_band:
             return (
-                f"the tolerance {self.tolerance * mm:.3g} mm is below the friction dead band "
-                f"mu_s N/K = {self.dead_band * mm:.3g} mm: the slave may rest anywhere within "
-                "it, and no feed gets under it."
+                f"the tolerance {self.tolerance * mm:.3g} mm is below the static dead band "
+                f"mu_s N/K = {self.static_dead_band * mm:.3g} mm: the slave may rest anywhere "
+                "within it, and no feed gets under it."
             )
         word = "within" if self.max_error <= self.tolerance else "beyond"
         return (
@@ -182,6 +188,7 @@ class FollowResult:
             "dialect": self.trajectory.dialect,
             "feed": self.feed,
             "dead_band": self.dead_band,
+            "static_dead_band": self.static_dead_band,
             "converged": bool(getattr(self.simulation, "converged", True)),
         }
         if self.tolerance is not None:
@@ -296,14 +303,14 @@ def follow(
         tr = plan(path, feed=feed, **law)  # type: ignore[arg-type]
         u = None if model == "planar" else _direction_1d(path)
     sim, err = _simulate(params, tr, u)
-    dead = params.dead_band if isinstance(params, PlanarParameters) else _dead_1d(params)
+    dead = params.static_dead_band
     max_feed, note = None, ""
     if tolerance is not None:
         if isinstance(path, Trajectory):
             note = "a time-stamped trajectory has no feed to change."
         elif tolerance < dead:
             note = (
-                f"none: the tolerance is below the friction dead band mu_s N/K = "
+                f"none: the tolerance is below the static dead band mu_s N/K = "
                 f"{dead * 1e3:.3g} mm, a floor no feed gets under."
             )
         else:
@@ -319,10 +326,6 @@ def follow(
             max_feed, note = _max_feed(errors_at, ref, SCAN_HIGH, path.length, fs, tolerance)
             max_feed = None if max_feed is None else float(max_feed)
     return FollowResult(tr, model, sim, err, tolerance, max_feed, note, dead, feed, u)
-
-
-def _dead_1d(p: ClampParameters) -> float:
-    return p.static_friction / p.stiffness
 
 
 def _errors_at(

@@ -133,8 +133,8 @@ class OptimizeResult:
         Whole-program simulations of the search (each at every corner of the box).
     simulations : int
         Slave simulations in all (the uniform search, the search, the verification).
-    dead_band : float
-        ``mu_s N / K`` (the largest over the box), m.
+    static_dead_band : float
+        ``mu_s N / K`` (the largest over the box), m: no tolerance below it can be met.
     notes : tuple of str
     rapid : float or None
         Speed of the rapids in every program compared, m/s.
@@ -160,7 +160,7 @@ class OptimizeResult:
     converged: bool
     iterations: int
     simulations: int
-    dead_band: float
+    static_dead_band: float
     notes: tuple[str, ...] = field(default=())
     rapid: float | None = None
     target: float = math.nan
@@ -209,7 +209,7 @@ class OptimizeResult:
             "worst_corner": self.worst_corner,
             "tolerance": self.tolerance,
             "margin": self.margin,
-            "dead_band": self.dead_band,
+            "static_dead_band": self.static_dead_band,
             "uniform_feed": self.uniform_feed,
             "max_feed": self.max_feed,
             "feeds": [f.as_dict() for f in self.feeds],
@@ -314,7 +314,7 @@ def _box(params: Params, margin: float) -> list[tuple[dict[str, float], Params]]
 
 
 def _dead_band(p: Params) -> float:
-    return p.static_friction / p.stiffness
+    return p.static_dead_band
 
 
 def _indexed(path: Toolpath) -> Toolpath:
@@ -558,7 +558,7 @@ def optimize_feeds(
     >>> from magclamp.toolpath import optimize_feeds, parse_gcode
     >>> prog = parse_gcode("G21 G90\nG1 X40 F3000\nG1 Y2\nG1 X0\nG1 Y0")
     >>> params, _ = PlanarParameters.for_panel(2.54e-3)
-    >>> r = optimize_feeds(prog, params, params.dead_band + 0.3e-3)
+    >>> r = optimize_feeds(prog, params, params.static_dead_band + 0.3e-3)
     >>> r.verdict, r.max_error <= r.tolerance, r.speedup >= 1.0
     ('follows', True, True)
     """
@@ -607,7 +607,7 @@ def optimize_feeds(
     target = tol
     if tol <= dead:
         why = (
-            f"the tolerance {tol * 1e3:.4g} mm is below the friction dead band mu_s N/K = "
+            f"the tolerance {tol * 1e3:.4g} mm is below the static dead band mu_s N/K = "
             f"{dead * 1e3:.4g} mm on every line: the slave may rest anywhere within it, and "
             "no feed gets under it."
         )
@@ -684,7 +684,7 @@ def optimize_feeds(
         converged=converged and ok,
         iterations=it,
         simulations=sims,
-        dead_band=dead,
+        static_dead_band=dead,
         notes=(*notes, f"uniform feed: {u_note}"),
         rapid=rapid_v,
         target=target,
