@@ -29,6 +29,7 @@ FLOORS: dict[str, int] = {
             "metrics",
             "paper",
             "parallel",
+            "results",
         ],
         0,
     ),

@@ -23,6 +23,7 @@ from .identification import Integration, displacement_filter, integrate
 from .metrics import nrmse, r_squared
 from .parameters import ClampParameters
 from .recordings import Recording, channel_si
+from .results import Result
 from .slave import MODELS, SimulationResult, simulate
 
 __all__ = ["ModelScore", "ValidationResult", "fit_parameters", "validate"]
@@ -61,7 +62,7 @@ class FitResult:
 
 
 @dataclass(frozen=True)
-class ValidationResult:
+class ValidationResult(Result):
     """Measured slave against every model.
 
     Attributes
@@ -97,6 +98,22 @@ class ValidationResult:
             for k, s in self.scores.items()
         ]
 
+    def _columns(self) -> dict[str, Any]:
+        cols: dict[str, Any] = {"t": self.t, "master": self.master, "slave": self.slave}
+        for k, s in self.scores.items():
+            cols[f"slave_{k}"] = s.displacement
+        return cols
+
+    def _draw(self, ax: Any) -> None:
+        mm = 1e3
+        ax.plot(self.t, self.slave * mm, color="k", lw=1.0, label="measured slave")
+        for k, s in self.scores.items():
+            ax.plot(self.t, s.displacement * mm, lw=0.8, label=f"{k}: R$^2$ {s.r_squared:.3f}")
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel("slave displacement (mm)")
+        ax.legend(loc="upper right", fontsize=8)
+        ax.set_title(self.source or "measured against simulated", fontsize=10)
+
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready dict in SI (``magclamp validate --json``)."""
         d: dict[str, Any] = {
@@ -122,7 +139,11 @@ class ValidationResult:
             )
         co = self.scores.get("coulomb")
         if co is not None:
-            d.update(stuck_fraction=co.simulation.stick_fraction, max_lag=co.simulation.max_lag)
+            d.update(
+                stuck_fraction=co.simulation.stick_fraction,
+                max_error=co.simulation.max_error,
+                max_lag=co.simulation.max_lag,
+            )
         if self.fit is not None:
             d["fit"] = {
                 "parameters": self.fit.params.as_dict(),

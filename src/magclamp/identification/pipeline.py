@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 from .._validation import check_scalar
 from ..errors import InputError, RecordingError
 from ..recordings import Recording, channel_si
+from ..results import Result
 from . import estimators
 from .estimators import Estimate
 from .modes import RELATIVE_HEIGHT, Mode, choose_mode, find_modes, isolate_mode
@@ -54,7 +55,7 @@ class HitResult:
 
 
 @dataclass(frozen=True)
-class IdentificationResult:
+class IdentificationResult(Result):
     """Identified parameters of the slave from one recording.
 
     Attributes
@@ -97,6 +98,21 @@ class IdentificationResult:
         from .decay import decay_curves
 
         return decay_curves(self).r_squared
+
+    def _columns(self) -> dict[str, Any]:
+        """One row per hit: its time and estimate."""
+        keys = ("omega_n", "omega_d", "zeta", "stiffness", "damping", "friction_force")
+        cols: dict[str, Any] = {"time": [h.impact.time for h in self.hits]}
+        for k in keys:
+            cols[k] = [getattr(h.estimate, k) for h in self.hits]
+        cols["decay"] = [h.estimate.decay for h in self.hits]
+        cols["double_hit"] = [h.impact.double for h in self.hits]
+        return cols
+
+    def _draw(self, ax: Any) -> None:
+        from .plotting import draw_identification
+
+        draw_identification(self, ax)
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready dict in SI (``magclamp identify --json``)."""

@@ -11,6 +11,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import InputError
+from ..results import Result
 from ..slave.grid import check_time
 from . import _kernels, _limit
 from .parameters import PlanarParameters
@@ -72,7 +73,7 @@ class PlanarEvents:
 
 
 @dataclass(frozen=True)
-class PlanarResult:
+class PlanarResult(Result):
     """The slave's motion in the plane, SI units.
 
     Attributes
@@ -154,7 +155,21 @@ class PlanarResult:
             - self.damping_dissipation[-1]
         )
 
-    def summary(self) -> dict[str, Any]:
+    def _columns(self) -> dict[str, Any]:
+        e = self.error
+        return {
+            "t": self.t, "master_x": self.master[:, 0], "master_y": self.master[:, 1],
+            "master_theta": self.master[:, 2], "x": self.pose[:, 0], "y": self.pose[:, 1],
+            "theta": self.pose[:, 2], "error_x": e[:, 0], "error_y": e[:, 1],
+            "error_theta": e[:, 2], "stuck": self.stuck,
+        }  # fmt: skip
+
+    def _draw(self, ax: Any) -> None:
+        from .plotting import draw_planar
+
+        draw_planar(self, ax)
+
+    def as_dict(self) -> dict[str, Any]:
         """JSON-ready summary in SI (the keys of ``magclamp simulate --planar --json``)."""
         return {
             "max_error": self.max_error,

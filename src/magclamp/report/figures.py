@@ -175,6 +175,8 @@ def optimize_figure(res: OptimizeResult, *, title: str = "") -> Figure:
     """The path coloured by the new feed; the error along it, uniform feed and optimised."""
     from matplotlib.collections import LineCollection
 
+    from ..toolpath.plotting import draw_optimize
+
     if res.verification is None or res.uniform is None:
         raise InputError(f"no optimised program to draw: {res.verdict}.")
     fig = Figure(figsize=(11, 5), layout="constrained")
@@ -196,28 +198,7 @@ def optimize_figure(res: OptimizeResult, *, title: str = "") -> Figure:
     ax_p.set_xlabel("x (mm)")
     ax_p.set_ylabel("y (mm)")
     ax_p.set_title(title or "The path, coloured by the optimised speed", fontsize=10)
-    # the slave rings at its natural frequency: draw each run's envelope (the largest error
-    # in blocks of one period), not hundreds of cycles as a striped band
-    p = res.verification.simulation.params
-    period = 2.0 * math.pi / math.sqrt(p.stiffness / p.mass)
-    for r, label, color in ((res.uniform, "uniform feed", "C0"),
-                            (res.verification, "optimised feeds", "k")):  # fmt: skip
-        t = r.trajectory
-        s = np.r_[0.0, np.cumsum(np.hypot(*np.diff(t.pose[:, :2], axis=0).T))] * mm
-        n = max(1, int(period / np.median(np.diff(t.t))))
-        k = r.error.size // n * n
-        env = r.error[:k].reshape(-1, n).max(axis=1) * mm
-        ax_e.plot(s[:k].reshape(-1, n)[:, n // 2], env, color=color, lw=1.0,
-                  label=f"{label} ({t.duration:.2f} s)")  # fmt: skip
-    ax_e.axhline(res.tolerance * mm, color="C3", ls=":", lw=1.0, label="tolerance")
-    ax_e.axhline(res.static_dead_band * mm, color="C2", ls="--", lw=0.8,
-                 label="static dead band $\\mu_s N/K$")  # fmt: skip
-    ax_e.set_xlabel("distance along the path (mm)")
-    ax_e.set_ylabel("largest slave-to-master distance per period (mm)")
-    ax_e.legend(loc="lower right", fontsize=8, framealpha=0.9)
-    sp = res.speedup
-    ax_e.set_title(f"{res.verdict}: speedup {sp:.3f} over the uniform feed" if sp else
-                   res.verdict, fontsize=10)  # fmt: skip
+    draw_optimize(res, ax_e)
     return fig
 
 

@@ -12,6 +12,7 @@ from numpy.typing import ArrayLike, NDArray
 from .._validation import check_scalar
 from ..errors import InputError
 from ..parameters import ClampParameters
+from ..results import Result
 from ..sampling import dominant_component
 from . import _kernels
 from .grid import check_time
@@ -79,7 +80,7 @@ def _empty_events() -> Events:
 
 
 @dataclass(frozen=True)
-class SimulationResult:
+class SimulationResult(Result):
     """Slave response to a sampled master motion.
 
     Attributes
@@ -114,14 +115,24 @@ class SimulationResult:
     equivalent: LinearisedFriction | None = None
 
     @property
+    def error(self) -> NDArray[np.float64]:
+        """``r2 - r1`` in m: slave minus master, the :ref:`glossary <error>`'s sign."""
+        return self.r2 - self.r1
+
+    @property
+    def max_error(self) -> float:
+        """Largest ``|r2 - r1|`` in m (:ref:`glossary <error>`)."""
+        return float(np.max(np.abs(self.error)))
+
+    @property
     def lag(self) -> NDArray[np.float64]:
-        """Lag ``r1 - r2`` in m."""
+        """``r1 - r2 = -error`` in m: the paper's lag (deprecated: use :attr:`error`)."""
         return self.r1 - self.r2
 
     @property
     def max_lag(self) -> float:
-        """Largest absolute lag in m."""
-        return float(np.max(np.abs(self.lag)))
+        """Largest absolute lag in m, ``max_error`` (deprecated name)."""
+        return self.max_error
 
     @property
     def rms_lag(self) -> float:
@@ -196,13 +207,23 @@ class SimulationResult:
         f = check_scalar("frequency", frequency, "Hz", gt=0.0)
         return self.events.n_stops / ((self.t[-1] - self.t[0]) * f)
 
-    def summary(self) -> dict[str, Any]:
-        """JSON-ready summary in SI."""
+    def _columns(self) -> dict[str, Any]:
+        return {"t": self.t, "r1": self.r1, "r2": self.r2, "v2": self.v2,
+                "error": self.error, "stuck": self.stuck}  # fmt: skip
+
+    def _draw(self, ax: Any) -> None:
+        from .plotting import draw_simulation
+
+        draw_simulation(self, ax)
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready summary in SI (``max_lag`` is ``max_error``'s deprecated key)."""
         jumps = self.events.jump_sizes()
         return {
             "model": self.model,
             "duration": float(self.t[-1] - self.t[0]),
             "samples": int(self.t.size),
+            "max_error": self.max_error,
             "max_lag": self.max_lag,
             "rms_lag": self.rms_lag,
             "stick_fraction": self.stick_fraction,

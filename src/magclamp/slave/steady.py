@@ -18,6 +18,7 @@ from numpy.typing import ArrayLike, NDArray
 from .._validation import check_scalar
 from ..errors import InputError
 from ..parameters import ClampParameters
+from ..results import Result
 from ._kernels import _propagator, propagator_array
 from .transfer import linearised_friction
 
@@ -189,7 +190,7 @@ def nonstop_boundary(r: float) -> float:
 
 
 @dataclass(frozen=True)
-class SteadyState:
+class SteadyState(Result):
     """Periodic steady state of the slave under ``r1 = Y sin(omega t)``.
 
     Amplitudes are half the peak-to-peak slave displacement, in m.
@@ -253,6 +254,16 @@ class SteadyState:
     phase_equivalent: float | None = None
     phase_turning_point: float | None = None
 
+    @property
+    def max_error(self) -> float | None:
+        """Largest ``|r2 - r1|`` on the simulated orbit, m (:ref:`glossary <error>`)."""
+        return self.max_lag
+
+    def _draw(self, ax: Any) -> None:
+        from .plotting import draw_steady_state
+
+        draw_steady_state(self, ax)
+
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready dict in SI, with the keys of ``magclamp steady-state --json``."""
 
@@ -275,6 +286,7 @@ class SteadyState:
             "frequency_ratio": 2.0 * math.pi * self.frequency / p.omega_n,
             "stops_per_cycle": num(self.stops_per_cycle),
             "stick_fraction": num(self.stick_fraction),
+            "max_error": num(self.max_lag),
             "max_lag": num(self.max_lag),
             "amplitude_from_rest": num(self.amplitude_from_rest),
             "coexisting": self.coexisting,

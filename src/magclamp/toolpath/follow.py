@@ -20,6 +20,7 @@ from .._validation import check_scalar
 from ..errors import InputError
 from ..parameters import ClampParameters
 from ..planar import PlanarParameters, PlanarResult, simulate_planar
+from ..results import Result
 from ..slave import SimulationResult, simulate
 from .geometry import Arc, Dwell, Toolpath
 from .timelaw import Trajectory, plan
@@ -37,7 +38,7 @@ BISECT_REL = 2e-3
 
 
 @dataclass(frozen=True)
-class FollowResult:
+class FollowResult(Result):
     """The slave along a program, and the verdict. SI units.
 
     Attributes
@@ -169,7 +170,21 @@ class FollowResult:
             f"{self.tolerance * mm:.3g} mm."
         )
 
-    def summary(self) -> dict[str, Any]:
+    def _columns(self) -> dict[str, Any]:
+        """The CSV of ``magclamp follow --out``: master, slave, error, stuck, line."""
+        tr, slave = self.trajectory, self.slave_pose
+        return {
+            "time": tr.t, "master_x": tr.pose[:, 0], "master_y": tr.pose[:, 1],
+            "x": slave[:, 0], "y": slave[:, 1], "theta": slave[:, 2], "error": self.error,
+            "stuck": self.simulation.stuck, "line": tr.line,
+        }  # fmt: skip
+
+    def _draw(self, ax: Any) -> None:
+        from .plotting import draw_follow
+
+        draw_follow(self, ax)
+
+    def as_dict(self) -> dict[str, Any]:
         """JSON-ready summary in SI (the keys of ``magclamp follow --json``)."""
         d: dict[str, Any] = {
             "path_length": self.trajectory.path_length,

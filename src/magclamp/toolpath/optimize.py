@@ -42,6 +42,7 @@ from .._validation import check_scalar
 from ..errors import InputError
 from ..parameters import ClampParameters
 from ..planar import PlanarParameters
+from ..results import Result, Summary
 from .follow import SCAN_HIGH, FollowResult, _max_feed, follow
 from .geometry import Arc, Line, Move, Toolpath
 from .timelaw import Trajectory, plan
@@ -97,7 +98,7 @@ class FeedChange:
 
 
 @dataclass(frozen=True)
-class OptimizeResult:
+class OptimizeResult(Result):
     """The optimised feeds, and the whole-program runs that verify them. SI units.
 
     Attributes
@@ -220,8 +221,25 @@ class OptimizeResult:
             "notes": list(self.notes),
         }
 
-    def summary(self) -> str:
-        """The result in a few lines of text (mm, mm/min, s)."""
+    def _columns(self) -> dict[str, Any]:
+        """The feeds table: one row per feed move."""
+        rows = [f.as_dict() for f in self.feeds]
+        return {k: [r[k] for r in rows] for k in ("line", "move", "old_feed", "new_feed",
+                                                   "limited_by")}  # fmt: skip
+
+    def _draw(self, ax: Any) -> None:
+        from ..errors import InputError
+        from .plotting import draw_optimize
+
+        if self.verification is None or self.uniform is None:
+            raise InputError(f"no optimised program to draw: {self.verdict}.")
+        draw_optimize(self, ax)
+
+    def summary(self) -> Summary:
+        """:meth:`as_dict`, printed as a few lines of text (mm, mm/min, s)."""
+        return Summary(self.as_dict(), title="OptimizeResult", text=self._text())
+
+    def _text(self) -> str:
         mm = 1e3
         lines = [f"verdict: {self.verdict}"]
         if self.cycle_time is not None and self.uniform_cycle_time is not None:

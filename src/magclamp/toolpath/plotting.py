@@ -1,0 +1,70 @@
+"""Views of a program's verdict, drawn on axes they are given (``FollowResult.plot`` ...).
+
+The report's multi-panel figures call the same functions.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+__all__ = ["draw_follow", "draw_optimize", "error_envelope"]
+
+
+def draw_follow(res: Any, ax: Any) -> None:
+    """The program's path coloured by the slave's error (mm)."""
+    from matplotlib.collections import LineCollection
+
+    mm = 1e3
+    xy = res.trajectory.pose[:, :2] * mm
+    err = res.error * mm
+    seg = np.stack([xy[:-1], xy[1:]], axis=1)
+    lc = LineCollection(list(seg), cmap="viridis", linewidths=2.5)
+    lc.set_array(0.5 * (err[:-1] + err[1:]))
+    ax.add_collection(lc)
+    ax.figure.colorbar(lc, ax=ax, label="slave-to-master distance (mm)", shrink=0.8)
+    i = int(np.argmax(res.error))
+    ax.plot(
+        *xy[i], "x", color="C3", ms=9, mew=2, label=f"max error, line {res.trajectory.line[i]}"
+    )
+    ax.autoscale()
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    ax.legend(loc="best", fontsize=8)
+    ax.set_title(f"verdict: {res.verdict}", fontsize=10)
+
+
+def error_envelope(res: Any, period: float) -> tuple[np.ndarray, np.ndarray]:
+    """Distance along the path (mm) and the largest error (mm) in blocks of ``period`` s.
+
+    The slave rings at its natural frequency: hundreds of cycles drawn one by one are a
+    striped band.
+    """
+    t = res.trajectory
+    s = np.r_[0.0, np.cumsum(np.hypot(*np.diff(t.pose[:, :2], axis=0).T))] * 1e3
+    n = max(1, int(period / np.median(np.diff(t.t))))
+    k = res.error.size // n * n
+    return s[:k].reshape(-1, n)[:, n // 2], res.error[:k].reshape(-1, n).max(axis=1) * 1e3
+
+
+def draw_optimize(res: Any, ax: Any) -> None:
+    """The error along the path at the uniform feed and with the optimised feeds."""
+    mm = 1e3
+    p = res.verification.simulation.params
+    period = 2.0 * math.pi / math.sqrt(p.stiffness / p.mass)
+    for r, label, color in ((res.uniform, "uniform feed", "C0"),
+                            (res.verification, "optimised feeds", "k")):  # fmt: skip
+        s, env = error_envelope(r, period)
+        ax.plot(s, env, color=color, lw=1.0, label=f"{label} ({r.trajectory.duration:.2f} s)")
+    ax.axhline(res.tolerance * mm, color="C3", ls=":", lw=1.0, label="tolerance")
+    ax.axhline(res.static_dead_band * mm, color="C2", ls="--", lw=0.8,
+               label="static dead band $\\mu_s N/K$")  # fmt: skip
+    ax.set_xlabel("distance along the path (mm)")
+    ax.set_ylabel("largest slave-to-master distance per period (mm)")
+    ax.legend(loc="lower right", fontsize=8, framealpha=0.9)
+    sp = res.speedup
+    ax.set_title(f"{res.verdict}: speedup {sp:.3f} over the uniform feed" if sp else res.verdict,
+                 fontsize=10)  # fmt: skip
