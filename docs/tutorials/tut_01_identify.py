@@ -15,9 +15,8 @@ import tempfile
 from pathlib import Path
 
 from magclamp import ClampParameters
-from magclamp.identification import decay_curves, identify
+from magclamp.identification import identify
 from magclamp.recordings import STANDARD_GRAVITY, read_recording, write_recording
-from magclamp.report.figures import decay_figure
 from magclamp.synth import synth_impact
 
 truth = ClampParameters(mass=0.67, stiffness=14967.0, damping=0.909)
@@ -43,4 +42,4 @@ print(f"C       = {res.damping:.3f} N s/m (true {truth.damping:.3f})")
 # %%
 # The decay after the first hit, the fitted damped sinusoid and its envelope (the
 # paper's Fig. 10).
-fig = decay_figure(decay_curves(res))
+fig = res.plot().figure  # the first hit's decay and its fit

@@ -12,7 +12,6 @@ the regime and the lag; a feed gives the constant lag ``F_k / K``.
 
 from magclamp import simulate
 from magclamp.magnets import gap_parameters
-from magclamp.report.figures import simulation_figure
 from magclamp.slave import steady_state
 from magclamp.slave.motions import sine
 
@@ -33,4 +32,4 @@ m = sine(2e-3, 2.0, 2.0, 1e4)
 res = simulate(p, m.t, m.r1, model="coulomb")
 verdict = "follows within 1 mm" if res.max_lag <= 1e-3 else "exceeds 1 mm"
 print(f"max lag {res.max_lag * 1e3:.3f} mm: {verdict}")
-fig = simulation_figure(res, title="2 mm at 2 Hz, 2.54 mm panel")
+fig = res.plot().figure  # master and slave, the stuck spans shaded

@@ -12,7 +12,6 @@ paper's clamp, 1 % noise.
 # %%
 from magclamp.magnets import paper_gap_parameters
 from magclamp.recordings import STANDARD_GRAVITY
-from magclamp.report.figures import validation_figure
 from magclamp.synth import synth_hand
 from magclamp.validation import validate
 
@@ -26,4 +25,4 @@ print(f"fitted: {v.fit.fitted} (true friction {p.friction_force} N)")
 # %%
 # Master on top, measured slave and each model below: the equivalent-damping model of the
 # paper misses the stops the stick-slip model reproduces.
-fig = validation_figure(v.figure_series(), v.slave, "measured slave (integrated)")
+fig = v.plot().figure  # the measured slave against each model

@@ -9,7 +9,6 @@ off, and how fast may the program run for a 1 mm tolerance?
 
 # %%
 from magclamp.planar import PlanarParameters
-from magclamp.report.figures import follow_figure
 from magclamp.toolpath import follow, parse_gcode
 from magclamp.toolpath.pockets import pocket, rectangle
 
@@ -23,4 +22,4 @@ res = follow(parse_gcode(program), params, acceleration=2.0, tolerance=1e-3)
 d = res.summary()
 print(f"max error {d['max_error'] * 1e3:.3f} mm at line {d['max_error_at']['line']}")
 print(f"verdict: {d['verdict']}; max feed {d['max_feed'] and d['max_feed'] * 60e3:.0f} mm/min")
-fig = follow_figure(res, title="60 x 40 mm pocket, 2.54 mm panel")
+fig = res.plot().figure  # the path coloured by the error

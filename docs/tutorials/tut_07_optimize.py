@@ -19,7 +19,6 @@ from pathlib import Path
 
 import magclamp
 from magclamp.planar import PlanarParameters
-from magclamp.report.figures import optimize_figure
 from magclamp.toolpath import optimize_feeds, read_gcode, rewrite_gcode_feeds
 
 bracket = Path(magclamp.__file__).parents[2] / "examples" / "bracket.nc"  # the repository's
@@ -41,4 +40,4 @@ for a, b in zip(old, new, strict=True):
 # Straight lines and arcs reached after a tangent junction run as fast as the time law
 # lets them (``limited_by`` "acceleration"); the starts from rest (the first cut after a
 # plunge) keep the uniform feed, because the slave's breakaway there sets the error.
-fig = optimize_figure(res, title="bracket.nc, 2.54 mm panel")
+fig = res.plot().figure  # the error along the path, uniform feed and optimised
