@@ -107,6 +107,9 @@ sphinx_gallery_conf = {
     "abort_on_example_error": True,
     "plot_gallery": "True",
     "show_memory": False,
+    # the computation-times page loads jQuery and DataTables from CDNs and is rewritten in
+    # the tracked tree by every build: not written
+    "write_computation_times": False,
 }
 
 # MathJax from the build, not a CDN: the copy sphinx-mathjax-offline ships

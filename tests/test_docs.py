@@ -129,3 +129,16 @@ def test_pages_render_offline_with_figures_and_equations(site, tmp_path, page, m
         assert len(state["images"]) >= 1
     if math:
         assert state["math"] > 0, f"no equation rendered on {page}"
+
+
+def test_no_page_loads_scripts_or_styles_from_the_network(site):
+    # issue 20, point 12: the gallery's computation-times page loaded jQuery and DataTables
+    # from CDNs (and each build rewrote it in the tracked tree)
+    remote = re.compile(r"<(?:script|link)[^>]+(?:src|href)=\"(?:https?:)?//", re.IGNORECASE)
+    bad = [
+        str(p.relative_to(site))
+        for p in site.rglob("*.html")
+        if remote.search(p.read_text(encoding="utf-8", errors="replace"))
+    ]
+    assert bad == []
+    assert not (site / "sg_execution_times.html").exists()

@@ -76,7 +76,7 @@ def test_plate_in_place_decay_of_about_one_cycle():
         _identify(test, method="paper")
     # issue 10: the Hilbert envelope of this decay reported 3907 Hz; under 3 cycles it is
     # refused, pointing at the friction-aware fit
-    with pytest.raises(RecordingError, match=r"Hilbert envelope .*1\.6 cycles.*--method auto"):
+    with pytest.raises(RecordingError, match=r"Hilbert envelope .*1\.6 cycles.*`method` auto"):
         _identify(test, method="hilbert")
 
 

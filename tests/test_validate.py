@@ -132,5 +132,5 @@ def test_validate_cli(tmp_path, capsys):
 
 def test_fit_rejects_unknown_names(hand):
     p, test = hand
-    with pytest.raises(InputError, match="--fit takes"):
+    with pytest.raises(InputError, match="`fit` takes"):
         validate(test.recording, p, sensitivity=test.sensitivity, fit=("mass",))

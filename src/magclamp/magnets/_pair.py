@@ -105,6 +105,19 @@ def pair_profiles(
     the magnets' factor ``J1(ka) J1(kb) (1 - e^-kh1)(1 - e^-kh2) e^-kg`` is computed
     once, so a table of thousands of distances costs two Bessel functions per node.
 
+    Parameters
+    ----------
+    a, b : float
+        Radii of the two magnets, m.
+    h1, h2 : float
+        Their heights, m.
+    s : ndarray
+        Distances between their axes, m.
+    face : float
+        Gap between their facing faces, m (> 0).
+    refine : float
+        Refinement of the quadrature grid in k (1: the default spacing).
+
     Returns
     -------
     axial, axial_slope, lateral, lateral_slope : ndarray, shape like ``s``
