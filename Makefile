@@ -10,17 +10,19 @@ STAMP  := $(VENV)/.installed
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[dev,distributed,docs]'
+	$(BIN)/python -m pip install --quiet -e '.[dev,distributed,docs,app]'
 	touch $(STAMP)
 
 demo: $(STAMP)
 	$(BIN)/magclamp demo --out magclamp-demo
 
 test: $(STAMP)
-	@# the report test renders in Debian's chromium; install it when missing (root, apt)
-	@command -v chromium >/dev/null 2>&1 || { command -v apt-get >/dev/null 2>&1 && \
-	  (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium) \
-	  >/dev/null 2>&1; } || echo "chromium not installable here: its test will be skipped"
+	@# the report and app tests render in Debian's chromium (the app's through its
+	@# chromedriver); install them when missing (root, apt)
+	@{ command -v chromium && command -v chromedriver; } >/dev/null 2>&1 || \
+	  { command -v apt-get >/dev/null 2>&1 && (apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver) \
+	  >/dev/null 2>&1; } || echo "chromium not installable here: its tests will be skipped"
 	$(BIN)/ruff check src tests benchmarks examples docs
 	$(BIN)/ruff format --check src tests benchmarks examples docs
 	$(BIN)/mypy

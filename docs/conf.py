@@ -46,7 +46,7 @@ html_theme_options = {
     "icon_links": [],
 }
 html_title = f"magclamp {version}"
-html_static_path: list[str] = []
+html_static_path: list[str] = ["_static"]
 autodoc_typehints = "none"
 autosummary_generate = False
 numpydoc_show_class_members = False

@@ -43,7 +43,8 @@ FLOORS: dict[str, int] = {
     "toolpath": 4,
     "sweep": 5,
     "report": 6,
-    "cli": 7,
+    "app": 7,
+    "cli": 8,
 }
 
 

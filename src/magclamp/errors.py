@@ -33,3 +33,7 @@ class RecordingError(InputError):
 
 class ModelNotAvailableError(MagclampError, NotImplementedError):
     """The requested model or feature is not available."""
+
+
+class Cancelled(MagclampError):
+    """Work stopped because its caller asked (a ``cancel`` callable returned True)."""

@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._validation import check_scalar
-from ..errors import InputError
+from ..errors import Cancelled, InputError
 from ..parameters import ClampParameters
 from ..planar import PlanarParameters, PlanarResult, simulate_planar
 from ..results import Result
@@ -272,6 +272,7 @@ def follow(
     tolerance: float | None = None,
     fs: float = 1e4,
     settle: float = 0.5,
+    cancel: Callable[[], bool] | None = None,
 ) -> FollowResult:
     """Run the slave along a program and judge whether it follows.
 
@@ -287,6 +288,9 @@ def follow(
     tolerance : float, optional
         Largest acceptable slave-to-master distance, m: sets the verdict and the search
         for ``max_feed``.
+    cancel : callable, optional
+        Asked before each run of the max-feed search; True stops it
+        (:class:`~magclamp.errors.Cancelled`).
 
     Returns
     -------
@@ -336,6 +340,8 @@ def follow(
             )
 
             def errors_at(feeds: list[float]) -> list[tuple[float, bool]]:
+                if cancel is not None and cancel():
+                    raise Cancelled("the max-feed search was cancelled.")
                 return _errors_at(path, params, u, law, feeds)
 
             max_feed, note = _max_feed(errors_at, ref, SCAN_HIGH, path.length, fs, tolerance)

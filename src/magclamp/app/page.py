@@ -1,0 +1,311 @@
+"""The page: inputs (program, clamp, time law) and answers (verdict, plots, feeds).
+
+Widgets for the program, the clamp and the time law; the verdict, the path coloured by
+the error, the error against time, the max feed, the optimised program.
+
+Built on Panel (HoloViz, on Bokeh's server): a page of widgets bound to Python callbacks
+with no JavaScript to write, plots with hover tools, uploads and downloads, served by
+Tornado on the loopback interface. Every answer comes from :class:`~.session.Session`;
+this module only lays out and updates. Long work (the max-feed search, the optimisation)
+runs in a worker thread and posts its answer back to the page, so that the page stays
+live and the optimisation can be cancelled.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from typing import Any
+
+import numpy as np
+
+from ..errors import Cancelled, InputError, MagclampError
+from .session import MAX_UPLOAD, PROGRAM_SUFFIXES, Inputs, Session, as_download
+
+__all__ = ["Page", "build"]
+
+#: Points drawn of a run (the path and the error against time), at most.
+DRAWN = 4000
+DIALECTS = ("linuxcnc", "grbl", "fanuc", "mach3", "uccnc", "marlin")
+#: The max-feed search starts this long after the last change (s), and stops at the next.
+DEBOUNCE = 0.3
+
+
+class Page:
+    """One visitor's page (a Panel layout in :attr:`layout`)."""
+
+    def __init__(self) -> None:
+        import panel as pn
+
+        self.pn = pn
+        self.session = Session()
+        self.doc = pn.state.curdoc
+        self.gen = 0
+        self.cancel = threading.Event()
+        self.optimised: bytes = b""
+        self.result: Any = None
+        w = pn.widgets
+        self.program = w.FileInput(accept=",".join(PROGRAM_SUFFIXES), name="program")
+        self.program_name = pn.pane.Markdown("**Program:** `pocket.nc` (the example)")
+        self.panel = w.FloatInput(name="panel thickness (mm)", value=2.54, step=0.1)
+        self.source = w.Select(name="clamp from", options=["measured", "magnets"])
+        self.params = w.FileInput(accept=".json", name="parameters (JSON of identify)")
+        self.feed = w.FloatInput(name="feed (mm/min; 0: the program's)", value=0.0, step=100)
+        self.accel = w.FloatInput(name="acceleration (m/s^2)", value=2.0, step=0.5)
+        self.corner = w.Select(name="corners", options=["junction", "exact", "blend"])
+        self.tolerance = w.FloatInput(name="tolerance (mm)", value=1.0, step=0.1)
+        self.dialect = w.Select(name="G-code dialect", options=list(DIALECTS))
+        self.verdict = pn.pane.Markdown("computing ...", css_classes=["magclamp-verdict"])
+        red = {"color": "#b00020", "font-weight": "bold"}
+        self.message = pn.pane.HTML("", css_classes=["magclamp-message"], styles=red)
+        self.details = pn.pane.Markdown("")
+        self.max_feed = pn.pane.Markdown("", css_classes=["magclamp-max-feed"])
+        self.path_plot = pn.pane.Bokeh(sizing_mode="stretch_width", height=420)
+        self.time_plot = pn.pane.Bokeh(sizing_mode="stretch_width", height=240)
+        self.optimise = w.Button(name="Optimise the feeds", button_type="primary")
+        self.stop = w.Button(name="Cancel", disabled=True)
+        self.progress = pn.indicators.Progress(active=False, value=0, max=100, width=200)
+        self.opt_status = pn.pane.Markdown("", css_classes=["magclamp-optimise"])
+        self.opt_download = w.FileDownload(callback=self._optimised_file, filename="optimised.nc",
+                                           label="Download the optimised program",
+                                           disabled=True)  # fmt: skip
+        self.report = w.FileDownload(callback=self._report_file, filename="report.html",
+                                     label="Download the report")  # fmt: skip
+        for x in (self.panel, self.source, self.feed, self.accel, self.corner, self.tolerance,
+                  self.dialect):  # fmt: skip
+            x.param.watch(lambda _e: self.update(), "value")
+        self.program.param.watch(self._on_program, "value")
+        self.params.param.watch(self._on_params, "value")
+        self.optimise.on_click(lambda _e: self._start_optimise())
+        self.stop.on_click(lambda _e: self.cancel.set())
+        inputs = pn.Column(
+            "## Will it follow?", self.program, self.program_name, self.panel, self.source,
+            self.params, self.feed, self.accel, self.corner, self.tolerance, self.dialect,
+            width=300,
+        )  # fmt: skip
+        outputs = pn.Column(
+            self.verdict, self.message, self.details, self.max_feed, self.path_plot,
+            self.time_plot,
+            pn.Row(self.optimise, self.stop, self.progress), self.opt_status,
+            pn.Row(self.opt_download, self.report), sizing_mode="stretch_width",
+        )  # fmt: skip
+        self.layout = pn.Row(inputs, outputs, sizing_mode="stretch_width")
+        if self.doc is not None:  # the visitor's uploads go with their session
+            self.doc.on_session_destroyed(lambda _ctx: self.session.close())
+        self.update()
+
+    # ---- inputs ----
+
+    def inputs(self) -> Inputs:
+        """The widgets' values in SI (None where a number is missing)."""
+
+        def num(v: Any, scale: float, name: str) -> float:
+            if v is None:
+                raise InputError(f"`{name}`: give a number.")
+            return float(v) * scale
+
+        feed = num(self.feed.value, 1 / 60e3, "feed")
+        return Inputs(
+            panel=num(self.panel.value, 1e-3, "panel"),
+            source=self.source.value,
+            feed=feed if feed > 0 else None,
+            acceleration=num(self.accel.value, 1.0, "acceleration"),
+            corner=self.corner.value,
+            tolerance=num(self.tolerance.value, 1e-3, "tolerance"),
+            dialect=self.dialect.value,
+        )
+
+    def _on_program(self, event: Any) -> None:
+        try:
+            self.session.upload(self.program.filename or "program.nc", event.new or b"")
+        except MagclampError as exc:
+            self._fail(exc)
+            return
+        self.program_name.object = f"**Program:** `{self.session.name}`"
+        self.update()
+
+    def _on_params(self, event: Any) -> None:
+        try:
+            self.session.upload_params(self.params.filename or "params.json", event.new)
+        except MagclampError as exc:
+            self._fail(exc)
+            return
+        self.update()
+
+    # ---- the verdict ----
+
+    def _fail(self, exc: BaseException) -> None:
+        import html
+
+        self.gen += 1  # a max-feed search of the inputs before stops
+        self.message.object = html.escape(self.session.message(exc))
+        self.verdict.object = "**verdict:** none (see the message)"
+        self.details.object = self.max_feed.object = ""
+        self.path_plot.object = self.time_plot.object = None  # nothing stale on the page
+
+    def update(self) -> None:
+        """The verdict for the current inputs (the max feed follows from a worker)."""
+        self.gen += 1
+        self.opt_download.disabled = True
+        try:
+            inputs = self.inputs()
+            res = self.session.follow(inputs)
+        except (MagclampError, ValueError) as exc:
+            self._fail(exc)
+            return
+        self.result = res
+        self.message.object = ""
+        mm = 1e3
+        at = res.max_error_at
+        self.verdict.object = f"**verdict: {res.verdict}.** {res.verdict_reason}"
+        self.details.object = (
+            f"max error **{res.max_error * mm:.3f} mm** at line {at['line']} "
+            f"(t = {at['time']:.3f} s); {res.trajectory.duration:.2f} s of motion; stuck "
+            f"{res.stick_fraction:.0%} of the time; static dead band "
+            f"{res.static_dead_band * mm:.3f} mm."
+        )
+        self.max_feed.object = "max feed for the tolerance: searching ..."
+        self._draw(res)
+        gen = self.gen
+        threading.Thread(target=self._max_feed_job, args=(inputs, gen), daemon=True).start()
+
+    def _post(self, fn: Any) -> None:
+        if self.doc is not None:
+            self.doc.add_next_tick_callback(fn)
+        else:  # outside a server (tests): at once
+            fn()
+
+    def _max_feed_job(self, inputs: Inputs, gen: int) -> None:
+        time.sleep(DEBOUNCE)  # a slider dragged or a number typed digit by digit
+        if gen != self.gen:
+            return
+        try:
+            f, note = self.session.max_feed(inputs, cancel=lambda: gen != self.gen)
+            text = (
+                f"max feed for the tolerance: **{f * 60e3:.0f} mm/min** ({note})"
+                if f is not None
+                else f"max feed for the tolerance: none ({note})"
+            )
+        except Cancelled:
+            return  # the inputs changed: a newer search runs
+        except MagclampError as exc:
+            text = f"max feed: {self.session.message(exc)}"
+
+        def show() -> None:
+            if gen == self.gen:
+                self.max_feed.object = text
+
+        self._post(show)
+
+    def _draw(self, res: Any) -> None:
+        from bokeh.models import ColorBar, ColumnDataSource, HoverTool  # type: ignore[attr-defined]
+        from bokeh.plotting import figure
+        from bokeh.transform import linear_cmap
+        from scipy.ndimage import maximum_filter1d
+
+        tr = res.trajectory
+        step = max(1, tr.t.size // DRAWN)
+        mm = 1e3
+        # the slave rings at its natural frequency: every sample drawn (or every n-th) is a
+        # striped band; the largest error within one period around each sample reads
+        clamp = res.simulation.params
+        period = 2.0 * np.pi / np.sqrt(clamp.stiffness / clamp.mass)
+        width = max(1, int(period / float(np.median(np.diff(tr.t)))))
+        env = maximum_filter1d(res.error, width, mode="nearest")
+        src = ColumnDataSource(
+            {
+                "x": tr.pose[::step, 0] * mm,
+                "y": tr.pose[::step, 1] * mm,
+                "error": env[::step] * mm,
+                "line": tr.line[::step],
+                "t": tr.t[::step],
+            }
+        )
+        top = float(max(res.max_error * mm, 1e-6))
+        cmap = linear_cmap("error", "Viridis256", 0.0, top)
+        p = figure(title="The path, coloured by the slave's largest error within a period (mm)",
+                   match_aspect=True,
+                   x_axis_label="x (mm)", y_axis_label="y (mm)", sizing_mode="stretch_width",
+                   height=420, tools="pan,wheel_zoom,box_zoom,reset")  # fmt: skip
+        p.scatter("x", "y", source=src, color=cmap, size=4)
+        p.add_tools(HoverTool(tooltips=[("line", "@line"), ("error", "@error{0.000} mm"),
+                                        ("time", "@t{0.000} s")]))  # fmt: skip
+        p.add_layout(ColorBar(color_mapper=cmap["transform"], title="mm"), "right")
+        self.path_plot.object = p
+        q = figure(title="Largest error within a period, against time", x_axis_label="time (s)",
+                   y_axis_label="error (mm)", sizing_mode="stretch_width", height=240,
+                   tools="pan,wheel_zoom,box_zoom,reset")  # fmt: skip
+        q.line("t", "error", source=src, color="black")
+        tol = res.tolerance * mm
+        q.line([tr.t[0], tr.t[-1]], [tol, tol], color="crimson", line_dash="dotted",
+               legend_label="tolerance")  # fmt: skip
+        q.add_tools(HoverTool(tooltips=[("line", "@line"), ("error", "@error{0.000} mm")]))
+        q.legend.location = "top_right"
+        self.time_plot.object = q
+
+    # ---- the optimisation ----
+
+    def _start_optimise(self) -> None:
+        try:
+            inputs = self.inputs()
+        except MagclampError as exc:
+            self._fail(exc)
+            return
+        self.cancel.clear()
+        self.optimise.disabled, self.stop.disabled = True, False
+        self.progress.active, self.progress.value = True, 0
+        self.opt_status.object = "optimising ..."
+        threading.Thread(target=self._optimise_job, args=(inputs,), daemon=True).start()
+
+    def _optimise_job(self, inputs: Inputs) -> None:
+        def progress(i: int, msg: str) -> None:
+            if self.cancel.is_set():
+                raise Cancelled("the optimisation was cancelled.")
+            value = int(min(99, 100 * i / (i + 20)))
+            self._post(lambda: setattr(self.progress, "value", value))
+
+        try:
+            res, data = self.session.optimize(inputs, progress)
+            if res.optimised is None:
+                text = f"optimise: {res.verdict} ({res.notes[-1]})"
+            else:
+                text = (
+                    f"optimised: cycle time **{res.cycle_time:.2f} s** against "
+                    f"{res.uniform_cycle_time:.2f} s at the uniform feed (speedup "
+                    f"{res.speedup:.3f}); max error {res.max_error * 1e3:.3f} mm, verified "
+                    f"by a whole-program run."
+                )
+        except Cancelled:
+            res, data, text = None, b"", "optimisation cancelled."
+        except MagclampError as exc:
+            res, data, text = None, b"", self.session.message(exc)
+
+        def done() -> None:
+            self.optimised = data
+            self.opt_status.object = text
+            self.optimise.disabled, self.stop.disabled = False, True
+            self.progress.active, self.progress.value = False, 100 if data else 0
+            self.opt_download.disabled = not data
+            stem = self.session.name.rsplit(".", 1)[0]
+            suffix = ".csv" if self.session.name.lower().endswith(".csv") else ".nc"
+            self.opt_download.filename = f"{stem}_optimised{suffix}"
+
+        self._post(done)
+
+    def _optimised_file(self) -> Any:
+        return as_download(self.optimised)
+
+    def _report_file(self) -> Any:
+        if self.result is None:
+            return as_download(b"no verdict yet")
+        return as_download(Session.report(self.result, self.session.name))
+
+
+def build() -> Any:
+    """A new page for one visitor (Panel calls it per session)."""
+    return Page().layout
+
+
+def limits() -> dict[str, Any]:
+    """Server settings that bound what a visitor may send (the upload size)."""
+    return {"websocket_max_message_size": 2 * MAX_UPLOAD, "max_buffer_size": 2 * MAX_UPLOAD}

@@ -1,0 +1,262 @@
+"""What the page computes, without the page: a program, a clamp, the verdict, the feeds.
+
+Kept apart from the widgets (:mod:`magclamp.app.page`) so that every answer the page shows
+is a library call a test can make directly. Uploaded files are written into a private
+temporary folder and read from there: no other file is ever opened.
+"""
+
+from __future__ import annotations
+
+import io
+import re
+import tempfile
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from ..errors import InputError
+
+__all__ = ["MAX_UPLOAD", "Inputs", "Session", "as_download", "error_line"]
+
+#: Largest upload accepted, bytes (a 5 MB G-code program is ~150 000 lines).
+MAX_UPLOAD = 5 * 2**20
+#: Suffixes a program may have.
+PROGRAM_SUFFIXES = (".nc", ".ngc", ".gcode", ".gc", ".tap", ".cnc", ".txt", ".csv", ".dxf")
+EXAMPLE = "pocket.nc"
+
+
+def error_line(exc: BaseException) -> str:
+    """The one line the command line prints for ``exc``."""
+    return "error: " + str(exc).replace("\n", " ")
+
+
+@dataclass
+class Inputs:
+    """The page's inputs, SI.
+
+    Attributes
+    ----------
+    panel : float
+        Panel thickness, m.
+    source : {"measured", "magnets"}
+    feed : float or None
+        m/s for every cutting move; None: the program's own F words.
+    acceleration : float
+        m/s^2.
+    corner : {"exact", "junction", "blend"}
+    tolerance : float
+        m.
+    dialect : str
+    tool, stepover : float
+        A DXF outline's pocket, m.
+    """
+
+    panel: float = 2.54e-3
+    source: str = "measured"
+    feed: float | None = None
+    acceleration: float = 2.0
+    corner: str = "junction"
+    tolerance: float = 1e-3
+    dialect: str = "linuxcnc"
+    tool: float = 10e-3
+    stepover: float = 6e-3
+
+
+@dataclass
+class Session:
+    """One visitor's program, parameters and last answers."""
+
+    name: str = EXAMPLE
+    data: bytes = field(default_factory=lambda: Session.example())
+    params_json: bytes | None = None
+    clamps: dict[tuple[Any, ...], Any] = field(default_factory=dict)
+    folder: tempfile.TemporaryDirectory[str] = field(
+        default_factory=lambda: tempfile.TemporaryDirectory(prefix="magclamp-app-")
+    )
+
+    def close(self) -> None:
+        """Remove the private folder of the uploads."""
+        self.folder.cleanup()
+
+    def __enter__(self) -> Session:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    @staticmethod
+    def example() -> bytes:
+        """The example pocket program (``examples/pocket.nc``), shipped with the package."""
+        return resources.files(__package__).joinpath("example_pocket.nc").read_bytes()
+
+    def upload(self, name: str, data: bytes) -> None:
+        """Take an uploaded program (refused: too large, an unknown suffix)."""
+        if len(data) > MAX_UPLOAD:
+            raise InputError(
+                f"{name}: {len(data) / 2**20:.1f} MB is more than the {MAX_UPLOAD / 2**20:g} MB "
+                "an upload may have."
+            )
+        safe = re.sub(r"[^A-Za-z0-9._-]", "_", Path(name).name) or "program.nc"
+        if Path(safe).suffix.lower() not in PROGRAM_SUFFIXES:
+            raise InputError(
+                f"{name}: not a program; give G-code ({', '.join(PROGRAM_SUFFIXES[:-2])}), a "
+                "polyline CSV or a DXF outline."
+            )
+        self.name, self.data = safe, data
+
+    def upload_params(self, name: str, data: bytes | None) -> None:
+        """Take a parameter file of ``magclamp identify`` or ``parameters --json``."""
+        if data is not None and len(data) > MAX_UPLOAD:
+            raise InputError(f"{name}: too large for a parameter file.")
+        self.params_json = data
+
+    def message(self, exc: BaseException) -> str:
+        """The command line's one line for ``exc``, the private folder's name left out."""
+        return error_line(exc).replace(self.folder.name + "/", "")
+
+    def _file(self, name: str, data: bytes) -> Path:
+        p = Path(self.folder.name) / name
+        p.write_bytes(data)
+        return p
+
+    def program(self, inputs: Inputs) -> Any:
+        """The program read as ``magclamp follow`` reads it."""
+        from ..toolpath.sources import read_path
+
+        p = self._file(self.name, self.data)
+        dxf = p.suffix.lower() == ".dxf"
+        feed = inputs.feed if inputs.feed is not None else (0.05 if dxf else None)
+        return read_path(
+            p,
+            feed=feed,
+            tool=inputs.tool if dxf else None,
+            stepover=inputs.stepover if dxf else None,
+            dialect=inputs.dialect,
+        )
+
+    def clamp(self, inputs: Inputs) -> Any:
+        """The planar slave: from the panel, or from the uploaded parameter file.
+
+        Kept per panel, source and file (the magnet wrench's table costs ~0.5 s), so that
+        the max-feed search and a return to a panel reuse it.
+        """
+        key = (inputs.panel, inputs.source, self.params_json)
+        if key not in self.clamps:
+            if len(self.clamps) > 32:
+                self.clamps.clear()
+            self.clamps[key] = self._clamp(inputs)
+        return self.clamps[key]
+
+    def _clamp(self, inputs: Inputs) -> Any:
+        from ..planar import PlanarParameters
+
+        if self.params_json is None:
+            source = "magnets" if inputs.source == "magnets" else "measured"
+            return PlanarParameters.for_panel(inputs.panel, source=source)[0]  # type: ignore[arg-type]
+        import json
+
+        from ..parameters import ClampParameters
+
+        try:
+            d = json.loads(self.params_json.decode("utf-8"))
+            clamp = ClampParameters(
+                mass=d["mass"], stiffness=d["stiffness"], damping=d["damping"],
+                friction_force=d.get("friction_force", 0.0),
+                static_friction_force=d.get("static_friction_force"),
+            )  # fmt: skip
+        except (ValueError, KeyError, TypeError, UnicodeDecodeError) as exc:
+            raise InputError(f"the parameter file cannot be read ({exc}).") from None
+        base = PlanarParameters.for_panel(inputs.panel, source="measured")[0]
+        return PlanarParameters.from_clamp(
+            clamp,
+            inertia=base.inertia,
+            rotational_stiffness=base.rotational_stiffness,
+            contact_radius=base.contact_radius,
+        )
+
+    def check(self, inputs: Inputs) -> None:
+        """Refuse what the command line refuses, before any work."""
+        from .._validation import check_scalar
+
+        check_scalar("tolerance", inputs.tolerance, "m", gt=0.0)
+        check_scalar("panel", inputs.panel, "m", gt=0.0)
+        check_scalar("acceleration", inputs.acceleration, "m/s^2", gt=0.0)
+        if inputs.feed is not None:
+            check_scalar("feed", inputs.feed, "m/s", gt=0.0)
+
+    def follow(self, inputs: Inputs) -> Any:
+        """The verdict: ``follow`` on the program, judged against the tolerance.
+
+        The max-feed search (ten runs more) is :meth:`max_feed`.
+        """
+        from dataclasses import replace
+
+        from ..toolpath import follow
+
+        self.check(inputs)
+        path = self.program(inputs)
+        res = follow(
+            path,
+            self.clamp(inputs),
+            feed=inputs.feed if not hasattr(path, "pose") else None,
+            acceleration=inputs.acceleration,
+            corner=inputs.corner,  # type: ignore[arg-type]
+        )
+        return replace(res, tolerance=inputs.tolerance, max_feed_note="not searched")
+
+    def max_feed(self, inputs: Inputs, cancel: Any = None) -> tuple[float | None, str]:
+        """``follow``'s max feed for the tolerance, m/s, and how it was found.
+
+        ``cancel()`` True stops the search (:class:`~magclamp.errors.Cancelled`).
+        """
+        from ..toolpath import follow
+
+        self.check(inputs)
+        path = self.program(inputs)
+        r = follow(path, self.clamp(inputs), feed=inputs.feed if not hasattr(path, "pose")
+                   else None, acceleration=inputs.acceleration, corner=inputs.corner,  # type: ignore[arg-type]
+                   tolerance=inputs.tolerance, cancel=cancel)  # fmt: skip
+        return r.max_feed, r.max_feed_note
+
+    def optimize(self, inputs: Inputs, progress: Any = None) -> tuple[Any, bytes]:
+        """``optimize`` on the program: the result and the optimised program's bytes."""
+        from ..toolpath import optimize_feeds
+        from ..toolpath.writers import rewrite_gcode_feeds, rewrite_polyline_feeds, write_gcode
+
+        self.check(inputs)
+        path = self.program(inputs)
+        if hasattr(path, "pose"):
+            raise InputError(f"{self.name}: a time-stamped trajectory has no feeds to optimise.")
+        res = optimize_feeds(path, self.clamp(inputs), inputs.tolerance,
+                             acceleration=inputs.acceleration, corner=inputs.corner,  # type: ignore[arg-type]
+                             progress=progress)  # fmt: skip
+        if res.optimised is None:
+            return res, b""
+        suffix = Path(self.name).suffix.lower()
+        if suffix == ".dxf":
+            text = write_gcode(res.optimised, title=f"magclamp optimize {self.name}")
+        elif suffix == ".csv":
+            text = rewrite_polyline_feeds(self.data.decode("utf-8-sig"), res.new_feeds)
+        else:
+            text = rewrite_gcode_feeds(self.data.decode("utf-8"), res.new_feeds,
+                                       dialect=inputs.dialect)  # fmt: skip
+        return res, text.encode("utf-8")
+
+    @staticmethod
+    def report(res: Any, title: str) -> bytes:
+        """A one-page HTML report of a verdict (figures inline, nothing fetched)."""
+        from ..report.figures import follow_figure
+        from ..report.html import Report
+
+        rep = Report(f"Will it follow? {title}")
+        rep.paragraph(f"Verdict: {res.verdict}. {res.verdict_reason}")
+        rows = [(k, v, "") for k, v in res.as_dict().items() if not isinstance(v, dict | list)]
+        rep.table("The verdict's numbers (SI).", ["quantity", "value", ""], rows, left=1)
+        rep.figure(follow_figure(res, title=title), "The path coloured by the slave's error.")
+        return rep.to_html().encode("utf-8")
+
+
+def as_download(data: bytes) -> io.BytesIO:
+    """Bytes as the file object a download widget serves."""
+    return io.BytesIO(data)

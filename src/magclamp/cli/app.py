@@ -1,0 +1,37 @@
+"""``magclamp app``: serve the page on this machine."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+from ..errors import InputError
+from ._util import Parser
+
+
+def cmd_app(a: argparse.Namespace) -> str:
+    """Run ``magclamp app`` until Ctrl-C."""
+    from ..app import serve
+
+    if not 0 <= a.port <= 65535:
+        raise InputError(f"--port must be 0-65535; got {a.port}.")
+    if a.host not in ("127.0.0.1", "localhost", "::1"):
+        print(
+            f"warning: --host {a.host} serves the page beyond this machine; anyone who reaches "
+            "it can upload programs to it.",
+            file=sys.stderr,
+        )
+    print(f"magclamp app on http://{a.host}:{a.port}/ (Ctrl-C stops it)", file=sys.stderr)
+    serve(port=a.port, host=a.host, show=not a.no_browser)
+    return ""
+
+
+def register(sub: Any) -> None:
+    """Add ``app`` to the ``magclamp`` subparsers."""
+    s: Parser = sub.add_parser("app", help="a local page: will it follow? (needs magclamp[app])")
+    s.add_argument("--port", type=int, default=5006, help="TCP port")
+    s.add_argument("--host", default="127.0.0.1", help="interface (this machine only by default)")
+    s.add_argument("--no-browser", action="store_true", help="do not open a browser")
+    s.add_argument("--debug", action="store_true", help="show tracebacks")
+    s.set_defaults(func=cmd_app)

@@ -1,0 +1,72 @@
+"""The app's session without a browser: what the page computes is the library's answer,
+uploads are bounded and kept in a private folder, bad input is one line."""
+
+from __future__ import annotations
+
+import pytest
+
+pytest.importorskip("panel", reason="the app extra (magclamp[app]) is not installed")
+
+from magclamp.app.session import MAX_UPLOAD, Inputs, Session
+from magclamp.cli import main
+from magclamp.errors import InputError
+from magclamp.planar import PlanarParameters
+from magclamp.toolpath import follow, parse_gcode
+
+
+def test_the_example_is_the_repositorys_pocket():
+    from pathlib import Path
+
+    ex = Path(__file__).resolve().parents[1] / "examples" / "pocket.nc"
+    assert Session.example() == ex.read_bytes()
+
+
+def test_the_verdict_is_follows_own():
+    with Session() as s:
+        s.upload("slot.nc", b"G21 G90\nG1 X40 F3000\nG1 Y5\nG1 X0\n")
+        got = s.follow(Inputs(panel=3e-3, tolerance=1.2e-3))
+    p = PlanarParameters.for_panel(3e-3)[0]
+    want = follow(parse_gcode("G21 G90\nG1 X40 F3000\nG1 Y5\nG1 X0\n"), p, tolerance=1.2e-3)
+    assert got.max_error == want.max_error and got.verdict == want.verdict
+
+
+@pytest.mark.parametrize(
+    ("name", "data", "match"),
+    [
+        ("big.nc", b"G1 X1 F100\n" * (MAX_UPLOAD // 10), "MB an upload may have"),
+        ("notes.docx", b"G1 X1 F100\n", "not a program"),
+    ],
+)
+def test_uploads_refused_in_one_line(name, data, match):
+    with Session() as s:
+        with pytest.raises(InputError, match=match) as e:
+            s.upload(name, data)
+        assert "\n" not in str(e.value)
+        assert s.name == "pocket.nc"  # the program before stays
+
+
+def test_bad_values_and_files_are_the_command_lines_refusals():
+    with Session() as s:
+        with pytest.raises(InputError, match="`tolerance` must be > 0"):
+            s.follow(Inputs(tolerance=0.0))
+        s.upload("../../etc/passwd.nc", b"G21\nG1 X10 F3000\nG65 P9000\n")
+        assert s.name == "passwd.nc"  # a name, never a path outside the private folder
+        with pytest.raises(InputError) as e:
+            s.follow(Inputs())
+        assert s.message(e.value) == "error: passwd.nc:3: macro calls (G65) are not supported"
+        s.upload("pocket.nc", Session.example())
+        s.upload_params("p.json", b'{"mass": "heavy"}')
+        with pytest.raises(InputError, match="parameter file"):
+            s.follow(Inputs())
+
+
+def test_the_report_is_one_page_with_its_figure():
+    with Session() as s:
+        html = Session.report(s.follow(Inputs()), "pocket.nc").decode()
+    assert html.startswith("<!DOCTYPE html>") and "data:image/png;base64," in html
+    assert "http://" not in html and "https://" not in html
+
+
+def test_cli_app_refuses_a_bad_port(capsys):
+    assert main(["app", "--port", "70000", "--no-browser"]) == 2
+    assert "--port must be 0-65535" in capsys.readouterr().err

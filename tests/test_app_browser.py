@@ -1,0 +1,245 @@
+"""``magclamp app`` tested as a person would use it, in headless Chromium (issue 25).
+
+The app is started as a user starts it (``magclamp app --port P --no-browser``) on a free
+port of the loopback interface; Debian's chromium, driven through its chromedriver by
+selenium, loads the page, waits for the verdict, changes the panel thickness and waits for
+the new verdict, uploads a broken program and reads the one-line message the command line
+gives for it, checks that the server still answers, and keeps a screenshot
+(``test-artifacts/app.png``). Nothing may be fetched from beyond the machine: every host
+but the loopback one resolves to nothing.
+
+The verdicts read off the page are checked against ``follow`` run here on the same
+program and clamp (the oracle: the library's own answer, computed independently of the
+page's process).
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+pytestmark = pytest.mark.serial
+
+ROOT = Path(__file__).resolve().parents[1]
+ARTIFACTS = ROOT / "test-artifacts"
+MAGCLAMP = Path(sys.executable).with_name("magclamp")
+
+pytest.importorskip("panel", reason="the app extra (magclamp[app]) is not installed")
+webdriver = pytest.importorskip("selenium.webdriver", reason="selenium is not installed")
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+DRIVER = shutil.which("chromedriver")
+if CHROMIUM is None or DRIVER is None:
+    pytest.skip(
+        "Debian's chromium and chromium-driver could not be installed here (make test tries)",
+        allow_module_level=True,
+    )
+
+#: The text of the page, shadow roots included (Bokeh 3 draws every view in one).
+DEEP_TEXT = """
+function deepText(node) {
+  let out = '';
+  const walk = (n) => {
+    if (n.nodeType === Node.TEXT_NODE) { out += n.textContent + ' '; return; }
+    if (n.nodeName === 'STYLE' || n.nodeName === 'SCRIPT') return;
+    if (n.shadowRoot) walk(n.shadowRoot);
+    for (const c of n.childNodes) walk(c);
+  };
+  walk(node);
+  return out.replace(/\\s+/g, ' ');
+}
+return deepText(document.body);
+"""
+
+#: The input element whose label contains arguments[0], searched through shadow roots.
+DEEP_INPUT = """
+const want = arguments[0], kind = arguments[1];
+const roots = [document];
+while (roots.length) {
+  const r = roots.shift();
+  for (const el of r.querySelectorAll('*')) {
+    if (el.shadowRoot) roots.push(el.shadowRoot);
+  }
+  for (const lab of r.querySelectorAll('label')) {
+    if (lab.textContent.includes(want)) {
+      const inp = lab.parentNode.querySelector('input' + (kind ? '[type=' + kind + ']' : ''));
+      if (inp) return inp;
+    }
+  }
+  if (kind === 'file') {
+    const f = [...r.querySelectorAll('input[type=file]')];
+    if (f.length && want === '*') return f[0];
+  }
+}
+return null;
+"""
+
+
+#: The button whose text is arguments[0], searched through shadow roots.
+DEEP_BUTTON = """
+const roots = [document];
+while (roots.length) {
+  const r = roots.shift();
+  for (const el of r.querySelectorAll('*')) if (el.shadowRoot) roots.push(el.shadowRoot);
+  for (const b of r.querySelectorAll('button')) {
+    if (b.textContent.trim() === arguments[0]) return b;
+  }
+}
+return null;
+"""
+
+#: Give an input a value as a person does: the text, then the change event of Enter.
+TYPE = """
+arguments[0].value = arguments[1];
+arguments[0].dispatchEvent(new Event('change', {bubbles: true}));
+"""
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def _wait(predicate, timeout: float, what: str, poll: float = 0.2):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(poll)
+    raise AssertionError(f"timed out after {timeout:g} s waiting for {what}")
+
+
+@pytest.fixture(scope="module")
+def server():
+    port = _free_port()
+    ARTIFACTS.mkdir(exist_ok=True)
+    log = open(ARTIFACTS / "app-server.log", "w")
+    proc = subprocess.Popen(
+        [str(MAGCLAMP), "app", "--port", str(port), "--no-browser"],
+        stdout=log,
+        stderr=subprocess.STDOUT,
+    )
+
+    def up() -> bool:
+        with socket.socket() as s:
+            return s.connect_ex(("127.0.0.1", port)) == 0
+
+    try:
+        _wait(up, 120, "the app's port to open")
+        yield f"http://127.0.0.1:{port}/", proc
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+        log.close()
+
+
+@pytest.fixture(scope="module")
+def browser(tmp_path_factory):
+    from selenium.webdriver.chrome.options import Options
+    from selenium.webdriver.chrome.service import Service
+
+    opts = Options()
+    opts.binary_location = CHROMIUM
+    for a in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+              "--window-size=1400,1100", "--host-resolver-rules=MAP * ~NOTFOUND, "
+              "EXCLUDE 127.0.0.1", "--disable-background-networking",
+              f"--user-data-dir={tmp_path_factory.mktemp('chromium')}"):  # fmt: skip
+        opts.add_argument(a)
+    opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    driver = webdriver.Chrome(service=Service(DRIVER), options=opts)
+    driver.set_page_load_timeout(300)
+    yield driver
+    driver.quit()
+
+
+def _text(driver) -> str:
+    return driver.execute_script(DEEP_TEXT)
+
+
+def _verdict(driver) -> str | None:
+    m = re.search(r"verdict: (follows|exceeds tolerance|loses coupling)\.", _text(driver))
+    return m.group(1) if m else None
+
+
+def _max_error(driver) -> float | None:
+    m = re.search(r"max error ([0-9.]+) mm at line", _text(driver))
+    return float(m.group(1)) if m else None
+
+
+def test_the_page_answers_changes_and_bad_input(server, browser, tmp_path):
+    from magclamp.app.session import Inputs, Session
+
+    url, proc = server
+    browser.get(url)
+    # the first verdict (a cold numba cache compiles the planar kernel first: minutes)
+    first = _wait(lambda: _verdict(browser), 600, "the first verdict")
+    with Session() as s:
+        oracle, thick = (s.follow(Inputs(panel=p)) for p in (2.54e-3, 4e-3))
+    assert first == oracle.verdict
+    assert _max_error(browser) == pytest.approx(oracle.max_error * 1e3, abs=6e-4)
+
+    # a thicker panel: a softer magnetic spring, a larger dead band and error
+    panel = browser.execute_script(DEEP_INPUT, "panel thickness", "")
+    assert panel is not None, "no panel thickness input on the page"
+    t0 = time.monotonic()
+    browser.execute_script(TYPE, panel, "4")  # as typed and committed with Enter
+    _wait(lambda: _max_error(browser) == pytest.approx(thick.max_error * 1e3, abs=6e-4), 120,
+          "the 4 mm verdict", poll=0.02)  # fmt: skip
+    latency = time.monotonic() - t0
+    assert _verdict(browser) == thick.verdict
+    browser.save_screenshot(str(ARTIFACTS / "app-verdict.png"))
+
+    # the max feed arrives from its worker
+    _wait(lambda: "max feed for the tolerance:" in _text(browser)
+          and "searching" not in _text(browser), 300, "the max feed")  # fmt: skip
+
+    # the optimised program: a click, the whole-program verification's figures, a download
+    # (the tolerance 0.35 mm above the 4 mm panel's static dead band)
+    tol = browser.execute_script(DEEP_INPUT, "tolerance", "")
+    browser.execute_script(TYPE, tol, f"{thick.static_dead_band * 1e3 + 0.35:.3f}")
+    _wait(lambda: "max feed for the tolerance:" in _text(browser)
+          and "searching" not in _text(browser), 300, "the new tolerance's max feed")  # fmt: skip
+    browser.execute_script("arguments[0].click()", browser.execute_script(
+        DEEP_BUTTON, "Optimise the feeds"))  # fmt: skip
+    m = _wait(lambda: re.search(r"optimised: cycle time ([0-9.]+) s against ([0-9.]+) s",
+                                _text(browser)), 300, "the optimised program")  # fmt: skip
+    assert float(m.group(1)) <= float(m.group(2))  # never slower than the uniform feed
+    download = browser.execute_script(DEEP_BUTTON, "Download the optimised program")
+    assert download is not None and download.is_enabled()
+
+    # a broken program: the command line's one line, in the page
+    bad = tmp_path / "broken.nc"
+    bad.write_text("G21\nG1 X10 F3000\nG65 P9000\n")
+    upload = browser.execute_script(DEEP_INPUT, "program", "file")
+    assert upload is not None, "no file input on the page"
+    upload.send_keys(str(bad))
+    _wait(lambda: "error: broken.nc:3: macro calls (G65) are not supported" in _text(browser),
+          60, "the upload's error message")  # fmt: skip
+    assert proc.poll() is None, "the server stopped"
+
+    # and it still serves a fresh page
+    ARTIFACTS.mkdir(exist_ok=True)
+    browser.save_screenshot(str(ARTIFACTS / "app.png"))
+    browser.get(url)
+    _wait(lambda: _verdict(browser), 120, "a verdict on a fresh page after the bad upload")
+    fetched = browser.execute_script(
+        "return performance.getEntriesByType('resource').map(e => e.name)"
+        ".filter(u => !u.startsWith('http://127.0.0.1') && !u.startsWith('ws://127.0.0.1'))"
+    )
+    assert fetched == [], f"the page fetched {fetched}"
+    (ARTIFACTS / "app.json").write_text(json.dumps({"panel_change_to_verdict_s": latency}))
+    print(f"panel change to its verdict in the page: {latency:.2f} s")
