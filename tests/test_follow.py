@@ -172,3 +172,32 @@ def test_cli_follow_a_dxf_outline_as_a_pocket(tmp_path, capsys):
     assert json.loads(out)["path_length"] > 0.1
     code, out, err = run(["follow", str(tmp_path / "o.dxf"), "--panel", "2.54mm"], capsys)
     assert code == 2 and "needs the tool" in err
+
+
+def test_the_measured_source_is_lost_where_the_magnets_cannot_pull():
+    # issue 20, point 4: with the measured tables the linear law held up to the magnets'
+    # 11.96 mm pull-out offset, where it asks for 177 N (the magnets peak at 30.7 N): a
+    # 60 mm line at 1 m/s was "follows" at 300 m/s^2, which the magnet model and an
+    # independent ODE lose at 18-20 m/s^2. Now the law is lost where it asks for more than
+    # the magnets' peak force, and the text says when and where
+    from magclamp.magnets import calibrate_magnets
+    from magclamp.planar.wrench import MagnetWrench
+
+    prog = parse_gcode("G21 G90\nG1 X60 F60000\n")
+    measured = PlanarParameters.for_panel(2.54e-3)[0]
+    table = MagnetWrench.tabulate(calibrate_magnets().layout, 2.54e-3 + 2.5e-3)
+    peak = float(table.restoring_force(table.pull_out_offset())[0])
+    assert peak == pytest.approx(30.7, abs=0.1)  # the magnet model's peak (the issue's)
+    assert measured.stiffness * measured.pull_out_offset == pytest.approx(peak, rel=1e-9)
+    fast = follow(prog, measured, acceleration=300.0)
+    assert fast.verdict == "loses coupling"
+    at = fast.lost_at
+    assert at is not None and at["line"] == 2 and at["offset"] >= measured.pull_out_offset
+    assert (
+        f"line {at['line']}" in fast.verdict_reason and "coupling was lost" in fast.verdict_reason
+    )
+    # the magnet model loses it too, from about 18 m/s^2 on; a gentle 2 m/s^2 keeps both
+    magnets = PlanarParameters.for_panel(2.54e-3, source="magnets")[0]
+    assert follow(prog, magnets, acceleration=25.0).verdict == "loses coupling"
+    for p in (measured, magnets):
+        assert follow(prog, p, acceleration=2.0).verdict == "follows"

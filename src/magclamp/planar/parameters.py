@@ -604,14 +604,29 @@ class PlanarParameters:
         mf = magnet_forces(lay, [gap])
         ratio = gp.params.stiffness / float(mf.lateral_stiffness[0])
         table = MagnetWrench.tabulate(lay, gap)
+        k_theta = ratio * float(mf.rotational_stiffness[0])
+        # the measured stiffness with the magnets' strength: the linear law is lost where it
+        # asks for more than the magnets' peak force (or torque). Past their peak offset the
+        # law would pull with K x (177 N at 12 mm on the paper's clamp, 5.75x the peak)
+        x_peak, a_peak = table.pull_out_offset(), table.skip_angle()
+        f_peak = float(table.restoring_force(x_peak)[0])
+        t_peak = float(table.restoring_torque(a_peak)[0])
         p = cls.from_clamp(
             gp.params,
             inertia=inert,
-            rotational_stiffness=ratio * float(mf.rotational_stiffness[0]),
+            rotational_stiffness=k_theta,
             contact_radius=r,
-            pull_out_offset=table.pull_out_offset(),
-            skip_angle=table.skip_angle(),
+            pull_out_offset=min(x_peak, f_peak / gp.params.stiffness),
+            skip_angle=min(a_peak, t_peak / k_theta),
             **kw,  # type: ignore[arg-type]
+        )
+        sources["pull_out_offset"] = (
+            f"the offset where the measured stiffness asks for the magnets' peak lateral "
+            f"force ({f_peak:.3g} N, layout '{lay.name}')"
+        )
+        sources["skip_angle"] = (
+            f"the rotation where the rotational stiffness asks for the magnets' peak torque "
+            f"({t_peak:.3g} N m)"
         )
         sources.update(gp.sources)
         sources["rotational_stiffness"] = (

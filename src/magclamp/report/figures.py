@@ -139,12 +139,19 @@ def follow_figure(res: FollowResult, *, title: str = "") -> Figure:
     mm = 1e3
     tr = res.trajectory
     xy = tr.pose[:, :2] * mm
-    err = res.error * mm
+    # the slave rings at its natural frequency: hundreds of cycles drawn one by one are a
+    # striped band; the largest error within a period around each sample reads
+    from scipy.ndimage import maximum_filter1d
+
+    p = res.simulation.params
+    period = 2.0 * math.pi / math.sqrt(p.stiffness / p.mass)
+    width = max(1, int(period / float(np.median(np.diff(tr.t)))))
+    err = maximum_filter1d(res.error * mm, width, mode="nearest")
     seg = np.stack([xy[:-1], xy[1:]], axis=1)
     lc = LineCollection(list(seg), cmap="viridis", linewidths=2.5)
     lc.set_array(0.5 * (err[:-1] + err[1:]))
     ax_p.add_collection(lc)
-    fig.colorbar(lc, ax=ax_p, label="slave-to-master distance (mm)", shrink=0.8)
+    fig.colorbar(lc, ax=ax_p, label="largest distance within a period (mm)", shrink=0.8)
     sim = res.simulation
     if hasattr(sim, "pose"):
         ax_p.plot(sim.pose[:, 0] * mm, sim.pose[:, 1] * mm, color="C3", lw=0.7, label="slave")
@@ -157,13 +164,13 @@ def follow_figure(res: FollowResult, *, title: str = "") -> Figure:
     ax_p.legend(loc="best", fontsize=8)
     ax_p.set_title(title or "The path, coloured by the slave's error", fontsize=10)
     _shade_stuck(ax_e, tr.t, np.asarray(sim.stuck))
-    ax_e.plot(tr.t, err, color="k", lw=0.8)
+    ax_e.plot(tr.t, err, color="k", lw=0.9, label="largest within a period")
     ax_e.axhline(res.static_dead_band * mm, color="C2", ls="--", lw=0.8,
                  label="static dead band $\\mu_s N/K$")  # fmt: skip
     if res.tolerance is not None:
         ax_e.axhline(res.tolerance * mm, color="C3", ls=":", lw=1.0, label="tolerance")
     ax_e.set_ylabel("error (mm)")
-    ax_e.legend(loc="upper right", fontsize=8)
+    ax_e.legend(loc="lower right", fontsize=8, framealpha=0.9)
     ax_e.set_title(f"verdict: {res.verdict}", fontsize=10)
     ax_v.plot(tr.t, tr.speed * mm, color="C0", lw=0.8)
     ax_v.set_ylabel("master speed (mm/s)")

@@ -49,7 +49,7 @@ def add_follow(
                     d["residual_offset"] * 1e3,
                     math.degrees(d["max_rotation"]),
                     d["static_dead_band"] * 1e3,
-                    "-" if mf is None else mf * 60e3,
+                    _max_feed_cell(mf, d["max_feed_note"]),
                     d["verdict"],
                 ]
             )
@@ -70,3 +70,13 @@ def add_follow(
             f"{name} at a {panel * 1e3:g} mm panel: the path coloured by the slave's error, "
             "the error against time (stuck intervals shaded) and the master's speed.",
         )
+
+
+def _max_feed_cell(mf: float | None, note: str) -> str:
+    """The max feed in mm/min; at the scan's top it is a bound, not a value (24000 was the
+    search's cap, printed as if it were the answer)."""
+    if mf is None:
+        return "-"
+    if note.startswith("the largest feed scanned"):
+        return f">= {mf * 60e3:.0f} (not limited below the scan's top)"
+    return f"{mf * 60e3:.0f}"

@@ -30,20 +30,15 @@ __all__ = ["Inputs", "add_identification", "add_validation", "classify", "gap_fr
 _GAP = re.compile(r"(\d+(?:[._]\d+)?)\s*mm", re.IGNORECASE)
 
 
-def gap_from_name(name: str) -> float | None:
-    """A gap written in a file name, e.g. ``impact_5.04mm.tdms`` -> 0.00504 m."""
-    m = _GAP.search(name)
-    return float(m.group(1).replace("_", ".")) * 1e-3 if m else None
 
+def _interval(iv: tuple[float, float]) -> str:
+    """``lo to hi`` with the decimals that tell them apart (14967-14967 said nothing)."""
+    import math
 
-@dataclass
-class Inputs:
-    """Recordings sorted by kind, with the gap each was taken at (None if unknown)."""
-
-    impacts: list[tuple[Path, Recording, float | None]]
-    validations: list[tuple[Path, Recording, float | None]]
-    problems: list[str]
-    programs: list[tuple[Path, Toolpath, float | None]] = field(default_factory=list)
+    lo, hi = iv
+    width = abs(hi - lo)
+    decimals = 6 if width == 0 else max(0, min(12, math.ceil(-math.log10(width)) + 1))
+    return f"{lo:.{decimals}f} to {hi:.{decimals}f}"
 
 
 def classify(paths: list[Path], *, quiet: bool = True) -> Inputs:
@@ -143,7 +138,7 @@ def add_identification(
                 res.omega_n,
                 res.zeta,
                 res.stiffness,
-                "-" if iv is None else f"{iv[0]:.0f}-{iv[1]:.0f}",
+                "-" if iv is None else _interval(iv),
                 res.damping,
                 res.friction_force,
                 f"{res.decay}, {res.method}, {len(res.hits)} hit(s)",

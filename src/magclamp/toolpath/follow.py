@@ -142,6 +142,25 @@ class FollowResult(Result):
         return bool(sim.lost_coupling) if isinstance(sim, PlanarResult) else False
 
     @property
+    def lost_at(self) -> dict[str, float | int] | None:
+        """Time (s), program line and offset (m) where coupling was first lost (or None)."""
+        sim = self.simulation
+        if not isinstance(sim, PlanarResult) or not sim.lost_coupling:
+            return None
+        names = np.array(sim.events.names())
+        hit = np.flatnonzero(np.isin(names, ["lost coupling", "rotational skip"]))
+        if hit.size == 0:
+            return None
+        t = float(sim.events.time[hit[0]])
+        i = min(int(np.searchsorted(self.trajectory.t, t)), self.trajectory.t.size - 1)
+        return {"time": t, "line": int(self.trajectory.line[i]), "offset": float(self.error[i])}
+
+    def _pull_out_text(self) -> str:
+        p = self.simulation.params
+        po = getattr(p, "pull_out_offset", None)
+        return "no pull-out given" if po is None else f"{po * 1e3:.3g} mm"
+
+    @property
     def verdict(self) -> str:
         """``"follows"``, ``"exceeds tolerance"`` or ``"loses coupling"``."""
         if self.lost_coupling:
@@ -155,7 +174,17 @@ class FollowResult(Result):
         """The verdict in a sentence."""
         mm = 1e3
         if self.lost_coupling:
-            return "the slave's offset passed the magnets' pull-out (or its rotation the skip)."
+            at = self.lost_at
+            where = (
+                ""
+                if at is None
+                else f" at t = {at['time']:.4g} s, line {at['line']}, {at['offset'] * mm:.3g} mm"
+                " behind"
+            )
+            return (
+                f"coupling was lost{where}: the offset passed the magnets' pull-out "
+                f"({self._pull_out_text()}) or the rotation their skip angle."
+            )
         if self.tolerance is None:
             return f"no tolerance given; the largest error is {self.max_error * mm:.3g} mm."
         if self.tolerance < self.static_dead_band:
@@ -197,6 +226,7 @@ class FollowResult(Result):
             "max_rotation": self.max_rotation,
             "stick_fraction": self.stick_fraction,
             "lost_coupling": self.lost_coupling,
+            "lost_at": self.lost_at,
             "verdict": self.verdict,
             "verdict_reason": self.verdict_reason,
             "model": self.model,
