@@ -73,8 +73,10 @@ def add_follow(
 
 
 def _max_feed_cell(mf: float | None, note: str) -> str:
-    """The max feed in mm/min; at the scan's top it is a bound, not a value (24000 was the
-    search's cap, printed as if it were the answer)."""
+    """The max feed in mm/min; at the scan's top a bound, not a value.
+
+    24000 mm/min was the search's cap, printed as if it were the answer.
+    """
     if mf is None:
         return "-"
     if note.startswith("the largest feed scanned"):

@@ -30,7 +30,6 @@ __all__ = ["Inputs", "add_identification", "add_validation", "classify", "gap_fr
 _GAP = re.compile(r"(\d+(?:[._]\d+)?)\s*mm", re.IGNORECASE)
 
 
-
 def _interval(iv: tuple[float, float]) -> str:
     """``lo to hi`` with the decimals that tell them apart (14967-14967 said nothing)."""
     import math
@@ -39,6 +38,22 @@ def _interval(iv: tuple[float, float]) -> str:
     width = abs(hi - lo)
     decimals = 6 if width == 0 else max(0, min(12, math.ceil(-math.log10(width)) + 1))
     return f"{lo:.{decimals}f} to {hi:.{decimals}f}"
+
+
+def gap_from_name(name: str) -> float | None:
+    """A gap written in a file name, e.g. ``impact_5.04mm.tdms`` -> 0.00504 m."""
+    m = _GAP.search(name)
+    return float(m.group(1).replace("_", ".")) * 1e-3 if m else None
+
+
+@dataclass
+class Inputs:
+    """Recordings sorted by kind, with the gap each was taken at (None if unknown)."""
+
+    impacts: list[tuple[Path, Recording, float | None]]
+    validations: list[tuple[Path, Recording, float | None]]
+    problems: list[str]
+    programs: list[tuple[Path, Toolpath, float | None]] = field(default_factory=list)
 
 
 def classify(paths: list[Path], *, quiet: bool = True) -> Inputs:
