@@ -38,13 +38,17 @@ def add_envelope(
     panels, freqs, amps = size
     spec = parse_spec(SPEC.format(panels=panels, freqs=freqs, amps=amps), source="envelope")
     ds = run(spec, engine="serial", progress=False)
+    from ..planar import PlanarParameters
+
+    lags = [PlanarParameters.for_panel(float(p))[0].dead_band for p in ds["panel"].values]
     rep.heading("Envelope: how large a motion the clamp follows, against the panel")
     rep.paragraph(
         f"A sweep (magclamp.sweep, {spec.n_cases} cases) of the paper's clamp from its "
         "measured tables over panel thickness, master frequency and amplitude (1 s of sine "
         "at 10 kHz, exact stick-slip), and the largest amplitude whose lag stays within "
         "the tolerance (every smaller amplitude within it too). While the slave slides "
-        "it trails by at least F_k/K, 0.6-1.1 mm over these panels: below that tolerance "
+        f"it trails by at least F_k/K, {min(lags) * 1e3:.2f}-{max(lags) * 1e3:.2f} mm over "
+        "these panels (computed from the same tables): below that tolerance "
         "the clamp follows only motions it never slides on, amplitudes below the tolerance "
         "itself."
     )
@@ -52,6 +56,8 @@ def add_envelope(
         env = envelope(ds, over="amplitude", metric="max_lag", limit=tol)
         rep.figure(
             figures.sweep_figure(env, "panel", "frequency"),
-            f"The largest master amplitude (m) the clamp follows within {tol * 1e3:g} mm, "
-            "against panel thickness (m) and frequency (Hz); blank: not even 0.1 mm.",
+            f"The largest master amplitude (mm) the clamp follows within {tol * 1e3:g} mm, "
+            "against panel thickness (mm) and frequency (Hz); blank: not even 0.1 mm. "
+            "Below the dead band F_k/K the slave never slides, so the amplitude it follows "
+            "is the tolerance itself, the same everywhere.",
         )

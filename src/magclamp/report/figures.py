@@ -213,41 +213,57 @@ def sweep_figure(da: Any, x: str, y: str | None = None) -> Figure:
     """A sweep's metric: a map over ``x`` and ``y`` with contours, or curves along ``x``.
 
     ``da`` is an ``xarray.DataArray`` with dimensions ``x`` (and ``y``, or one more that
-    gives the curves); axis labels carry the coordinates' units.
+    gives the curves); axis labels carry the coordinates' units, lengths shown in mm. A
+    map that holds one value is said to, in words on it, not drawn as a colour scale.
     """
 
-    def label(name: str, obj: Any) -> str:
+    def shown(obj: Any) -> tuple[float, str]:
         unit = obj.attrs.get("units", "")
+        return (1e3, "mm") if unit == "m" else (1.0, unit)
+
+    def label(name: str, obj: Any) -> str:
+        _, unit = shown(obj)
         return f"{name} ({unit})" if unit else name
 
     fig = Figure(figsize=(7, 5), layout="constrained")
     ax = fig.subplots()
-    z = da.astype(float)
+    zs, _ = shown(da)
+    z = da.astype(float) * zs
+    name = str(da.name).replace("0.0005", "0.5 mm").replace("0.0015", "1.5 mm")
     if y is not None:
         zz = z.transpose(y, x).values
-        xs, ys = da[x].values, da[y].values
+        xs, ys = da[x].values * shown(da[x])[0], da[y].values * shown(da[y])[0]
+        finite = zz[np.isfinite(zz)]
+        flat = finite.size > 0 and float(np.ptp(finite)) <= 1e-6 * max(abs(finite).max(), 1e-300)
         mesh = ax.pcolormesh(xs, ys, zz, shading="auto", cmap="viridis")
-        fig.colorbar(mesh, ax=ax, label=label(da.name, da))
-        if np.isfinite(zz).sum() > 3 and np.nanmax(zz) > np.nanmin(zz) and min(zz.shape) > 1:
-            cs = ax.contour(xs, ys, zz, levels=6, colors="w", linewidths=0.7)
-            ax.clabel(cs, fontsize=7, fmt="%.3g")
+        if flat:
+            mesh.set_cmap("Greys")
+            mesh.set_clim(finite[0] - 1, finite[0] + 1)
+            ax.text(0.5, 0.5, f"{finite[0]:.4g} {shown(da)[1]} over the whole map",
+                    transform=ax.transAxes, ha="center", va="center", fontsize=11,
+                    bbox={"facecolor": "white", "alpha": 0.85, "edgecolor": "0.6"})  # fmt: skip
+        else:
+            fig.colorbar(mesh, ax=ax, label=label(name, da))
+        if finite.size > 3 and not flat and min(zz.shape) > 1:
+            cs = ax.contour(xs, ys, zz, levels=5, colors="w", linewidths=0.7)
+            ax.clabel(cs, fontsize=7, fmt="%.3g", inline_spacing=8)
         ax.set_ylabel(label(y, da[y]))
+        if da[y].attrs.get("log") or (ys.size > 2 and ys.min() > 0 and ys.max() / ys.min() > 20):
+            ax.set_yscale("log")
     else:
         other = [d for d in da.dims if d != x]
+        xs = da[x].values * shown(da[x])[0]
         if other:
+            os_, ou = shown(da[other[0]])
             for v in da[other[0]].values:
-                ax.plot(
-                    da[x].values,
-                    z.sel({other[0]: v}).values,
-                    marker=".",
-                    label=f"{other[0]} = {v:.4g}",
-                )
-            ax.legend(fontsize=8)
+                ax.plot(xs, z.sel({other[0]: v}).values, marker=".",
+                        label=f"{other[0]} = {v * os_:.4g} {ou}".rstrip())  # fmt: skip
+            ax.legend(fontsize=8, loc="best", framealpha=0.9)
         else:
-            ax.plot(da[x].values, z.values, marker=".")
-        ax.set_ylabel(label(da.name, da))
+            ax.plot(xs, z.values, marker=".")
+        ax.set_ylabel(label(name, da))
     ax.set_xlabel(label(x, da[x]))
-    ax.set_title(f"{da.name} over the sweep", fontsize=10)
+    ax.set_title(f"{name} over the sweep", fontsize=10)
     return fig
 
 
@@ -307,10 +323,19 @@ def regime_figure(rm: RegimeMap) -> Figure:
         vmax=2.5,
         shading="nearest",
     )
-    cs = ax.contour(
-        f, a, rm.amplitude_ratio, levels=[0.5, 0.9, 1.1, 2, 5], colors="k", linewidths=0.6
-    )
-    ax.clabel(cs, fmt="X/Y=%g", fontsize=7)
+    levels = [0.5, 1.1, 2, 5]
+    cs = ax.contour(f, a, rm.amplitude_ratio, levels=levels, colors="k", linewidths=0.6)
+    # the contours crowd near the resonance: each level's labels at its own height, so
+    # that no two overlap
+    heights = np.geomspace(0.7, 0.15, len(levels)) * float(np.nanmax(a))
+    spots = []
+    for k, segs in enumerate(cs.allsegs):
+        h = heights[k]
+        for seg in segs:
+            if seg.shape[0] > 4:
+                spots.append(tuple(seg[int(np.argmin(np.abs(np.log(seg[:, 1] / h))))]))
+    if spots:
+        ax.clabel(cs, fmt="X/Y=%g", fontsize=7, manual=spots, inline_spacing=3)
     p = rm.params
     ax.axhline(
         p.breakaway_amplitude * 1e3, color="C3", ls="--", lw=0.8, label="breakaway $4F_k/(\\pi K)$"
