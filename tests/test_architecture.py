@@ -53,22 +53,37 @@ def _unit(module: str) -> str | None:
     return parts[1] if len(parts) > 1 and parts[0] == "magclamp" else None
 
 
-def imported_units(module: str, source: str, is_package: bool = False) -> list[tuple[int, str]]:
-    """(line, unit) for every magclamp unit that ``source`` (module ``module``) imports."""
+def _imports(
+    module: str, source: str, is_package: bool, *, names: bool
+) -> list[tuple[ast.stmt, list[str]]]:
+    """Each import statement of ``source`` with the absolute names it imports.
+
+    ``from x import a, b`` gives ``x`` (and, with ``names``, ``x.a`` and ``x.b`` too); a
+    bare ``from . import a`` gives ``pkg.a``.
+    """
     pkg = module.split(".") if is_package else module.split(".")[:-1]
-    out = []
+    out: list[tuple[ast.stmt, list[str]]] = []
     for node in ast.walk(ast.parse(source)):
         if isinstance(node, ast.Import):
-            targets = [a.name for a in node.names]
+            out.append((node, [a.name for a in node.names]))
         elif isinstance(node, ast.ImportFrom):
             if node.level:
                 base = pkg[: len(pkg) - node.level + 1]
                 stem = ".".join(base + ([node.module] if node.module else []))
             else:
                 stem = node.module or ""
-            targets = [stem] if node.module else [f"{stem}.{a.name}" for a in node.names]
-        else:
-            continue
+            members = [f"{stem}.{a.name}" for a in node.names]
+            if node.module:
+                out.append((node, [stem, *members] if names else [stem]))
+            else:
+                out.append((node, members))
+    return out
+
+
+def imported_units(module: str, source: str, is_package: bool = False) -> list[tuple[int, str]]:
+    """(line, unit) for every magclamp unit that ``source`` (module ``module``) imports."""
+    out = []
+    for node, targets in _imports(module, source, is_package, names=False):
         for t in targets:
             u = _unit(t)
             if u is not None:
@@ -211,20 +226,8 @@ SHARED_PRIVATE = ("_validation", "_lazy")
 def private_imports(module: str, source: str, is_package: bool = False) -> list[str]:
     """Imports by ``module`` of another unit's private module or name (``unit._name``)."""
     own = _unit(module)
-    pkg = module.split(".") if is_package else module.split(".")[:-1]
     bad = []
-    for node in ast.walk(ast.parse(source)):
-        if isinstance(node, ast.ImportFrom):
-            if node.level:
-                base = pkg[: len(pkg) - node.level + 1]
-                stem = ".".join(base + ([node.module] if node.module else []))
-            else:
-                stem = node.module or ""
-            names = [stem] + [f"{stem}.{a.name}" for a in node.names]
-        elif isinstance(node, ast.Import):
-            names = [a.name for a in node.names]
-        else:
-            continue
+    for node, names in _imports(module, source, is_package, names=True):
         for name in names:
             parts = name.split(".")
             if len(parts) < 3 or parts[0] != "magclamp" or parts[1] in (own, *SHARED_PRIVATE):

@@ -24,6 +24,7 @@ __all__ = [
     "errata",
     "paper_clamp",
     "summary",
+    "table1_rows",
 ]
 
 CITATION = "Mahmud, Mayer & Baron (2015), Adv. Acoust. Vib. 2015:707043"
@@ -244,6 +245,19 @@ def errata() -> list[dict[str, str]]:
             "and grade are not published either.",
         },
     ]
+
+
+def table1_rows(s: dict[str, Any]) -> list[list[float]]:
+    """Table 1 as printed and recomputed, one row per gap (gap in mm), from :func:`summary`.
+
+    Parameters
+    ----------
+    s : dict
+        ``summary()``.
+    """
+    keys = ("omega_n", "stiffness", "zeta", "damping", "stiffness_recomputed",
+            "damping_recomputed")  # fmt: skip
+    return [[r["gap"] * 1e3, *(r[k] for k in keys)] for r in s["table1"]]
 
 
 def summary() -> dict[str, Any]:

@@ -189,7 +189,7 @@ def cmd_simulate(a: argparse.Namespace) -> str:
 
 def cmd_paper(a: argparse.Namespace) -> str:
     """Run ``magclamp paper``."""
-    from ..paper import summary
+    from ..paper import summary, table1_rows
 
     s = summary()
     if a.json:
@@ -197,18 +197,7 @@ def cmd_paper(a: argparse.Namespace) -> str:
     t1 = grid_table(
         "Table 1: impact-hammer identification (printed, and recomputed from omega_n, zeta)",
         ["gap mm", "omega_n rad/s", "K N/m", "zeta", "C N s/m", "m omega_n^2", "2 sqrt(Km) zeta"],
-        [
-            [
-                r["gap"] * 1e3,
-                r["omega_n"],
-                r["stiffness"],
-                r["zeta"],
-                r["damping"],
-                r["stiffness_recomputed"],
-                r["damping_recomputed"],
-            ]
-            for r in s["table1"]
-        ],
+        table1_rows(s),
     )
     e8 = s["eq8"]
     eq8 = (

@@ -83,18 +83,7 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
             "m omega_n^2 (N/m)",
             "2 sqrt(Km) zeta (N s/m)",
         ],
-        [
-            [
-                r["gap"] * 1e3,
-                r["omega_n"],
-                r["stiffness"],
-                r["zeta"],
-                r["damping"],
-                r["stiffness_recomputed"],
-                r["damping_recomputed"],
-            ]
-            for r in s["table1"]
-        ],
+        paper.table1_rows(s),
     )
     e8 = s["eq8"]
     rep.paragraph(
