@@ -98,7 +98,11 @@ def ivp_smooth(p, t_out, rtol, method="DOP853"):
     return out
 
 
-def timed(fn, repeat=1):
+#: Every contender is timed the same way: the best of this many calls after a warm-up.
+REPEAT = 3
+
+
+def timed(fn, repeat=REPEAT):
     """Best wall time of ``repeat`` calls (as timeit reports it) and the last result."""
     best = float("inf")
     for _ in range(repeat):
@@ -114,7 +118,7 @@ def part1():
     fine_t = np.arange(round(dur * 1e6) + 1) / 1e6
     truth = simulate(P, fine_t, master(fine_t)).r2[::100]  # linear-interp error ~1e-11
     simulate(P, t, master(t))
-    t_ours, res = timed(lambda: simulate(P, t, master(t)), repeat=20)
+    t_ours, res = timed(lambda: simulate(P, t, master(t)))
     err_ours = np.max(np.abs(res.r2 - truth)) / Y
     print(f"1. solve_ivp with events vs magclamp, {dur:g} s of stick-slip, output at 10 kHz")
     print(
@@ -122,9 +126,7 @@ def part1():
     )
     # RK45 at its defaults (rtol 1e-3, atol 1e-6) first: what a user writes first
     for method, rtol in (("RK45", 1e-3), ("DOP853", 1e-6), ("DOP853", 1e-8), ("DOP853", 1e-10)):
-        t_ivp, y_ivp = timed(
-            lambda rtol=rtol, method=method: ivp_smooth(P, t, rtol, method), repeat=3
-        )
+        t_ivp, y_ivp = timed(lambda rtol=rtol, method=method: ivp_smooth(P, t, rtol, method))
         err = np.max(np.abs(y_ivp - truth)) / Y
         print(
             f"   solve_ivp {method:<6} rtol={rtol:.0e}         {t_ivp * 1e3:8.1f} ms   "
@@ -139,7 +141,7 @@ def part1b():
     t = np.arange(round(dur * 10_000) + 1) / 10_000.0
     u = master(t)
     simulate(P, t, u)
-    t_ours, res = timed(lambda: simulate(P, t, u), repeat=20)
+    t_ours, res = timed(lambda: simulate(P, t, u))
     truth = simulate_reference(P, t, u, rtol=1e-13, atol=1e-16).r2
     print(f"1b. the same on a sampled master (a recording, linear between samples), {dur:g} s")
     print(

@@ -1,7 +1,7 @@
 """Linear models: magclamp.simulate against scipy.signal.lsim and control.forced_response.
 
-600,000 samples (60 s at 10 kHz); every method measured in this process, best of 3 after
-a warm-up; the answers must agree to 1e-9 relative. Prints the ratios.
+600,000 samples (60 s at 10 kHz); every method measured in this process the same way, best
+of 3 after a warm-up; the answers must agree to 1e-9 relative. Prints the ratios.
 """
 
 from __future__ import annotations
@@ -31,9 +31,9 @@ def main() -> None:
     u = 2e-3 * np.sin(2 * np.pi * 3.0 * t) + 0.5e-3 * np.sin(2 * np.pi * 31.0 * t)
     num, den = [p.damping, p.stiffness], [p.mass, p.damping, p.stiffness]
     t_ours, res = best(lambda: simulate(p, t, u, "none", initial_position=0.0))
-    t_lsim, (_, y_lsim, _) = best(lambda: scipy.signal.lsim((num, den), u, t), repeat=1)
+    t_lsim, (_, y_lsim, _) = best(lambda: scipy.signal.lsim((num, den), u, t))
     tf = control.tf(num, den)
-    t_ctrl, r_ctrl = best(lambda: control.forced_response(tf, t, u), repeat=1)
+    t_ctrl, r_ctrl = best(lambda: control.forced_response(tf, t, u))
     scale = np.max(np.abs(y_lsim))
     err_lsim = np.max(np.abs(res.r2 - y_lsim)) / scale
     err_ctrl = np.max(np.abs(res.r2 - r_ctrl.outputs)) / scale
