@@ -274,3 +274,23 @@ def test_envelope_is_the_largest_value_within_the_limit_from_below():
     env = envelope(ds, over="amplitude", metric="max_lag", limit=0.5)
     assert env.sel(panel=1.0) == 2.0 and np.isnan(env.sel(panel=2.0))
     assert env.attrs["units"] == "m"
+
+
+def test_cli_sweep_summary_prints_units(tmp_path, capsys):
+    # issue 20, point 12: "max_lag: 0.000298621 .. 0.00912082" named no unit
+    spec = tmp_path / "s.toml"
+    spec.write_text(SPEC)
+    assert main(["sweep", str(spec), "--out", str(tmp_path / "r.nc"), "--engine", "serial"]) == 0
+    out = capsys.readouterr().out
+    line = next(ln for ln in out.splitlines() if ln.strip().startswith("max_lag:"))
+    assert line.endswith(" mm")
+    lo = float(line.split(":")[1].split("..")[0])
+    d = json.loads(_json_run(tmp_path, spec, capsys))
+    assert lo == pytest.approx(d["metrics"]["max_lag"]["min"] * 1e3, rel=1e-5)
+    assert d["metrics"]["max_lag"]["units"] == "m"
+
+
+def _json_run(tmp_path, spec, capsys):
+    out = tmp_path / "j.nc"
+    assert main(["sweep", str(spec), "--out", str(out), "--engine", "serial", "--json"]) == 0
+    return capsys.readouterr().out

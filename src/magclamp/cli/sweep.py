@@ -96,7 +96,11 @@ def _run(a: argparse.Namespace) -> str:
         "cases": spec.n_cases,
         "dims": {k: int(n) for k, n in zip(spec.dims, spec.shape, strict=True)},
         "metrics": {
-            m: {"min": float(ds[m].min()), "max": float(ds[m].max())}
+            m: {
+                "min": float(ds[m].min()),
+                "max": float(ds[m].max()),
+                "units": ds[m].attrs.get("units", ""),
+            }
             for m in spec.metrics
             if ds[m].dtype.kind == "f"
         },
@@ -105,8 +109,11 @@ def _run(a: argparse.Namespace) -> str:
         return to_json(d)
     dims = ", ".join(f"{k} {n}" for k, n in d["dims"].items()) or "one case"
     lines = [f"{spec.n_cases} cases ({dims}) written to {a.out}"]
+    shown = {"m": (1e3, "mm"), "m/s": (60e3, "mm/min"), "rad": (57.29577951308232, "deg")}
     for m, r in d["metrics"].items():
-        lines.append(f"  {m}: {r['min']:.6g} .. {r['max']:.6g}")
+        scale, unit = shown.get(r["units"], (1.0, r["units"]))
+        lo, hi = r["min"] * scale, r["max"] * scale
+        lines.append(f"  {m}: {lo:.6g} .. {hi:.6g}{' ' + unit if unit else ''}")
     return "\n".join(lines)
 
 
