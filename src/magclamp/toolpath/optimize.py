@@ -366,6 +366,7 @@ class _Runner:
     law: dict[str, Any]
     direction: NDArray[np.float64] | None
     runs: int = 0
+    follows: int = 0
 
     def __call__(
         self, tp: Toolpath, rapid: float
@@ -582,24 +583,8 @@ def optimize_feeds(
     """
     from .follow import _direction_1d
 
-    if not isinstance(path, Toolpath):
-        raise InputError("`path` must be a Toolpath (a time-stamped trajectory has no feeds).")
-    if not isinstance(params, PlanarParameters | ClampParameters):
-        raise InputError("`params` must be ClampParameters (1-D) or PlanarParameters.")
-    tol = check_scalar("tolerance", tolerance, "m", gt=0.0)
-    margin = check_scalar("margin", margin, "", ge=0.0)
-    if margin >= 0.5:
-        raise InputError(f"`margin` must be < 0.5 (50 %); got {margin!r}.")
-    feed_moves = [
-        i for i, m in enumerate(path.moves) if isinstance(m, Line | Arc) and m.feed is not None
-    ]
-    if not feed_moves:
-        raise InputError(f"{path.source}: the program has no feed move in the plane.")
-    ref = max(float(path.moves[i].feed or 0.0) for i in feed_moves)
-    cap = SCAN_HIGH * ref if max_feed is None else check_scalar("max_feed", max_feed, "m/s",
-                                                                 gt=0.0)  # fmt: skip
-    if rapid is not None:
-        check_scalar("rapid", rapid, "m/s", gt=0.0)
+    tol, margin, feed_moves, ref, cap = _checked(path, params, tolerance, margin, max_feed,
+                                                 rapid)  # fmt: skip
     law = dict(acceleration=acceleration, corner=corner,
                junction_deviation=junction_deviation, blend_radius=blend_radius, jerk=jerk,
                fs=fs, settle=settle)  # fmt: skip
@@ -658,25 +643,19 @@ def optimize_feeds(
         )
     # a feed above the speed its move reaches (the acceleration limit binds first) would let
     # a machine that accelerates harder than the time law run faster than was verified
-    capped, climit = _reached(indexed, feeds, limit, floor, rapid_v, law)
-    for trial_feeds, _ in ((capped, climit), (feeds, limit)):
-        optimised = _with_feeds(path, trial_feeds)
-        # verification: the optimised program once more, at the nominal and every corner
-        ver = follow(optimised, params, rapid=rapid_v, tolerance=target, **law)  # type: ignore[arg-type]
-        _, werr, wlost, per_corner = run(_with_feeds(indexed, trial_feeds), rapid_v)
-        worst = int(np.argmax(per_corner))
-        ok = bool(werr.max() <= target and not wlost and ver.verdict == "follows")
-        if ok:
-            break
-    limit = climit if trial_feeds is capped else limit
-    feeds = trial_feeds
+    capped = _reached(indexed, feeds, limit, floor, rapid_v, law)
+    candidates = (capped, (feeds, limit))
+    feeds, limit, ver, per_corner, ok = _verified(path, indexed, params, run, candidates,
+                                                  rapid_v, target, law)  # fmt: skip
+    worst = int(np.argmax(per_corner))
+    optimised = _with_feeds(path, feeds)
     if converged and not ok:
         notes.append("the verification run disagrees with the search's last run.")
     uniform = follow(
         _with_feeds(path, dict.fromkeys(feed_moves, uniform_feed)), params, rapid=rapid_v,
         tolerance=target, **law,  # type: ignore[arg-type]
     )  # fmt: skip
-    sims = run.runs + 2
+    sims = run.runs + run.follows + 1
     changes = tuple(
         FeedChange(path.moves[i].line, i, old[i], feeds[i], limit[i]) for i in feed_moves
     )
@@ -707,6 +686,61 @@ def optimize_feeds(
         rapid=rapid_v,
         target=target,
     )
+
+
+def _checked(
+    path: Any,
+    params: Any,
+    tolerance: float,
+    margin: float,
+    max_feed: float | None,
+    rapid: float | None,
+) -> tuple[float, float, list[int], float, float]:
+    """The arguments checked: tolerance, margin, the feed moves, their top feed, the cap."""
+    if not isinstance(path, Toolpath):
+        raise InputError("`path` must be a Toolpath (a time-stamped trajectory has no feeds).")
+    if not isinstance(params, PlanarParameters | ClampParameters):
+        raise InputError("`params` must be ClampParameters (1-D) or PlanarParameters.")
+    tol = check_scalar("tolerance", tolerance, "m", gt=0.0)
+    margin = check_scalar("margin", margin, "", ge=0.0)
+    if margin >= 0.5:
+        raise InputError(f"`margin` must be < 0.5 (50 %); got {margin!r}.")
+    moves = [
+        i for i, m in enumerate(path.moves) if isinstance(m, Line | Arc) and m.feed is not None
+    ]
+    if not moves:
+        raise InputError(f"{path.source}: the program has no feed move in the plane.")
+    ref = max(float(path.moves[i].feed or 0.0) for i in moves)
+    cap = SCAN_HIGH * ref if max_feed is None else check_scalar("max_feed", max_feed, "m/s",
+                                                                 gt=0.0)  # fmt: skip
+    if rapid is not None:
+        check_scalar("rapid", rapid, "m/s", gt=0.0)
+    return tol, margin, moves, ref, cap
+
+
+def _verified(
+    path: Toolpath,
+    indexed: Toolpath,
+    params: Params,
+    run: _Runner,
+    candidates: tuple[tuple[dict[int, float], dict[int, str]], ...],
+    rapid: float,
+    target: float,
+    law: dict[str, Any],
+) -> tuple[dict[int, float], dict[int, str], FollowResult, list[float], bool]:
+    """The first candidate (feeds, limits) whose whole-program run holds the tolerance.
+
+    At the nominal clamp (``follow``) and at every corner of the box; the last candidate
+    if none does.
+    """
+    for feeds, limit in candidates:  # noqa: B007 - the one that held is returned
+        run.follows += 1
+        ver = follow(_with_feeds(path, feeds), params, rapid=rapid, tolerance=target, **law)
+        _, werr, wlost, per_corner = run(_with_feeds(indexed, feeds), rapid)
+        ok = bool(werr.max() <= target and not wlost and ver.verdict == "follows")
+        if ok:
+            break
+    return feeds, limit, ver, per_corner, ok
 
 
 def _uniform(
