@@ -559,3 +559,56 @@ def test_library_calls_are_validated(call, match):
 )
 def test_g_is_gravity_for_accelerations_and_a_gram_for_masses(text, kind, si):
     assert parse_quantity(text, kind, "--x") == pytest.approx(si, rel=1e-12)
+
+
+DESIGN_SPEC = {
+    "program": {"path": "p.nc", "feed": "3m/min", "tolerance": "2mm"},
+    "panels": {"min": "2mm", "max": "4mm", "num": 2},
+    "free": {"diameter": ["8mm", "16mm"], "per_set": [2, 4], "grade": ["N35", "N52"]},
+    "search": {"population": 2, "generations": 1, "seed": 0},
+}
+design_value = st.one_of(
+    st.text(max_size=8),
+    st.integers(-3, 60),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.sampled_from(["0mm", "-2mm", "N42", "N99", "3m/min", "1e9kg", "fast"]),
+    st.lists(st.sampled_from(["2mm", "8mm", "x", "", "N42", 3, -1]), max_size=3),
+)
+
+
+@FUZZ
+@given(
+    st.sampled_from(
+        [(s, k) for s, t in DESIGN_SPEC.items() for k in t]
+        + [("free", k) for k in ("height", "set_radius", "pad_radius", "friction_coefficient")]
+    ),
+    design_value,
+)
+def test_a_design_spec_with_one_key_changed_is_valid_or_refused_naming_it(key, value):
+    # issue 21: the fuzz suite reaches the design API; before any evaluation
+    from magclamp.design import parse_design_spec
+
+    section, name = key
+    doc = {s: dict(t) for s, t in DESIGN_SPEC.items()}
+    doc.setdefault(section, {})[name] = value
+    text = "\n".join(
+        f"[{s}]\n" + "\n".join(f"{k} = {_toml(v)}" for k, v in t.items()) for s, t in doc.items()
+    )
+    try:
+        spec = parse_design_spec(text)
+    except MagclampError as exc:
+        event("refused")
+        assert "\n" not in str(exc)
+        return
+    event("valid")
+    assert spec.tolerance > 0 and spec.free
+
+
+def _toml(v):
+    import json
+
+    if isinstance(v, float) and not math.isfinite(v):
+        return {math.inf: "inf", -math.inf: "-inf"}.get(v, "nan")
+    if isinstance(v, list):
+        return "[" + ", ".join(_toml(x) for x in v) + "]"
+    return json.dumps(v)

@@ -42,6 +42,7 @@ FLOORS: dict[str, int] = {
     "synth": 4,
     "toolpath": 4,
     "sweep": 5,
+    "design": 5,
     "report": 6,
     "app": 7,
     "cli": 8,

@@ -29,6 +29,7 @@ SI_UNITS = {
     "acceleration": "m/s**2",
     "jerk": "m/s**3",
     "ratio": "dimensionless",
+    "density": "kg/m**3",
 }
 
 

@@ -12,7 +12,7 @@ import sys
 from collections.abc import Sequence
 
 from ..errors import InputError, MagclampError
-from . import app, data, follow, models, optimize, sweep
+from . import app, data, design, follow, models, optimize, sweep
 from ._util import Parser, UsageError, check_outputs
 
 __all__ = ["build_parser", "main"]
@@ -32,6 +32,7 @@ def build_parser() -> argparse.ArgumentParser:
     follow.register(sub)
     optimize.register(sub)
     sweep.register(sub)
+    design.register(sub)
     app.register(sub)
     return p
 

@@ -227,7 +227,8 @@ def check_outputs(a: argparse.Namespace) -> None:
         if not str(text).strip():
             raise InputError(f"{flag}: an empty file name.")
         p = Path(text)
-        if p.is_dir():
+        zarr = getattr(a, "command", None) == "design" and key == "out" and p.suffix == ".zarr"
+        if p.is_dir() and not zarr:  # a zarr store is a folder
             raise InputError(f"{flag} {p}: is a folder; name a file.")
         folder = p.parent if str(p.parent) else Path(".")
         makes_folder = getattr(a, "command", None) == "report"  # it creates its folder

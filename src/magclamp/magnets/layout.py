@@ -139,6 +139,7 @@ class MagnetLayout:
         set_radius: float = 40e-3,
         spacing: float | None = None,
         recess: float = 0.0,
+        per_set: int = 3,
     ) -> MagnetLayout:
         """The paper's layout: three sets of three magnets at the corners of a triangle.
 
@@ -153,6 +154,9 @@ class MagnetLayout:
             ``1.1 * diameter`` (nearly touching).
         recess : float
             See :class:`MagnetLayout`.
+        per_set : int
+            Magnets in each set (1 to 8), on a circle through the set's centre at the
+            ``spacing`` from each other (the paper's: 3, a triangle).
 
         Notes
         -----
@@ -165,13 +169,20 @@ class MagnetLayout:
             if spacing is None
             else check_scalar("spacing", spacing, "m", ge=diameter)
         )
-        r_in = d / math.sqrt(3.0)
+        if isinstance(per_set, bool) or not isinstance(per_set, int) or not 1 <= per_set <= 8:
+            raise InputError(f"`per_set` must be a whole number 1-8; got {per_set!r}.")
+        # on the circle through the set's centre, ``d`` apart (a triangle: d / sqrt 3)
+        r_in = (
+            d / math.sqrt(3.0)
+            if per_set == 3
+            else (0.0 if per_set == 1 else d / (2.0 * math.sin(math.pi / per_set)))
+        )
         mags = []
         for i in range(3):
             phi = math.pi / 2 + 2 * math.pi * i / 3
             cx, cy = set_radius * math.cos(phi), set_radius * math.sin(phi)
-            for j in range(3):
-                psi = phi + 2 * math.pi * j / 3
+            for j in range(per_set):
+                psi = phi + 2 * math.pi * j / per_set
                 mags.append(
                     CylinderMagnet(
                         diameter,

@@ -1,0 +1,91 @@
+"""One candidate clamp judged on the program at every panel of a grid.
+
+Each candidate's clamp comes from the magnet model (:mod:`magclamp.magnets`: the paper's
+three sets, ``per_set`` magnets each, of the grade, diameter and height), its slave from
+:meth:`PlanarParameters.from_magnets` at each panel's gap (the magnets' linear wrench, their
+pull-out offset and skip angle), its verdict from :func:`magclamp.toolpath.follow` on the
+program: the same calls a user makes, so that the paper's clamp gets the verdict ``follow``
+gives it.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from ..magnets import GRADES, MagnetLayout
+from .spec import DesignSpec
+
+__all__ = ["evaluate", "layout_of", "slave_mass"]
+
+
+def layout_of(x: dict[str, Any]) -> MagnetLayout:
+    """The magnets of a design (master and slave alike)."""
+    return MagnetLayout.clamp(
+        x["diameter"],
+        x["height"],
+        GRADES[x["grade"]],
+        set_radius=x["set_radius"],
+        per_set=int(x["per_set"]),
+    )
+
+
+def slave_mass(x: dict[str, Any], spec: DesignSpec) -> float:
+    """The slave's mass: its housing and its magnets by their density, kg."""
+    one = math.pi / 4 * x["diameter"] ** 2 * x["height"] * spec.magnet_density
+    return spec.housing_mass + 3 * int(x["per_set"]) * one
+
+
+def evaluate(x: dict[str, Any], spec: DesignSpec, panels: list[float], program: Any) -> dict:
+    """The design ``x`` on ``program`` at each of ``panels`` (m): its worst case.
+
+    Returns
+    -------
+    dict
+        ``mass`` (kg), ``attraction`` (the largest over the panels, N), ``worst_error`` (m)
+        and the panel it is at, ``margin`` (tolerance / worst error), ``lost_coupling``,
+        ``static_dead_band`` (the largest, m), ``feasible`` and ``limits`` (what fails).
+    """
+    from ..planar import PlanarParameters
+    from ..toolpath import follow
+
+    layout = layout_of(x)
+    mass = slave_mass(x, spec)
+    inertia = 0.5 * mass * x["pad_radius"] ** 2  # a uniform disc of the pad
+    worst, at, lost, pull, dead = 0.0, math.nan, False, 0.0, 0.0
+    for panel in panels:
+        p = PlanarParameters.from_magnets(
+            layout,
+            panel + spec.pad_thickness,
+            inertia=inertia,
+            mass=mass,
+            friction_coefficient=x["friction_coefficient"],
+            wrench="linear",
+            contact_radius=x["pad_radius"],
+        )
+        r = follow(program, p, feed=spec.feed, acceleration=spec.acceleration)
+        if r.max_error >= worst:
+            worst, at = r.max_error, panel
+        lost = lost or r.lost_coupling
+        pull = max(pull, p.friction_force / max(x["friction_coefficient"], 1e-300))
+        dead = max(dead, p.static_dead_band)
+    limits = []
+    if lost:
+        limits.append("loss of coupling")
+    if worst > spec.tolerance:
+        limits.append(f"tolerance (worst error {worst * 1e3:.3g} mm at {at * 1e3:.3g} mm)")
+    if dead >= spec.tolerance:
+        limits.append(f"dead band ({dead * 1e3:.3g} mm)")
+    if spec.max_attraction is not None and pull > spec.max_attraction:
+        limits.append(f"attraction ({pull:.4g} N)")
+    return {
+        "mass": mass,
+        "attraction": pull,
+        "worst_error": worst,
+        "worst_panel": at,
+        "margin": spec.tolerance / worst if worst > 0 else math.inf,
+        "lost_coupling": lost,
+        "static_dead_band": dead,
+        "feasible": not limits,
+        "limits": "; ".join(limits),
+    }

@@ -1,0 +1,151 @@
+"""Inverse design (issue 24): the spec, one candidate's verdict, the search's certificate.
+
+Oracles: the candidate's verdict is ``follow``'s on a clamp assembled here from the magnet
+model independently of ``magclamp.design`` (the paper's clamp must get the verdict
+``follow`` gives it); every design reported feasible is checked here again, by ``follow``,
+on the certificate's panels; a resumed search reads its log and evaluates nothing again;
+the layout's geometry against its definition (magnets of a set ``spacing`` apart).
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from magclamp.design import evaluate, layout_of, parse_design_spec, search, slave_mass
+from magclamp.design.spec import PAPER_DESIGN
+from magclamp.errors import InputError
+from magclamp.magnets import MagnetLayout
+from magclamp.planar import PlanarParameters
+from magclamp.toolpath import follow, read_gcode
+
+SLOT = "G21 G90\nG1 X30 F3000\nG1 Y4\nG1 X0\n"
+
+SPEC = """
+[program]
+path = "slot.nc"
+feed = "3m/min"
+tolerance = "{tol}"
+[panels]
+min = "2.54mm"
+max = "2.54mm"
+[free]
+diameter = ["10mm", "14mm"]
+friction_coefficient = 0.1
+[search]
+population = 2
+generations = 1
+seed = 2
+"""
+
+
+@pytest.fixture(scope="module")
+def folder(tmp_path_factory):
+    d = tmp_path_factory.mktemp("design")
+    (d / "slot.nc").write_text(SLOT)
+    return d
+
+
+def _spec(folder, tol="2mm"):
+    return parse_design_spec(SPEC.format(tol=tol), base=folder)
+
+
+def _follow_here(x, spec, panel, program):
+    """The clamp of design ``x`` at ``panel``, assembled here, and follow's verdict."""
+    mass = slave_mass(x, spec)
+    p = PlanarParameters.from_magnets(
+        layout_of(x), panel + spec.pad_thickness, inertia=0.5 * mass * x["pad_radius"] ** 2,
+        mass=mass, friction_coefficient=x["friction_coefficient"], wrench="linear",
+        contact_radius=x["pad_radius"],
+    )  # fmt: skip
+    return follow(program, p, feed=spec.feed, acceleration=spec.acceleration)
+
+
+def test_per_set_layouts():
+    assert MagnetLayout.clamp(per_set=3) == MagnetLayout.clamp()
+    for n in (1, 2, 4, 6):
+        lay = MagnetLayout.clamp(12.7e-3, 12.7e-3, per_set=n)
+        assert len(lay.slave) == 3 * n
+        if n > 1:  # neighbours of a set are the spacing (1.1 d) apart
+            a, b = (np.array(m.position) for m in lay.slave[:2])
+            assert np.hypot(*(a - b)) == pytest.approx(1.1 * 12.7e-3, rel=1e-12)
+    with pytest.raises(InputError, match="per_set"):
+        MagnetLayout.clamp(per_set=9)
+
+
+def test_the_paper_clamp_gets_the_verdict_follow_gives_it(folder):
+    spec = _spec(folder)
+    prog = read_gcode(folder / "slot.nc")
+    got = evaluate(dict(PAPER_DESIGN), spec, [2.54e-3], prog)
+    here = _follow_here(dict(PAPER_DESIGN), spec, 2.54e-3, prog)
+    assert got["worst_error"] == here.max_error
+    assert got["feasible"] == (here.verdict == "follows" and here.max_error <= spec.tolerance
+                               and got["static_dead_band"] < spec.tolerance)  # fmt: skip
+    # the paper's slave: 0.67 kg with its nine 12.7 mm magnets (the housing's default)
+    assert slave_mass(dict(PAPER_DESIGN), spec) == pytest.approx(0.67, abs=1e-4)
+
+
+def test_search_certifies_what_it_reports_and_resumes(folder, tmp_path):
+    spec = _spec(folder)
+    log = tmp_path / "log.jsonl"
+    res = search(spec, engine="serial", log=log)
+    d = res.as_dict()
+    assert d["evaluations"] == len(res.designs) >= 4
+    assert json.loads(json.dumps(d, default=str))["evaluations"] == d["evaluations"]
+    prog = read_gcode(folder / "slot.nc")
+    reported = ([res.best] if res.best else []) + res.front
+    assert reported, "the slot at 2 mm has feasible designs (the paper's dead band is 1.2 mm)"
+    for x in reported:
+        assert x["certified"] and x["certified_margin"] >= 1.0
+        for panel in spec.panel_grid(4):  # the certificate, checked here by follow
+            r = _follow_here({k: x[k] for k in spec.variables}, spec, panel, prog)
+            assert r.max_error <= spec.tolerance and not r.lost_coupling
+    assert res.margin == res.best["certified_margin"]
+    # the front: none of its designs is both heavier and of a smaller margin than another
+    for a in res.front:
+        assert not any(b["mass"] < a["mass"] and b["margin"] > a["margin"] for b in res.front)
+    lines = log.read_text().count("\n")
+    again = search(spec, engine="serial", log=log)
+    assert log.read_text().count("\n") == lines  # nothing evaluated twice
+    assert again.best == res.best and len(again.designs) == len(res.designs)
+    ds = res.to_dataset()
+    assert ds.sizes["design"] == len(res.designs) and "margin" in ds
+
+
+def test_nothing_meets_a_tolerance_below_every_dead_band(folder):
+    res = search(_spec(folder, tol="0.3mm"), engine="serial")
+    assert res.best is None and res.front == []
+    assert any("no design meets" in n for n in res.notes)
+    assert "dead band" in res.closest["limits"]
+
+
+@pytest.mark.parametrize(
+    ("edit", "match"),
+    [
+        (('feed = "3m/min"', 'feed = "fast"'), r"\[program\] feed"),
+        (("[search]", "[serch]"), r"unknown section \[serch\]"),
+        (('diameter = ["10mm", "14mm"]', 'diameter = ["14mm", "10mm"]'), "range must rise"),
+        (('diameter = ["10mm", "14mm"]', 'grade = ["N99"]'), r"\[free\] grade"),
+        (('diameter = ["10mm", "14mm"]', "per_set = [2, 12]"), r"\[free\] per_set"),
+        (("population = 2\ngenerations = 1", "population = 50\ngenerations = 200"), "exceed"),
+        (('diameter = ["10mm", "14mm"]', "diameter = 0.012"), "no variable to search"),
+    ],
+)
+def test_bad_specs_are_refused_naming_the_key(folder, edit, match):
+    with pytest.raises(InputError, match=match):
+        parse_design_spec(SPEC.format(tol="2mm").replace(*edit), base=folder)
+
+
+def test_cli_refuses_an_existing_output_and_a_bad_suffix(folder, tmp_path, capsys):
+    from magclamp.cli import main
+
+    spec = tmp_path / "s.toml"
+    spec.write_text(SPEC.format(tol="2mm").replace('path = "slot.nc"',
+                                                   f'path = "{folder / "slot.nc"}"'))  # fmt: skip
+    (tmp_path / "d.zarr").mkdir()
+    assert main(["design", str(spec), "--out", str(tmp_path / "d.zarr")]) == 2
+    assert "exists" in capsys.readouterr().err
+    assert main(["design", str(spec), "--out", str(tmp_path / "d.csv")]) == 2
+    assert ".zarr folder or a .nc file" in capsys.readouterr().err
