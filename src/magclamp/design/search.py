@@ -315,6 +315,9 @@ def _certify(spec: DesignSpec, designs: list[dict[str, Any]], evaluate_all: Any)
         elif best is None:
             best = d
     front = [d for d in front if d.get("certified", True) and d["feasible"]]
+    on = {id(d) for d in front}
+    for d in designs:
+        d["on_front"] = id(d) in on
     closest = best if best is not None else (ranked[0] if ranked else {})
     if best is None:
         notes.append(
