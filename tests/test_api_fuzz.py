@@ -592,7 +592,8 @@ def test_a_design_spec_with_one_key_changed_is_valid_or_refused_naming_it(key, v
     doc = {s: dict(t) for s, t in DESIGN_SPEC.items()}
     doc.setdefault(section, {})[name] = value
     text = "\n".join(
-        f"[{s}]\n" + "\n".join(f"{k} = {_toml(v)}" for k, v in t.items()) for s, t in doc.items()
+        f"[{s}]\n" + "\n".join(f"{k} = {_toml_value(v)}" for k, v in t.items())
+        for s, t in doc.items()
     )
     try:
         spec = parse_design_spec(text)
@@ -604,11 +605,11 @@ def test_a_design_spec_with_one_key_changed_is_valid_or_refused_naming_it(key, v
     assert spec.tolerance > 0 and spec.free
 
 
-def _toml(v):
+def _toml_value(v):
     import json
 
     if isinstance(v, float) and not math.isfinite(v):
         return {math.inf: "inf", -math.inf: "-inf"}.get(v, "nan")
     if isinstance(v, list):
-        return "[" + ", ".join(_toml(x) for x in v) + "]"
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
     return json.dumps(v)

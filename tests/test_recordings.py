@@ -369,3 +369,11 @@ def test_dominant_component_refuses_non_finite_samples():
     x[3] = np.nan
     with pytest.raises(MagclampError, match="finite"):
         dominant_component(t, x)
+
+
+def test_a_header_of_no_columns_is_refused(tmp_path):
+    # found by the fuzzer: a CSV holding "#" alone raised IndexError
+    p = tmp_path / "x.csv"
+    p.write_bytes(b"#")
+    with pytest.raises(RecordingError, match="names no column"):
+        read_recording(p, fs=1.0)

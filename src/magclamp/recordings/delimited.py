@@ -170,6 +170,8 @@ def _read(
             raise RecordingError(f"{src}: cannot read header cell {h!r}.")
         names.append(m["name"])
         units[m["name"]] = (m["unit"] or m["punit"] or "").strip()
+    if not names:  # a "#" alone: a comment with no column names
+        raise RecordingError(f"{src}: the header names no column.")
     if len(set(names)) != len(names):
         raise RecordingError(f"{src}: header row must name every column once; got {names}.")
     tname = "time" if time is None else time
