@@ -478,11 +478,13 @@ class _Ascent:
                 trial = dict(feeds)
                 for i in raise_:
                     trial[i] = min(cap, floor_feed(feeds[i] * step))
+                raised = {i for i in raise_ if trial[i] != feeds[i]}
+                if not raised:  # the step is below the printed resolution of these feeds
+                    break
                 ok, lost, tr, err = self._ok(trial)
                 if ok:
                     feeds = trial
                     continue
-                raised = {i for i in raise_ if trial[i] != feeds[i]}
                 blamed: set[int] = set()
                 for w in (self.window, 5 * self.window):
                     blamed = set(_blame(tr, err, self.tol, self.moves, w, order)) & raised
