@@ -149,3 +149,10 @@ def test_cli_refuses_an_existing_output_and_a_bad_suffix(folder, tmp_path, capsy
     assert "exists" in capsys.readouterr().err
     assert main(["design", str(spec), "--out", str(tmp_path / "d.csv")]) == 2
     assert ".zarr folder or a .nc file" in capsys.readouterr().err
+
+
+def test_a_log_answers_only_its_own_spec(folder, tmp_path):
+    log = tmp_path / "log.jsonl"
+    log.write_text('{"_spec": "another"}\n')
+    with pytest.raises(InputError, match="another spec or program"):
+        search(_spec(folder), engine="serial", log=log)

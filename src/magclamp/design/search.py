@@ -18,6 +18,7 @@ grid of panels; a design that fails there is not reported as feasible.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import sys
 from concurrent.futures import ProcessPoolExecutor
@@ -209,11 +210,20 @@ def search(
     panels = spec.panel_grid()
     cache: dict[str, dict[str, Any]] = {}
     logp = None if log is None else Path(log)
+    # a log answers only the spec and program it was written for
+    stamp = hashlib.sha256(spec.text.encode() + spec.program.read_bytes()).hexdigest()[:16]
     if logp is not None and logp.exists():
-        for line in logp.read_text(encoding="utf-8").splitlines():
+        lines = logp.read_text(encoding="utf-8").splitlines()
+        if lines and json.loads(lines[0]).get("_spec") != stamp:
+            raise InputError(
+                f"{logp}: written for another spec or program; remove it or choose another output."
+            )
+        for line in lines[1:]:
             if line.strip():
                 d = json.loads(line)
                 cache[d.pop("_key")] = d
+    elif logp is not None:
+        logp.write_text(json.dumps({"_spec": stamp}) + "\n", encoding="utf-8")
     designs: list[dict[str, Any]] = []
     _init(spec, program)
     pool = (
