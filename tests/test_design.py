@@ -115,7 +115,9 @@ def test_search_certifies_what_it_reports_and_resumes(folder, tmp_path):
 
 
 def test_nothing_meets_a_tolerance_below_every_dead_band(folder):
-    res = search(_spec(folder, tol="0.3mm"), engine="serial")
+    text = SPEC.format(tol="0.3mm").replace("generations = 1", "generations = 0")
+    spec = parse_design_spec(text, base=folder)
+    res = search(spec, engine="serial")  # the first population alone
     assert res.best is None and res.front == []
     assert any("no design meets" in n for n in res.notes)
     assert "dead band" in res.closest["limits"]

@@ -8,9 +8,9 @@ import re
 from magclamp.cli import main
 
 
-def test_demo_writes_a_self_contained_report(tmp_path, capsys):
-    out = tmp_path / "demo"
-    assert main(["demo", "--out", str(out), "--quiet"]) == 0
+def test_demo_writes_a_self_contained_report(demo_folder):
+    out, status = demo_folder
+    assert status == 0
     html = (out / "report.html").read_text()
     text = html_lib.unescape(html)
     imgs = re.findall(r'<img alt="[^"]*" src="data:image/png;base64,([A-Za-z0-9+/=]+)"', html)

@@ -9,8 +9,6 @@ import subprocess
 
 import pytest
 
-from magclamp.report.demo import build_demo
-
 PROBE = """<script>
 window.addEventListener('load', () => {
   const imgs = [...document.images].map(i => i.complete && i.naturalWidth > 0);
@@ -27,8 +25,8 @@ def _chromium() -> str | None:
 @pytest.mark.skipif(
     _chromium() is None, reason="Debian's chromium could not be installed here (make test tries)"
 )
-def test_report_renders_in_headless_chromium(tmp_path):
-    report = build_demo(tmp_path / "demo")
+def test_report_renders_in_headless_chromium(tmp_path, demo_folder):
+    report = demo_folder[0] / "report.html"
     probe = tmp_path / "probe.html"
     probe.write_text(report.read_text().replace("</body>", PROBE))
     cmd = [

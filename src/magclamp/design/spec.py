@@ -29,7 +29,7 @@
     max_attraction = "500N"    # on the panel, at every panel of the range
     [search]
     population = 4             # x the number of free variables, per generation
-    generations = 4
+    generations = 4            # after the first population (0: that one alone)
     seed = 1
 """
 
@@ -218,10 +218,11 @@ def parse_design_spec(
     if goal not in OBJECTIVES:
         raise InputError(f"[objective] minimise: mass or attraction; got {goal!r}.")
     ints = {}
-    for key, default, top in (("population", 4, 50), ("generations", 4, 200), ("seed", 0, 2**31)):
+    for key, default, low, top in (("population", 4, 1, 50), ("generations", 4, 0, 200),
+                                   ("seed", 0, 0, 2**31)):  # fmt: skip
         v = search.get(key, default)
-        if isinstance(v, bool) or not isinstance(v, int) or not (key == "seed" or 1 <= v <= top):
-            raise InputError(f"[search] {key}: a whole number (1-{top}); got {v!r}.")
+        if isinstance(v, bool) or not isinstance(v, int) or not low <= v <= top:
+            raise InputError(f"[search] {key}: a whole number ({low}-{top}); got {v!r}.")
         ints[key] = v
     n_free = sum(v.kind != "fixed" for v in variables.values())
     if n_free == 0:
