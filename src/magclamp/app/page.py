@@ -17,8 +17,6 @@ import threading
 import time
 from typing import Any
 
-import numpy as np
-
 from ..errors import Cancelled, InputError, MagclampError
 from .session import MAX_UPLOAD, PROGRAM_SUFFIXES, Inputs, Session, as_download
 
@@ -201,17 +199,13 @@ class Page:
         from bokeh.models import ColorBar, ColumnDataSource, HoverTool  # type: ignore[attr-defined]
         from bokeh.plotting import figure
         from bokeh.transform import linear_cmap
-        from scipy.ndimage import maximum_filter1d
+
+        from ..toolpath.plotting import period_max
 
         tr = res.trajectory
         step = max(1, tr.t.size // DRAWN)
         mm = 1e3
-        # the slave rings at its natural frequency: every sample drawn (or every n-th) is a
-        # striped band; the largest error within one period around each sample reads
-        clamp = res.simulation.params
-        period = 2.0 * np.pi / np.sqrt(clamp.stiffness / clamp.mass)
-        width = max(1, int(period / float(np.median(np.diff(tr.t)))))
-        env = maximum_filter1d(res.error, width, mode="nearest")
+        env = period_max(res)  # every n-th sample of a ringing error is a striped band
         src = ColumnDataSource(
             {
                 "x": tr.pose[::step, 0] * mm,

@@ -71,6 +71,7 @@ class Session:
     data: bytes = field(default_factory=lambda: Session.example())
     params_json: bytes | None = None
     clamps: dict[tuple[Any, ...], Any] = field(default_factory=dict)
+    _written: Path | None = field(default=None, init=False, repr=False)
     folder: tempfile.TemporaryDirectory[str] = field(
         default_factory=lambda: tempfile.TemporaryDirectory(prefix="magclamp-app-")
     )
@@ -104,6 +105,7 @@ class Session:
                 "polyline CSV or a DXF outline."
             )
         self.name, self.data = safe, data
+        self._written = None
 
     def upload_params(self, name: str, data: bytes | None) -> None:
         """Take a parameter file of ``magclamp identify`` or ``parameters --json``."""
@@ -115,16 +117,19 @@ class Session:
         """The command line's one line for ``exc``, the private folder's name left out."""
         return error_line(exc).replace(self.folder.name + "/", "")
 
-    def _file(self, name: str, data: bytes) -> Path:
-        p = Path(self.folder.name) / name
-        p.write_bytes(data)
-        return p
+    def _file(self) -> Path:
+        """The program in the private folder, written once per upload (not per change)."""
+        if self._written is None:
+            p = Path(self.folder.name) / self.name
+            p.write_bytes(self.data)
+            self._written = p
+        return self._written
 
     def program(self, inputs: Inputs) -> Any:
         """The program read as ``magclamp follow`` reads it."""
         from ..toolpath.sources import read_path
 
-        p = self._file(self.name, self.data)
+        p = self._file()
         dxf = p.suffix.lower() == ".dxf"
         feed = inputs.feed if inputs.feed is not None else (0.05 if dxf else None)
         return read_path(

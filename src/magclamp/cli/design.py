@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import math
 import os
 import shutil
 import tempfile
@@ -52,7 +51,7 @@ def _figure(res: Any, title: str) -> Any:
     from ..design import layout_of, slave_mass
     from ..planar import PlanarParameters
     from ..toolpath import follow
-    from ..toolpath.plotting import error_envelope
+    from ..toolpath.plotting import error_envelope, natural_period
     from ..toolpath.sources import read_path
 
     spec = res.spec
@@ -83,7 +82,7 @@ def _figure(res: Any, title: str) -> Any:
             contact_radius=x["pad_radius"],
         )  # fmt: skip
         r = follow(prog, p, feed=spec.feed, acceleration=spec.acceleration)
-        s, env = error_envelope(r, 2 * math.pi / math.sqrt(p.stiffness / p.mass))
+        s, env = error_envelope(r, natural_period(p))
         ax_e.plot(s, env, color=color, lw=1.0, label=f"{panel * 1e3:g} mm panel")
     ax_e.axhline(spec.tolerance * 1e3, color="C3", ls=":", lw=1.0, label="tolerance")
     ax_e.set_xlabel("distance along the program (mm)")

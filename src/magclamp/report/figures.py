@@ -21,6 +21,7 @@ from ..parameters import ClampParameters
 from ..planar import PlanarResult
 from ..slave import AmplitudeSweep, RegimeMap, SimulationResult, frequency_response
 from ..toolpath import FollowResult, OptimizeResult
+from ..toolpath.plotting import period_max
 
 __all__ = [
     "amplitude_figure",
@@ -139,14 +140,7 @@ def follow_figure(res: FollowResult, *, title: str = "") -> Figure:
     mm = 1e3
     tr = res.trajectory
     xy = tr.pose[:, :2] * mm
-    # the slave rings at its natural frequency: hundreds of cycles drawn one by one are a
-    # striped band; the largest error within a period around each sample reads
-    from scipy.ndimage import maximum_filter1d
-
-    p = res.simulation.params
-    period = 2.0 * math.pi / math.sqrt(p.stiffness / p.mass)
-    width = max(1, int(period / float(np.median(np.diff(tr.t)))))
-    err = maximum_filter1d(res.error * mm, width, mode="nearest")
+    err = period_max(res) * mm  # the largest error within a period: no striped band
     seg = np.stack([xy[:-1], xy[1:]], axis=1)
     lc = LineCollection(list(seg), cmap="viridis", linewidths=2.5)
     lc.set_array(0.5 * (err[:-1] + err[1:]))

@@ -45,6 +45,7 @@ from ..planar import PlanarParameters
 from ..results import Result, Summary
 from .follow import SCAN_HIGH, FollowResult, _max_feed, follow
 from .geometry import Arc, Line, Move, Toolpath
+from .plotting import natural_period
 from .timelaw import Trajectory, plan
 from .writers import floor_feed
 
@@ -353,11 +354,6 @@ def _with_feeds(path: Toolpath, feeds: dict[int, float]) -> Toolpath:
     return Toolpath(tuple(moves), path.source, path.notes, path.dialect)
 
 
-def _period(p: Params) -> float:
-    """The slave's natural period, s."""
-    return 2.0 * math.pi / math.sqrt(p.stiffness / p.mass)
-
-
 @dataclass
 class _Runner:
     """Whole-program runs at every corner of the box, counted."""
@@ -634,7 +630,7 @@ def optimize_feeds(
     rapid_v = uniform_feed if rapid is None else rapid
     if floor <= 0:
         return cannot("tolerance", "the uniform feed rounds to 0 mm/min.", run.runs)
-    window = WINDOW_PERIODS * max(_period(p) for _, p in box)
+    window = WINDOW_PERIODS * max(natural_period(p) for _, p in box)
     search = _Ascent(run, indexed, feed_moves, target, window, rapid_v, progress)
     feeds, limit, converged = search(floor, floor_feed(cap))
     it = search.iterations

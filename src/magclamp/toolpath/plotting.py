@@ -10,7 +10,25 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["draw_follow", "draw_optimize", "error_envelope"]
+__all__ = ["draw_follow", "draw_optimize", "error_envelope", "natural_period", "period_max"]
+
+
+def natural_period(params: Any) -> float:
+    """The slave's undamped natural period ``2 pi sqrt(m / K)``, s."""
+    return 2.0 * math.pi / math.sqrt(params.stiffness / params.mass)
+
+
+def period_max(res: Any) -> np.ndarray:
+    """At each sample, the largest error (m) within one natural period around it.
+
+    The slave rings at its natural frequency: hundreds of cycles drawn one by one are a
+    striped band, the largest error within a period reads.
+    """
+    from scipy.ndimage import maximum_filter1d
+
+    t = res.trajectory.t
+    width = max(1, int(natural_period(res.simulation.params) / float(np.median(np.diff(t)))))
+    return maximum_filter1d(res.error, width, mode="nearest")
 
 
 def draw_follow(res: Any, ax: Any) -> None:
@@ -53,8 +71,7 @@ def error_envelope(res: Any, period: float) -> tuple[np.ndarray, np.ndarray]:
 def draw_optimize(res: Any, ax: Any) -> None:
     """The error along the path at the uniform feed and with the optimised feeds."""
     mm = 1e3
-    p = res.verification.simulation.params
-    period = 2.0 * math.pi / math.sqrt(p.stiffness / p.mass)
+    period = natural_period(res.verification.simulation.params)
     for r, label, color in ((res.uniform, "uniform feed", "C0"),
                             (res.verification, "optimised feeds", "k")):  # fmt: skip
         s, env = error_envelope(r, period)
