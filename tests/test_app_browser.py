@@ -16,6 +16,7 @@ page's process).
 from __future__ import annotations
 
 import json
+import os
 import re
 import shutil
 import socket
@@ -120,7 +121,13 @@ def _wait(predicate, timeout: float, what: str, poll: float = 0.2):
 
 
 @pytest.fixture(scope="module")
-def server():
+def server_tmp(tmp_path_factory):
+    """The server's temporary folder (its visitors' upload folders go there)."""
+    return tmp_path_factory.mktemp("app-tmp")
+
+
+@pytest.fixture(scope="module")
+def server(server_tmp):
     port = _free_port()
     ARTIFACTS.mkdir(exist_ok=True)
     log = open(ARTIFACTS / "app-server.log", "w")
@@ -128,6 +135,7 @@ def server():
         [str(MAGCLAMP), "app", "--port", str(port), "--no-browser"],
         stdout=log,
         stderr=subprocess.STDOUT,
+        env={**os.environ, "TMPDIR": str(server_tmp)},
     )
 
     def up() -> bool:
@@ -243,3 +251,14 @@ def test_the_page_answers_changes_and_bad_input(server, browser, tmp_path):
     assert fetched == [], f"the page fetched {fetched}"
     (ARTIFACTS / "app.json").write_text(json.dumps({"panel_change_to_verdict_s": latency}))
     print(f"panel change to its verdict in the page: {latency:.2f} s")
+
+
+def test_a_stopped_server_leaves_no_upload_folder(server, server_tmp):
+    # found after the browser tests: every visitor's private folder (magclamp-app-*) stayed
+    # in the temporary folder when the server was stopped with SIGTERM (what a service
+    # manager and this fixture send), since the default handler ends Python at once
+    _, proc = server
+    assert list(server_tmp.glob("magclamp-app-*")), "the page made no upload folder"
+    proc.terminate()
+    assert proc.wait(timeout=20) == 143
+    assert not list(server_tmp.glob("magclamp-app-*"))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 from typing import Any
 
@@ -23,8 +24,15 @@ def cmd_app(a: argparse.Namespace) -> str:
             file=sys.stderr,
         )
     print(f"magclamp app on http://{a.host}:{a.port}/ (Ctrl-C stops it)", file=sys.stderr)
+    # SIGTERM (a service manager's stop) ends Python at once, leaving every visitor's
+    # upload folder behind: exit normally instead, so that the folders are removed
+    signal.signal(signal.SIGTERM, _terminated)
     serve(port=a.port, host=a.host, show=not a.no_browser)
     return ""
+
+
+def _terminated(signum: int, frame: object) -> None:
+    raise SystemExit(128 + signum)
 
 
 def register(sub: Any) -> None:
