@@ -99,7 +99,7 @@ def test_panel_from_the_measured_tables_has_their_dead_band(capsys):
     # Table 1 fit K = 14789 N/m, F = 0.17 x 67.84 N (gap_parameters at 2.54 + 2.5 mm)
     assert p["stiffness_matrix"][0][0] == pytest.approx(14788.5, rel=1e-4)
     assert p["dead_band"] == pytest.approx(0.17 * 67.84 / 14788.5, rel=1e-3)
-    assert p["wrench"] == "linear" and p["pull_out_offset"] > 0
+    assert p["wrench"] == "scaled" and p["pull_out_offset"] > 0  # the magnets curve, scaled
 
 
 @pytest.mark.parametrize(

@@ -174,21 +174,38 @@ def test_cli_follow_a_dxf_outline_as_a_pocket(tmp_path, capsys):
     assert code == 2 and "needs the tool" in err
 
 
-def test_the_measured_source_is_lost_where_the_magnets_cannot_pull():
-    # issue 20, point 4: with the measured tables the linear law held up to the magnets'
-    # 11.96 mm pull-out offset, where it asks for 177 N (the magnets peak at 30.7 N): a
-    # 60 mm line at 1 m/s was "follows" at 300 m/s^2, which the magnet model and an
-    # independent ODE lose at 18-20 m/s^2. Now the law is lost where it asks for more than
-    # the magnets' peak force, and the text says when and where
+@pytest.fixture(scope="module")
+def magnet_table():
     from magclamp.magnets import calibrate_magnets
     from magclamp.planar.wrench import MagnetWrench
 
-    prog = parse_gcode("G21 G90\nG1 X60 F60000\n")
-    measured = PlanarParameters.for_panel(2.54e-3)[0]
-    table = MagnetWrench.tabulate(calibrate_magnets().layout, 2.54e-3 + 2.5e-3)
-    peak = float(table.restoring_force(table.pull_out_offset())[0])
+    return MagnetWrench.tabulate(calibrate_magnets().layout, 2.54e-3 + 2.5e-3)
+
+
+def test_the_measured_source_takes_the_magnets_curve_scaled_to_the_measured_stiffness(
+    magnet_table,
+):
+    # issue 20, point 4: with the measured tables the linear law held up to the magnets'
+    # 11.96 mm pull-out offset, where it asks for 177 N (the magnets peak at 30.7 N): a
+    # 60 mm line at 1 m/s was "follows" at 300 m/s^2, which the magnet model and an
+    # independent ODE lose at 18-20 m/s^2. Now the measured stiffness gives the slope and
+    # the magnets the shape past it: the same peak force, so both sources lose it alike
+    from magclamp.magnets import gap_parameters
+
+    peak = float(magnet_table.restoring_force(magnet_table.pull_out_offset())[0])
     assert peak == pytest.approx(30.7, abs=0.1)  # the magnet model's peak (the issue's)
-    assert measured.stiffness * measured.pull_out_offset == pytest.approx(peak, rel=1e-9)
+    measured = PlanarParameters.for_panel(2.54e-3)[0]
+    law = measured.magnets
+    assert measured.wrench == "scaled"
+    # its peak is the magnets' (to the table's interpolation), reached at a smaller offset
+    assert float(law.restoring_force(measured.pull_out_offset)[0]) == pytest.approx(peak, 1e-6)
+    assert measured.pull_out_offset < magnet_table.pull_out_offset()
+    # its slope at alignment is the measured stiffness: the fit to the paper's Table 1
+    k_table = gap_parameters(2.54e-3, 2.5e-3, source="measured").params.stiffness
+    h = 1e-7
+    slope = float(law.restoring_force(h)[0] - law.restoring_force(-h)[0]) / (2 * h)
+    assert slope == pytest.approx(k_table, rel=1e-5)
+    prog = parse_gcode("G21 G90\nG1 X60 F60000\n")
     fast = follow(prog, measured, acceleration=300.0)
     assert fast.verdict == "loses coupling"
     at = fast.lost_at
@@ -198,6 +215,67 @@ def test_the_measured_source_is_lost_where_the_magnets_cannot_pull():
     )
     # the magnet model loses it too, from about 18 m/s^2 on; a gentle 2 m/s^2 keeps both
     magnets = PlanarParameters.for_panel(2.54e-3, source="magnets")[0]
-    assert follow(prog, magnets, acceleration=25.0).verdict == "loses coupling"
     for p in (measured, magnets):
+        assert follow(prog, p, acceleration=25.0).verdict == "loses coupling"
         assert follow(prog, p, acceleration=2.0).verdict == "follows"
+    # the linear law (still offered) is lost where it asks for the magnets' peak force
+    linear = PlanarParameters.for_panel(2.54e-3, wrench="linear")[0]
+    assert linear.stiffness * linear.pull_out_offset == pytest.approx(peak, rel=1e-9)
+    assert follow(prog, linear, acceleration=300.0).verdict == "loses coupling"
+
+
+@pytest.mark.parametrize("acceleration", [300.0, 30.0])
+def test_a_lost_slave_is_left_behind_as_an_independent_ode_says(acceleration):
+    # issue 20, point 4: past the loss the linear law pulled the slave back with K x (it
+    # ended 0.1 mm from the master); the scaled curve lets go, the pad still rubs with the
+    # weight and what attraction remains, the coupling damper fades with the attraction.
+    # Oracle: the same forces integrated by scipy's DOP853 (rtol 1e-11) from the
+    # breakaway (brentq on the holding force) until the slave first stops (or 0.2 s later)
+    from scipy.integrate import solve_ivp
+    from scipy.optimize import brentq
+
+    p = PlanarParameters.for_panel(2.54e-3)[0]
+    run = follow(parse_gcode("G21 G90\nG1 X60 F60000\n"), p, acceleration=acceleration)
+    assert run.lost_coupling
+    sim = run.simulation
+    t, xm = sim.t, sim.master[:, 0]
+    law, w_n = p.magnets, p.normal_weight
+    fz0 = law.attraction_at_alignment()
+
+    def forces(x, v, tt):
+        k = min(max(int(np.searchsorted(t, tt, side="right")) - 1, 0), t.size - 2)
+        vm = (xm[k + 1] - xm[k]) / (t[k + 1] - t[k])  # the kernel's piecewise-linear master
+        w = law.evaluate((x - xm[k] - vm * (tt - t[k]), 0.0, 0.0))
+        kap = max(w.attraction / fz0, 0.0)
+        return w.force[0] + kap * p.damping * (vm - v), max(w.attraction + w_n, 0.0) / (fz0 + w_n)
+
+    def holding(tt):
+        f, load = forces(0.0, 0.0, tt)
+        return abs(f) - p.static_friction * load
+
+    k = int(np.argmax([holding(tt) > 0 for tt in t]))
+    t_b = brentq(holding, t[k - 1], t[k], xtol=1e-15)
+
+    def rhs(tt, y):
+        f, load = forces(y[0], y[1], tt)
+        return [y[1], (f - p.friction_force * load) / p.mass]  # sliding forward
+
+    def stops(tt, y):
+        return y[1]
+
+    stops.terminal, stops.direction = True, -1
+    sol = solve_ivp(
+        rhs, (t_b, min(t[-1], t_b + 0.2)), [0.0, 0.0], method="DOP853", rtol=1e-10,
+        atol=1e-13, max_step=1e-4, events=stops, dense_output=True,
+    )  # fmt: skip
+    assert sol.success  # to the first stop, or the run's end still sliding
+    sel = (t > t_b) & (t <= sol.t[-1])
+    x_ode = sol.sol(t[sel])[0]
+    # second order at 10 kHz over 20-200 mm of sliding: within 1e-5 m of the ODE
+    assert np.abs(sim.pose[sel, 0] - x_ode).max() < 1e-5
+    # left behind: at rest where the magnets pull less than the pad's friction (so it stays)
+    gap = x_ode[-1] - float(np.interp(sol.t[-1], t, xm))
+    assert abs(gap) > p.pull_out_offset
+    assert abs(law.evaluate((gap, 0.0, 0.0)).force[0]) < forces(x_ode[-1], 0.0, sol.t[-1])[1] * (
+        p.static_friction
+    )

@@ -178,6 +178,18 @@ def test_scaled_parameters_round_trip(clamp):
                              mass=1 / 0.9)  # fmt: skip
     assert back.stiffness == pytest.approx(clamp.stiffness)
     assert back.friction_force == pytest.approx(clamp.friction_force)
+    if clamp.wrench == "scaled":  # the measured clamp's force curve: slope scaled, peak kept
+        h = 1e-7
+
+        def slope(q):
+            return float(q.magnets.restoring_force(h)[0] - q.magnets.restoring_force(-h)[0]) / (
+                2 * h
+            )
+
+        assert slope(p) == pytest.approx(1.2 * slope(clamp), rel=1e-9)
+        assert slope(back) == pytest.approx(slope(clamp), rel=1e-9)
+        peak = float(clamp.magnets.restoring_force(clamp.pull_out_offset)[0])
+        assert float(p.magnets.restoring_force(p.pull_out_offset)[0]) == pytest.approx(peak)
 
 
 def test_one_d_model_on_a_straight_program():

@@ -40,13 +40,15 @@ def panel_args(g: Any) -> None:
         "--source",
         default="measured",
         choices=["measured", "magnets"],
-        help="with --panel: the paper's tables (linear wrench) or the magnet model",
+        help="with --panel: the paper's tables (the magnets' curve scaled to them) or the "
+        "magnet model",
     )
     g.add_argument(
         "--wrench",
         default="nonlinear",
         choices=["nonlinear", "linear"],
-        help="with --source magnets: pair forces at the actual offsets, or the 3x3 stiffness",
+        help="with --panel: the magnets' forces at the actual offsets (pairs with --source "
+        "magnets, their curve scaled with measured), or the linear law of the stiffness",
     )
     g.add_argument(
         "--friction-coefficient", default="0.17", help="with --panel: mu_k of pad on panel"

@@ -3,7 +3,8 @@
 The paper's future work: the complete in-plane motion of the slave (x, y, theta) under a
 master moving along a pocket path, with dry friction by the limit surface of the pad
 (exact for a uniform disc, an annulus and point pads) and exact stick (Moreau-Jean
-projection); the magnets' wrench linear or summed over the pairs at their actual offsets.
+projection); the magnets' wrench linear, summed over the pairs at their actual offsets, or
+their force curve scaled to measured stiffnesses (:class:`~.wrench.ScaledWrench`).
 """
 
 from __future__ import annotations

@@ -34,7 +34,7 @@ import numba
 import numpy as np
 
 from ._limit import ANNULUS, DISC, ELLIPSOID, PADS, ls_eval, ray_point, slip_solve
-from ._magnet_kernels import magnet_wrench
+from ._magnet_kernels import magnet_wrench, radial_wrench
 from ._pads import pads_step
 
 __all__ = [
@@ -92,6 +92,7 @@ SKIP_ANGLE = 25
 MAX_STEPS = 26
 DS = 27  # magnet table step; 0: the linear wrench
 WN = 28  # the weight pressing the pad onto the panel, N (nonlinear wrench)
+DS_THETA = 29  # the scaled wrench's angle step, rad (pairs None, tabs given)
 # ... and the state (32-)
 QX, QY, QT = 32, 33, 34
 UX, UY, UW = 35, 36, 37
@@ -112,11 +113,15 @@ SIZE = 64
 def _wrench(P, qx, qy, qt, px, py, pt, pairs, tabs):
     """Magnets' force/torque on slave and master, attraction, potential: linear or not.
 
-    ``pairs`` None (a compile-time branch): the linear wrench of the stiffness in ``P``.
+    Compile-time branches: ``pairs`` given, the pair tables at their actual offsets;
+    ``pairs`` None and ``tabs`` given, the central profiles of the scaled wrench; both
+    None, the linear wrench of the stiffness in ``P``.
     """
     if pairs is not None:
         return magnet_wrench(qx, qy, qt, px, py, pt, pairs, tabs, P[DS])
     e0, e1, e2 = qx - px, qy - py, qt - pt
+    if tabs is not None:
+        return radial_wrench(e0, e1, e2, tabs, P[DS], P[DS_THETA])
     fx = -(P[K0] * e0 + P[K0 + 1] * e1 + P[K0 + 2] * e2)
     fy = -(P[K0 + 3] * e0 + P[K0 + 4] * e1 + P[K0 + 5] * e2)
     mz = -(P[K0 + 6] * e0 + P[K0 + 7] * e1 + P[K0 + 8] * e2)
@@ -139,7 +144,7 @@ def _applied(P, master, qx, qy, qt, x, pairs, tabs, pull):
     py = master[k, 1] + x * P[VM0 + 1]
     pt = master[k, 2] + x * P[VM0 + 2]
     sx, sy, sm, gx, gy, gm, fz, _ = _wrench(P, qx, qy, qt, px, py, pt, pairs, tabs)
-    if pairs is None:
+    if pairs is None and tabs is None:
         load = kap = 1.0
     else:
         # the pad's normal load: what attraction remains, plus the weight pressing it on
@@ -486,13 +491,15 @@ def planar_kernel(t, master, P, tab, pads, pairs, tabs, max_events):
         contact (:mod:`._limit` kinds), kinetic and static ``mu N`` (N) at the nominal
         attraction, outer radius (m), ``R_i / R``, the ellipsoid's ``M_max / (mu N R)``,
         substeps, the pull-out offset (m) and skip angle (rad) (<= 0: not checked), the
-        step limit, the magnet table step (0: linear); the initial pose and twist.
+        step limit, the magnet table step (0: linear), the scaled wrench's angle step;
+        the initial pose and twist.
     tab : (8, n) the disc table (:func:`._limit.disc_table`, both rows stacked).
     pads : (p, 9) pad positions in the slave's frame, load shares, six work columns; None
         for an isotropic contact (then ``tab`` is used).
     pairs, tabs : the magnet tables (:mod:`._magnet_kernels`), friction then following the
-        attraction; None for the linear wrench. (None is a compile-time branch: each
-        combination is its own specialisation, with no cost from the other paths.)
+        attraction; ``pairs`` None with ``tabs`` the scaled wrench's two profiles; both
+        None for the linear wrench. (None is a compile-time branch: each combination is
+        its own specialisation, with no cost from the other paths.)
     max_events : capacity of the event store.
 
     Returns

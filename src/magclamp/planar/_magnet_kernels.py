@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 
 import numba
+import numpy as np
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
@@ -84,3 +85,52 @@ def magnet_wrench(qx, qy, qt, px, py, pt, pairs, tabs, ds):
             gy -= ey
             gm -= bx * ey - by * ex
     return fx, fy, mz, gx, gy, gm, fz, u
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def radial_wrench(ex, ey, et, tabs, ds, dth):
+    """A central restoring force and an axial torque from two tabulated profiles.
+
+    ``tabs`` (5, 2, points) as the pair tables: row 0 the force ``f(r)`` of the offset's
+    length ``r = |(ex, ey)|`` at ``r = 0, ds, ...`` (zero beyond), row 1 the torque
+    ``m(a)`` of the rotation ``a = |et|`` at ``a = 0, dth, ...`` over half a period of the
+    torque (an odd periodic function: ``a`` is folded into the table); each with its
+    attraction. The attraction is row 0's times row 1's relative to alignment. Returns as
+    :func:`magnet_wrench` (the master takes the opposite force and torque).
+    """
+    r = math.hypot(ex, ey)
+    f, ur, fzr = _pair_table(tabs, ds, 0, r)
+    half = (tabs.shape[2] - 1) * dth
+    a = abs(et) % (2.0 * half)
+    sgn = 1.0 if et >= 0.0 else -1.0
+    if a > half:
+        a = 2.0 * half - a
+        sgn = -sgn
+    m, ua, fza = _pair_table(tabs, dth, 1, a)
+    fx = fy = 0.0
+    if r > 0.0:
+        fx, fy = -f * ex / r, -f * ey / r
+    mz = -sgn * m
+    fz0 = tabs[2, 0, 0]
+    fz = fzr * fza / fz0 if fz0 != 0.0 else 0.0
+    return fx, fy, mz, -fx, -fy, -mz, fz, ur + ua
+
+
+@numba.njit(cache=True, error_model="numpy")
+def magnet_profiles(pairs, tabs, ds, cx, cy, x, rotate):
+    """The restoring force along ``(cx, cy)`` (or torque), and attraction, at ``x``.
+
+    ``rotate`` False: the slave translated by ``x * (cx, cy)``; True: rotated by ``x``.
+    Returns two arrays: the restoring force (N; the torque in N m) and the attraction.
+    """
+    f = np.empty(x.size)
+    fz = np.empty(x.size)
+    for i in range(x.size):
+        if rotate:
+            w = magnet_wrench(0.0, 0.0, x[i], 0.0, 0.0, 0.0, pairs, tabs, ds)
+            f[i] = -w[2]
+        else:
+            w = magnet_wrench(x[i] * cx, x[i] * cy, 0.0, 0.0, 0.0, 0.0, pairs, tabs, ds)
+            f[i] = -(w[0] * cx + w[1] * cy)
+        fz[i] = w[6]
+    return f, fz

@@ -16,7 +16,7 @@ from ..parameters import ClampParameters
 
 if TYPE_CHECKING:
     from ..magnets import MagnetLayout
-    from .wrench import MagnetWrench
+    from .wrench import MagnetWrench, ScaledWrench
 
 __all__ = ["CONTACTS", "PlanarParameters"]
 
@@ -74,12 +74,13 @@ class PlanarParameters:
         force): a run that exceeds it is flagged ``lost_coupling``.
     skip_angle : float, optional
         Rotation in rad past which the restoring torque falls (the slave skips).
-    magnets : MagnetWrench, optional
-        The nonlinear wrench of a magnet layout at its gap (:meth:`from_magnets`): the
-        simulator then sums the pair forces at their actual offsets, and the friction
-        forces (given at alignment) follow the pad's normal load, the damper between the
-        modules the attraction. The stiffness fields then hold the linearisation at
-        alignment.
+    magnets : MagnetWrench or ScaledWrench, optional
+        The nonlinear wrench of a magnet layout at its gap (:meth:`from_magnets`: the
+        simulator then sums the pair forces at their actual offsets), or the magnets'
+        force curve scaled to measured stiffnesses (:meth:`for_panel` with the measured
+        source). The friction forces (given at alignment) then follow the pad's normal
+        load and the damper between the modules the attraction; the stiffness fields hold
+        the linearisation at alignment.
     normal_weight : float
         With ``magnets``: the part of the slave's weight pressing its pad onto the panel,
         N (resting on a horizontal panel ``m g``; hanging below one ``-m g``; a vertical
@@ -114,7 +115,7 @@ class PlanarParameters:
     skip_angle: float | None = None
     pads: tuple[tuple[float, float], ...] | None = None
     pad_shares: tuple[float, ...] | None = None
-    magnets: MagnetWrench | None = field(default=None, repr=False)
+    magnets: MagnetWrench | ScaledWrench | None = field(default=None, repr=False)
     normal_weight: float = 0.0
 
     def __post_init__(self) -> None:
@@ -172,6 +173,19 @@ class PlanarParameters:
                 f"of {self.magnets.attraction_at_alignment():.4g} N at alignment."
             )
         self._check_products()
+
+    @property
+    def wrench(self) -> str:
+        """The magnets' wrench: ``"linear"``, ``"nonlinear"`` or ``"scaled"``.
+
+        ``"nonlinear"``: the magnet pairs at their actual offsets; ``"scaled"``: their
+        curve scaled to measured stiffnesses.
+        """
+        from .wrench import MagnetWrench
+
+        if self.magnets is None:
+            return "linear"
+        return "nonlinear" if isinstance(self.magnets, MagnetWrench) else "scaled"
 
     def _check_products(self) -> None:
         """Refuse values each finite whose products are not (as ClampParameters does)."""
@@ -292,7 +306,7 @@ class PlanarParameters:
             "static_dead_band": self.static_dead_band,
             "pull_out_offset": self.pull_out_offset,
             "skip_angle": self.skip_angle,
-            "wrench": "linear" if self.magnets is None else "nonlinear",
+            "wrench": self.wrench,
             "normal_weight": self.normal_weight,
         }
         if self.contact == "annulus":
@@ -531,9 +545,11 @@ class PlanarParameters:
         source : {"measured", "magnets"}
             ``"measured"``: stiffness, damping and friction from the paper's tables
             (:func:`magclamp.magnets.gap_parameters`), the rotational stiffness the magnet
-            model's scaled by the same ratio as the lateral one, the linear wrench, the
-            pull-out offset and skip angle from the magnets' geometry. ``"magnets"``:
-            everything from the magnet model (:meth:`from_magnets`, ``wrench`` as given).
+            model's scaled by the same ratio as the lateral one; beyond small offsets the
+            magnets' force and torque curves scaled in offset to these stiffnesses
+            (:class:`~magclamp.planar.wrench.ScaledWrench`: the slopes measured, the peaks
+            the magnets'), so that both sources lose the slave at the same force.
+            ``"magnets"``: everything from the magnet model (:meth:`from_magnets`).
         pad_thickness : float
             Both slide pads together, m.
         inertia : float, optional
@@ -544,11 +560,14 @@ class PlanarParameters:
         mass, friction_coefficient : float
             As :func:`magclamp.magnets.gap_parameters`.
         wrench : {"nonlinear", "linear"}
-            With ``source="magnets"``.
+            ``"linear"``: the linear law of the stiffness (with ``"measured"`` lost where
+            it asks for the magnets' peak force, and pulling back with it past there);
+            ``"nonlinear"``: the magnet pairs (``"magnets"``) or their scaled curve
+            (``"measured"``).
         layout : MagnetLayout, optional
             Default: the clamp calibrated to Table 2.
         normal_weight : float, optional
-            With the nonlinear wrench: the weight pressing the pad onto the panel, N;
+            With a nonlinear wrench: the weight pressing the pad onto the panel, N;
             default the slave resting on a horizontal panel, ``mass * 9.80665`` (the
             planar notes, section 6; 0 for a vertical panel).
         **kw
@@ -559,7 +578,7 @@ class PlanarParameters:
         PlanarParameters, dict
         """
         from ..magnets import calibrate_magnets, gap_parameters, magnet_forces
-        from .wrench import MagnetWrench
+        from .wrench import MagnetWrench, ScaledWrench
 
         t = check_scalar("panel_thickness", panel_thickness, "m", ge=0.0)
         pad = check_scalar("pad_thickness", pad_thickness, "m", ge=0.0)
@@ -605,33 +624,79 @@ class PlanarParameters:
         ratio = gp.params.stiffness / float(mf.lateral_stiffness[0])
         table = MagnetWrench.tabulate(lay, gap)
         k_theta = ratio * float(mf.rotational_stiffness[0])
-        # the measured stiffness with the magnets' strength: the linear law is lost where it
-        # asks for more than the magnets' peak force (or torque). Past their peak offset the
-        # law would pull with K x (177 N at 12 mm on the paper's clamp, 5.75x the peak)
-        x_peak, a_peak = table.pull_out_offset(), table.skip_angle()
-        f_peak = float(table.restoring_force(x_peak)[0])
-        t_peak = float(table.restoring_torque(a_peak)[0])
-        p = cls.from_clamp(
-            gp.params,
-            inertia=inert,
-            rotational_stiffness=k_theta,
-            contact_radius=r,
-            pull_out_offset=min(x_peak, f_peak / gp.params.stiffness),
-            skip_angle=min(a_peak, t_peak / k_theta),
-            **kw,  # type: ignore[arg-type]
-        )
-        sources["pull_out_offset"] = (
-            f"the offset where the measured stiffness asks for the magnets' peak lateral "
-            f"force ({f_peak:.3g} N, layout '{lay.name}')"
-        )
-        sources["skip_angle"] = (
-            f"the rotation where the rotational stiffness asks for the magnets' peak torque "
-            f"({t_peak:.3g} N m)"
-        )
         sources.update(gp.sources)
         sources["rotational_stiffness"] = (
             f"magnet model x {ratio:.3g} (the ratio of the measured to the modelled lateral "
             "stiffness)"
         )
-        sources["wrench"] = "linear (the tables give no offsets beyond the stiffness)"
+        if wrench == "linear":
+            p = cls._measured_linear(gp.params, table, inert, k_theta, r, sources, **kw)
+            return p, sources
+        scaled = ScaledWrench.fit(table, gp.params.stiffness, k_theta)
+        kw["normal_weight"] = mass * 9.80665 if normal_weight is None else normal_weight
+        p = cls.from_clamp(
+            gp.params,
+            inertia=inert,
+            rotational_stiffness=k_theta,
+            contact_radius=r,
+            pull_out_offset=scaled.pull_out_offset(),
+            skip_angle=scaled.skip_angle(),
+            magnets=scaled,
+            **kw,  # type: ignore[arg-type]
+        )
+        peak = float(scaled.restoring_force(scaled.pull_out_offset())[0])
+        sources["wrench"] = (
+            f"the magnets' force curve (layout '{lay.name}', weakest direction) scaled in offset "
+            f"by {scaled.translation_scale:.3g} to the measured stiffness: the magnets' peak "
+            f"{peak:.3g} N, reached at a {scaled.translation_scale:.3g}x smaller offset"
+        )
+        sources["pull_out_offset"] = "peak of the scaled force curve"
+        sources["skip_angle"] = (
+            f"peak of the magnets' torque curve scaled in rotation by {scaled.rotation_scale:.3g}"
+        )
+        sources["normal_weight"] = (
+            "given"
+            if normal_weight is not None
+            else "the slave resting on a horizontal panel, m g"
+        )
         return p, sources
+
+    @classmethod
+    def _measured_linear(
+        cls,
+        clamp: ClampParameters,
+        table: MagnetWrench,
+        inertia: float,
+        k_theta: float,
+        radius: float,
+        sources: dict[str, str],
+        **kw: object,
+    ) -> PlanarParameters:
+        """The measured clamp with the linear wrench, lost where it asks for the magnets' peak."""
+        # past the magnets' peak offset the linear law would pull with K x (177 N at 12 mm
+        # on the paper's clamp, 5.75x the peak): it is lost where it asks for the peak
+        x_peak, a_peak = table.pull_out_offset(), table.skip_angle()
+        f_peak = float(table.restoring_force(x_peak)[0])
+        t_peak = float(table.restoring_torque(a_peak)[0])
+        p = cls.from_clamp(
+            clamp,
+            inertia=inertia,
+            rotational_stiffness=k_theta,
+            contact_radius=radius,
+            pull_out_offset=min(x_peak, f_peak / clamp.stiffness),
+            skip_angle=min(a_peak, t_peak / k_theta),
+            **kw,  # type: ignore[arg-type]
+        )
+        sources["pull_out_offset"] = (
+            f"the offset where the measured stiffness asks for the magnets' peak lateral "
+            f"force ({f_peak:.3g} N, layout '{table.layout.name}')"
+        )
+        sources["skip_angle"] = (
+            f"the rotation where the rotational stiffness asks for the magnets' peak torque "
+            f"({t_peak:.3g} N m)"
+        )
+        sources["wrench"] = (
+            "linear (the tables give no offsets beyond the stiffness; lost at the magnets' "
+            "peak force)"
+        )
+        return p

@@ -30,7 +30,7 @@ _KIND = {
     "ellipsoid": _kernels.ELLIPSOID,
     "pads": _kernels.PADS,
 }
-_NO_MAGNETS = (None, None, 0.0)
+_NO_MAGNETS = (None, None, 0.0, 0.0)
 EVENT_NAMES = {
     _kernels.STOP: "stop",
     _kernels.RELEASE: "release",
@@ -361,7 +361,7 @@ def pack(
     radius: float,
     ratio: float,
     pads: tuple[NDArray[np.float64], NDArray[np.float64]] | None,
-    magnets: tuple[NDArray[np.float64] | None, NDArray[np.float64] | None, float],
+    magnets: tuple[NDArray[np.float64] | None, NDArray[np.float64] | None, float, float],
     substeps: int,
     lost_at: tuple[float, float],
     normal_weight: float = 0.0,
@@ -383,8 +383,8 @@ def pack(
     P[K.NSUB] = substeps
     P[K.PULL_OUT], P[K.SKIP_ANGLE] = lost_at
     P[K.MAX_STEPS] = MAX_STEPS
-    pairs, tabs, ds = magnets
-    P[K.DS] = ds
+    pairs, tabs, ds, ds_theta = magnets
+    P[K.DS], P[K.DS_THETA] = ds, ds_theta
     P[K.WN] = normal_weight
     P[K.QX : K.QX + 3] = q0
     P[K.UX : K.UX + 3] = u0

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 
 import numpy as np
@@ -26,7 +26,7 @@ from ..magnets import MagnetLayout, pair_profiles
 from ..magnets.layout import MU0
 from . import _magnet_kernels
 
-__all__ = ["MagnetWrench", "WrenchValue"]
+__all__ = ["MagnetWrench", "ScaledWrench", "WrenchValue"]
 
 #: Largest table a layout may ask for (points per pair type).
 MAX_TABLE = 200_000
@@ -54,8 +54,94 @@ class WrenchValue:
     potential: float
 
 
+def _offset(offset: ArrayLike) -> NDArray[np.float64]:
+    q = np.asarray(offset, dtype=float).ravel()
+    if q.size == 2:
+        q = np.r_[q, 0.0]
+    if q.shape != (3,) or not np.isfinite(q).all():
+        raise InputError(f"`offset` must be finite (x, y[, theta]); got {offset!r}.")
+    return q
+
+
+class _Profiles:
+    """Restoring force and torque profiles and their peaks, from ``evaluate``."""
+
+    def evaluate(self, offset: ArrayLike) -> WrenchValue:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def _step(self) -> float:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def _angle_step(self) -> float:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def restoring_force(self, offsets: ArrayLike, direction: float = 0.0) -> NDArray[np.float64]:
+        """Force back toward alignment (N) at translations ``offsets`` (m) along ``direction``.
+
+        Parameters
+        ----------
+        offsets : array_like
+            Translations of the slave, m.
+        direction : float
+            Their direction in the plane, rad.
+        """
+        d = np.array([math.cos(direction), math.sin(direction)])
+        return np.array([-(self.evaluate(o * d).force @ d) for o in np.atleast_1d(offsets)])
+
+    def restoring_torque(self, angles: ArrayLike) -> NDArray[np.float64]:
+        """Torque back toward alignment (N m) at rotations ``angles`` (rad).
+
+        Parameters
+        ----------
+        angles : array_like
+            Rotations of the slave, rad.
+        """
+        return np.array([-self.evaluate((0.0, 0.0, a)).torque for a in np.atleast_1d(angles)])
+
+    def pull_out_offset(self, directions: int = 12) -> float:
+        """The offset (m) of the lateral force's peak, the smallest over directions.
+
+        Parameters
+        ----------
+        directions : int
+            Directions of the offset searched in [0, 180) deg.
+
+        Past it the restoring force falls as the lag grows: the slave is lost. The peak
+        along each of ``directions`` directions in [0, 180) deg is bracketed on a grid of
+        a tenth of the smallest magnet radius, then refined (bounded Brent).
+        """
+        phis = np.arange(directions) * math.pi / directions
+        return min(self._peak_along(float(phi)) for phi in phis)
+
+    def _peak_along(self, phi: float) -> float:
+        """The offset (m) of the lateral force's first peak along direction ``phi``."""
+        return self._first_peak(lambda o: float(self.restoring_force(o, phi)[0]), self._step())
+
+    def skip_angle(self) -> float:
+        """The rotation (rad) of the restoring torque's peak: past it the slave skips."""
+        return self._first_peak(lambda a: float(self.restoring_torque(a)[0]), self._angle_step())
+
+    @staticmethod
+    def _first_peak(f: Callable[[float], float], step: float) -> float:
+        x = np.arange(1, 4000) * step
+        prev = f(x[0])
+        for i in range(1, x.size):
+            cur = f(x[i])
+            if cur < prev:
+                lo = x[i - 2] if i >= 2 else 0.0
+                res = optimize.minimize_scalar(
+                    lambda v: -f(v),
+                    bounds=(lo, x[i]),
+                    method="bounded",
+                    options={"xatol": step * 1e-6},
+                )
+                return float(res.x)
+            prev = cur
+        raise InputError("the magnets' restoring force has no peak within reach of the table.")
+
+
 @dataclass(frozen=True)
-class MagnetWrench:
+class MagnetWrench(_Profiles):
     """Tabulated pair profiles of a magnet layout at one gap.
 
     Build with :meth:`tabulate`. The attributes are the kernel's inputs.
@@ -155,9 +241,9 @@ class MagnetWrench:
         """The total attraction across the panel with the modules aligned, N."""
         return float(self.evaluate((0.0, 0.0, 0.0)).attraction)
 
-    def kernel_args(self) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
-        """``(pairs, tabs, ds)`` for the compiled kernels (:mod:`._magnet_kernels`)."""
-        return self._packed
+    def kernel_args(self) -> tuple[NDArray[np.float64], NDArray[np.float64], float, float]:
+        """``(pairs, tabs, ds, 0)`` for the compiled kernels (:mod:`._magnet_kernels`)."""
+        return (*self._packed, 0.0)
 
     @cached_property
     def _packed(self) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
@@ -186,79 +272,194 @@ class MagnetWrench:
         offset : array_like
             ``(x, y[, theta])`` of the slave from the master, m and rad.
         """
-        q = np.asarray(offset, dtype=float).ravel()
-        if q.size == 2:
-            q = np.r_[q, 0.0]
-        if q.shape != (3,) or not np.isfinite(q).all():
-            raise InputError(f"`offset` must be finite (x, y[, theta]); got {offset!r}.")
-        args = self.kernel_args()
+        q = _offset(offset)
+        args = self._packed
         r = _magnet_kernels.magnet_wrench(q[0], q[1], q[2], 0.0, 0.0, 0.0, *args)
         r0 = _magnet_kernels.magnet_wrench(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, *args)
         return WrenchValue(np.array([r[0], r[1]]), float(r[2]), float(r[6]), float(r[7] - r0[7]))
 
-    def restoring_force(self, offsets: ArrayLike, direction: float = 0.0) -> NDArray[np.float64]:
-        """Force back toward alignment (N) at translations ``offsets`` (m) along ``direction``.
+    def _step(self) -> float:
+        return min(m.diameter for m in self.layout.master + self.layout.slave) / 20
+
+    def _angle_step(self) -> float:
+        return math.radians(0.25)
+
+
+@dataclass(frozen=True)
+class ScaledWrench(_Profiles):
+    """The magnets' force curve scaled in offset to measured stiffnesses.
+
+    The measured stiffness says how hard the coupling pulls at small offsets; the magnet
+    model says how the pull saturates and falls beyond (physics notes, section 4). The
+    force is central, ``f(r) = f_m(s r)`` along the offset with ``f_m`` the magnets'
+    restoring force in their weakest direction, and the torque ``m(a) = m_m(s_theta a)``:
+    the slopes at alignment are the measured stiffnesses, the peaks the magnets' own, so
+    the measured and the magnet clamp lose the slave at the same force. Past the magnets'
+    reach the force is zero; the attraction (which the friction and the coupling damper
+    follow) is the two profiles' product relative to alignment. Build with :meth:`fit`.
+
+    Attributes
+    ----------
+    source : MagnetWrench
+        The magnets whose curve is scaled.
+    translation_scale, rotation_scale : float
+        ``s`` and ``s_theta``: the measured stiffness over the magnets'.
+    direction : float
+        The magnets' weakest direction, rad (the one whose peak force is the smallest).
+    spacing, angle_spacing : float
+        Table steps in the offset (m) and the rotation (rad).
+    tabs : ndarray, shape (5, 2, points)
+        The kernel's tables (:func:`._magnet_kernels.radial_wrench`).
+    """
+
+    source: MagnetWrench = field(repr=False)
+    translation_scale: float
+    rotation_scale: float
+    direction: float
+    spacing: float
+    angle_spacing: float
+    tabs: NDArray[np.float64] = field(repr=False)
+
+    @classmethod
+    def fit(
+        cls,
+        source: MagnetWrench,
+        stiffness: float,
+        rotational_stiffness: float,
+        *,
+        points: int = 2001,
+        directions: int = 12,
+    ) -> ScaledWrench:
+        """Scale ``source`` to ``stiffness`` (N/m) and ``rotational_stiffness`` (N m/rad).
 
         Parameters
         ----------
-        offsets : array_like
-            Translations of the slave, m.
-        direction : float
-            Their direction in the plane, rad.
+        source : MagnetWrench
+        stiffness, rotational_stiffness : float
+            The slopes the scaled force and torque take at alignment, > 0.
+        points : int
+            Table points of each profile (the magnets' profiles are sampled there and
+            interpolated by cubic splines, whose slopes and integrals the tables hold).
+        directions : int
+            Directions in [0, 180) deg searched for the weakest.
         """
-        d = np.array([math.cos(direction), math.sin(direction)])
-        return np.array([-(self.evaluate(o * d).force @ d) for o in np.atleast_1d(offsets)])
+        from scipy.interpolate import CubicSpline
 
-    def restoring_torque(self, angles: ArrayLike) -> NDArray[np.float64]:
-        """Torque back toward alignment (N m) at rotations ``angles`` (rad).
+        k = check_scalar("stiffness", stiffness, "N/m", gt=0.0)
+        kt = check_scalar("rotational_stiffness", rotational_stiffness, "N m/rad", gt=0.0)
+        pairs, ptabs, pds = source._packed
+        reach = (source.force.shape[1] - 1) * source.spacing
+        grids = (np.linspace(0.0, reach, points), np.linspace(0.0, math.pi, points))
+        weakest = (math.inf, 0.0, grids[0], grids[0])
+        for phi in np.arange(directions) * math.pi / directions:
+            c, sn = math.cos(phi), math.sin(phi)
+            f, fz = _magnet_kernels.magnet_profiles(pairs, ptabs, pds, c, sn, grids[0], False)
+            if f.max() < weakest[0]:
+                weakest = (float(f.max()), float(phi), f, fz)
+        phi = weakest[1]
+        rot = _magnet_kernels.magnet_profiles(pairs, ptabs, pds, 0.0, 0.0, grids[1], True)
+        tabs = np.empty((5, 2, points))
+        scales = []
+        for row, (x, (f, fz), want) in enumerate(
+            zip(grids, (weakest[2:], rot), (k, kt), strict=True)
+        ):
+            spl, spz = CubicSpline(x, f), CubicSpline(x, fz)
+            sc = want / float(spl(0.0, 1))
+            if not sc > 0.0:
+                raise InputError("the magnets' profile has no restoring slope at alignment.")
+            scales.append(sc)
+            tabs[0, row], tabs[1, row] = f, sc * spl(x, 1)
+            tabs[2, row], tabs[3, row] = fz, sc * spz(x, 1)
+            tabs[4, row] = spl.antiderivative()(x) / sc
+        s, st = scales
+        step = reach / (points - 1)
+        return cls(source, s, st, phi, step / s, math.pi / (points - 1) / st, tabs)
+
+    def scaled_by(self, factor: float) -> ScaledWrench:
+        """The same curve with its slopes ``factor`` times steeper (its peaks unchanged).
 
         Parameters
         ----------
-        angles : array_like
-            Rotations of the slave, rad.
+        factor : float
+            > 0: the stiffness and the rotational stiffness both times it, the peaks'
+            offsets over it.
         """
-        return np.array([-self.evaluate((0.0, 0.0, a)).torque for a in np.atleast_1d(angles)])
+        k = check_scalar("factor", factor, "", gt=0.0)
+        tabs = self.tabs.copy()
+        tabs[1] *= k
+        tabs[3] *= k
+        tabs[4] /= k
+        return replace(
+            self,
+            translation_scale=self.translation_scale * k,
+            rotation_scale=self.rotation_scale * k,
+            spacing=self.spacing / k,
+            angle_spacing=self.angle_spacing / k,
+            tabs=tabs,
+        )
+
+    @property
+    def layout(self) -> MagnetLayout:
+        """The source's layout."""
+        return self.source.layout
+
+    @property
+    def gap(self) -> float:
+        """The source's gap, m."""
+        return self.source.gap
+
+    def attraction_at_alignment(self) -> float:
+        """The total attraction across the panel with the modules aligned, N."""
+        return float(self.tabs[2, 0, 0])
+
+    def kernel_args(self) -> tuple[None, NDArray[np.float64], float, float]:
+        """``(None, tabs, ds, dtheta)`` for the compiled kernels (the central branch)."""
+        return None, self.tabs, self.spacing, self.angle_spacing
+
+    def evaluate(self, offset: ArrayLike) -> WrenchValue:
+        """The wrench on the slave at ``offset = (x, y, theta)`` from the master (m, rad).
+
+        Parameters
+        ----------
+        offset : array_like
+            ``(x, y[, theta])`` of the slave from the master, m and rad.
+        """
+        q = _offset(offset)
+        r = _magnet_kernels.radial_wrench(
+            q[0], q[1], q[2], self.tabs, self.spacing, self.angle_spacing
+        )
+        return WrenchValue(np.array([r[0], r[1]]), float(r[2]), float(r[6]), float(r[7]))
 
     def pull_out_offset(self, directions: int = 12) -> float:
-        """The offset (m) of the lateral force's peak, the smallest over directions.
+        """The offset (m) of the force's peak (the law is central: one for every direction).
 
         Parameters
         ----------
         directions : int
-            Directions of the offset searched in [0, 180) deg.
-
-        Past it the restoring force falls as the lag grows: the slave is lost. The peak
-        along each of ``directions`` directions in [0, 180) deg is bracketed on a grid of
-        a tenth of the smallest magnet radius, then refined (bounded Brent).
+            Not used (kept for the protocol of :class:`MagnetWrench`).
         """
-        step = min(m.diameter for m in self.layout.master + self.layout.slave) / 20
-        best = math.inf
-        for phi in np.arange(directions) * math.pi / directions:
-
-            def along(o: float, phi: float = float(phi)) -> float:
-                return float(self.restoring_force(o, phi)[0])
-
-            best = min(best, self._first_peak(along, step))
-        return best
+        return self._table_peak(0, self.spacing)
 
     def skip_angle(self) -> float:
-        """The rotation (rad) of the restoring torque's peak: past it the slave skips."""
-        return self._first_peak(lambda a: float(self.restoring_torque(a)[0]), math.radians(0.25))
+        """The rotation (rad) of the torque's peak: past it the slave skips."""
+        return self._table_peak(1, self.angle_spacing)
 
-    @staticmethod
-    def _first_peak(f: Callable[[float], float], step: float) -> float:
-        x = np.arange(1, 4000) * step
-        prev = f(x[0])
-        for i in range(1, x.size):
-            cur = f(x[i])
-            if cur < prev:
-                lo = x[i - 2] if i >= 2 else 0.0
-                res = optimize.minimize_scalar(
-                    lambda v: -f(v),
-                    bounds=(lo, x[i]),
-                    method="bounded",
-                    options={"xatol": step * 1e-6},
-                )
-                return float(res.x)
-            prev = cur
-        raise InputError("the magnets' restoring force has no peak within reach of the table.")
+    def _table_peak(self, row: int, step: float) -> float:
+        from scipy.interpolate import CubicHermiteSpline
+
+        f = self.tabs[0, row]
+        falls = np.flatnonzero(np.diff(f) < 0.0)
+        if falls.size == 0 or falls[0] == 0:
+            raise InputError("the magnets' restoring profile has no peak within the table.")
+        i = int(falls[0])  # the first peak
+        x = np.arange(f.size) * step
+        spl = CubicHermiteSpline(x, f, self.tabs[1, row])
+        roots = spl.derivative().roots()
+        near = roots[(roots >= x[i - 1]) & (roots <= x[i + 1])]
+        return float(near[0]) if near.size else float(x[i])
+
+    def _step(self) -> float:
+        return self.source._step() / self.translation_scale
+
+    def _angle_step(self) -> float:
+        return self.source._angle_step() / self.rotation_scale

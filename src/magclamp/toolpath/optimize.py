@@ -281,7 +281,9 @@ def scaled_parameters(
     ------
     InputError
         A stiffness factor other than 1 on a slave whose wrench comes from the magnet
-        model (its force curve is not a linear stiffness to scale).
+        model (its force curve is not a linear stiffness to scale). The measured clamp's
+        scaled curve (:class:`~magclamp.planar.wrench.ScaledWrench`) takes it: its slope
+        scales, its peak (the magnets') stays.
     """
     for name, v in (("stiffness", stiffness), ("friction", friction),
                     ("damping", damping), ("mass", mass)):  # fmt: skip
@@ -296,7 +298,13 @@ def scaled_parameters(
     }
     if isinstance(params, ClampParameters):
         return replace(params, **common)
-    if params.magnets is not None and stiffness != 1.0:
+    extra: dict[str, Any] = {}
+    if params.wrench == "scaled" and stiffness != 1.0:
+        extra["magnets"] = params.magnets.scaled_by(stiffness)  # type: ignore[union-attr]
+        for name in ("pull_out_offset", "skip_angle"):
+            v = getattr(params, name)
+            extra[name] = None if v is None else v / stiffness
+    elif params.magnets is not None and stiffness != 1.0:
         raise InputError(
             "a margin on the stiffness of a slave whose wrench comes from the magnet model is "
             "not defined (its force curve is not a linear stiffness); use the measured source."
@@ -309,6 +317,7 @@ def scaled_parameters(
         rotational_stiffness=params.rotational_stiffness * stiffness,
         rotational_damping=params.rotational_damping * damping,
         stiffness_matrix=None if km is None else km * stiffness,
+        **extra,
     )
 
 
@@ -320,7 +329,7 @@ def _box(params: Params, margin: float) -> list[tuple[dict[str, float], Params]]
         keys = list(nominal)
         for signs in itertools.product((-1.0, 1.0), repeat=len(keys)):
             f = {k: 1.0 + s * margin for k, s in zip(keys, signs, strict=True)}
-            if isinstance(params, PlanarParameters) and params.magnets is not None:
+            if isinstance(params, PlanarParameters) and params.wrench == "nonlinear":
                 f["stiffness"] = 1.0
                 if signs[0] > 0:
                     continue  # the stiffness is the magnets': half the corners coincide
