@@ -34,7 +34,7 @@ import numba
 import numpy as np
 
 from ._limit import ANNULUS, DISC, ELLIPSOID, PADS, ls_eval, ray_point, slip_solve
-from ._magnet_kernels import magnet_wrench, radial_wrench
+from ._magnet_kernels import magnet_wrench, radial_force, radial_wrench
 from ._pads import pads_step
 
 __all__ = [
@@ -143,7 +143,12 @@ def _applied(P, master, qx, qy, qt, x, pairs, tabs, pull):
     px = master[k, 0] + x * P[VM0]
     py = master[k, 1] + x * P[VM0 + 1]
     pt = master[k, 2] + x * P[VM0 + 2]
-    sx, sy, sm, gx, gy, gm, fz, _ = _wrench(P, qx, qy, qt, px, py, pt, pairs, tabs)
+    if pairs is None and tabs is not None:  # the scaled wrench: no potential needed here
+        sx, sy, sm, gx, gy, gm, fz = radial_force(
+            qx - px, qy - py, qt - pt, tabs, P[DS], P[DS_THETA]
+        )
+    else:
+        sx, sy, sm, gx, gy, gm, fz, _ = _wrench(P, qx, qy, qt, px, py, pt, pairs, tabs)
     if pairs is None and tabs is None:
         load = kap = 1.0
     else:

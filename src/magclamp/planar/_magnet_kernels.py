@@ -87,7 +87,7 @@ def magnet_wrench(qx, qy, qt, px, py, pt, pairs, tabs, ds):
     return fx, fy, mz, gx, gy, gm, fz, u
 
 
-@numba.njit(cache=True, inline="always", error_model="numpy")
+@numba.njit(cache=True, error_model="numpy")
 def radial_wrench(ex, ey, et, tabs, ds, dth):
     """A central restoring force and an axial torque from two tabulated profiles.
 
@@ -101,11 +101,13 @@ def radial_wrench(ex, ey, et, tabs, ds, dth):
     r = math.hypot(ex, ey)
     f, ur, fzr = _pair_table(tabs, ds, 0, r)
     half = (tabs.shape[2] - 1) * dth
-    a = abs(et) % (2.0 * half)
+    a = abs(et)
     sgn = 1.0 if et >= 0.0 else -1.0
-    if a > half:
-        a = 2.0 * half - a
-        sgn = -sgn
+    if a > half:  # rare: fold into the table
+        a = a % (2.0 * half)
+        if a > half:
+            a = 2.0 * half - a
+            sgn = -sgn
     m, ua, fza = _pair_table(tabs, dth, 1, a)
     fx = fy = 0.0
     if r > 0.0:
@@ -134,3 +136,43 @@ def magnet_profiles(pairs, tabs, ds, cx, cy, x, rotate):
             f[i] = -(w[0] * cx + w[1] * cy)
         fz[i] = w[6]
     return f, fz
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def _profile(tabs, ds, k, s):
+    """Force and attraction of profile ``k`` at ``s`` (cubic Hermite; zero beyond)."""
+    nt = tabs.shape[2]
+    x = s / ds
+    if x >= nt - 1:
+        return 0.0, 0.0
+    i = int(x)
+    t = x - i
+    t2 = t * t
+    t3 = t2 * t
+    a00, a10, a01, a11 = 2 * t3 - 3 * t2 + 1, (t3 - 2 * t2 + t) * ds, 3 * t2 - 2 * t3, (t3 - t2) * ds
+    f = a00 * tabs[0, k, i] + a10 * tabs[1, k, i] + a01 * tabs[0, k, i + 1] + a11 * tabs[1, k, i + 1]
+    fz = a00 * tabs[2, k, i] + a10 * tabs[3, k, i] + a01 * tabs[2, k, i + 1]
+    fz += a11 * tabs[3, k, i + 1]
+    return f, fz
+
+
+@numba.njit(cache=True, error_model="numpy")
+def radial_force(ex, ey, et, tabs, ds, dth):
+    """:func:`radial_wrench` without the potential (the stepper's many evaluations)."""
+    r = math.hypot(ex, ey)
+    f, fzr = _profile(tabs, ds, 0, r)
+    half = (tabs.shape[2] - 1) * dth
+    a = abs(et)
+    sgn = 1.0 if et >= 0.0 else -1.0
+    if a > half:  # rare: fold into the table
+        a = a % (2.0 * half)
+        if a > half:
+            a = 2.0 * half - a
+            sgn = -sgn
+    m, fza = _profile(tabs, dth, 1, a)
+    fx = fy = 0.0
+    if r > 0.0:
+        fx, fy = -f * ex / r, -f * ey / r
+    mz = -sgn * m
+    fz = fzr * fza / tabs[2, 0, 0]
+    return fx, fy, mz, -fx, -fy, -mz, fz
