@@ -354,3 +354,31 @@ def test_two_hits_without_hammer_each_found():
     assert res.r_squared > 0.95
     # the second hit's record starts with the first still ringing: said, not hidden
     assert any("still vibrating" in w for w in res.warnings)
+
+
+@pytest.mark.parametrize(
+    ("band", "duration"), [(None, 1.5), ((20.0, 30.0), 3.0)], ids=["whole", "band 20-30 Hz"]
+)
+def test_intervals_hold_the_truth_at_their_stated_rate(band, duration):
+    # issue 21, point 5: on repeated noise a 95 % interval must hold the true value about
+    # 95 % of the time. A band-pass had made them ~20x too narrow (the fit's residual is
+    # the band's share of the noise only): 7 % coverage for a 10 Hz band. 40 noise draws
+    # of one clamp (Table 1, 5 mm, 23.8 Hz); under the stated rate the count of hits is
+    # Binomial(40, 0.95): P(<= 33) = 0.003. The 50 % interval (the same, 0.674 / 1.960 as
+    # wide) must not hold it much more often either: Binomial(40, 0.5), P(<= 11) = P(>= 29)
+    # = 0.003 (intervals too wide would pass the first check alone)
+    row = paper.TABLE1[0]
+    p = ClampParameters(mass=MASS, stiffness=row.stiffness, damping=row.damping)
+    shrink = 0.6745 / 1.9600
+    hits95 = dict.fromkeys(("stiffness", "damping"), 0)
+    hits50 = dict(hits95)
+    for seed in range(40):
+        res = _identify(synth_impact(p, noise=0.01, seed=1000 + seed, duration=duration),
+                        band=band)  # fmt: skip
+        for q in hits95:
+            lo, hi = res.intervals[q]
+            est, truth = getattr(res, q), getattr(p, q)
+            hits95[q] += lo <= truth <= hi
+            hits50[q] += est - shrink * (est - lo) <= truth <= est + shrink * (hi - est)
+    assert min(hits95.values()) >= 34, hits95
+    assert all(12 <= h <= 28 for h in hits50.values()), hits50

@@ -185,9 +185,11 @@ def _zero_crossing_rate(rec, channel):
 def test_measured_fit_outside_its_isolated_band_is_refused_and_mode_2_is_the_ring():
     # test 11 of the same series: the band of its weak lowest peak (2.6 kHz) gave a fit at
     # 4127 Hz, reported as that mode; refused now, and the mode asked for instead lands
-    # within 1 % of the board's zero-crossing rate (4482 Hz; 4477 Hz in test 2)
+    # within 1 % of the board's zero-crossing rate (4482 Hz; 4477 Hz in test 2). Since the
+    # band-pass's own ringing is left out of the fit, the fit stays in the band (2.56 kHz)
+    # but explains 64 % of it: a mode nobody asked for that poorly fitted is refused too
     rec = read_recording(SHM.with_name("Test_011_trimmed.lvm"))
-    with pytest.raises(RecordingError, match=r"isolated in 1319-3613 Hz landed at 4127 Hz"):
+    with pytest.raises(RecordingError, match=r"isolated in 1319-3613 Hz, is too weak.*R\^2 0\.[0-7]"):
         identify(rec, 0.1, channel="Acceleration_1")
     res = identify(rec, 0.1, channel="Acceleration_1", mode=2)
     f_zero = _zero_crossing_rate(rec, "Acceleration_1")

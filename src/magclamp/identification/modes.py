@@ -106,9 +106,9 @@ def find_modes(
         By frequency; peaks of at least ``relative_height`` of the largest whose
         prominence is at least half their height, between :data:`MIN_CYCLES` cycles of
         the window and 45 % of the sample rate, leaving out peaks within 12 % of a stronger one
-        (side lobes; modes that close are not resolved) and integer multiples of a lower
-        peak (within 1.5 %: the harmonics of a dry-friction decay; a true mode there is
-        missed).
+        (side lobes; modes that close are not resolved) and integer multiples of a lower,
+        stronger peak (within 1.5 %: the harmonics of a dry-friction decay; a true mode
+        there is missed).
     """
     from scipy import signal
 
@@ -137,22 +137,39 @@ def find_modes(
     ]
     # side lobes of a short ring (a dry-friction decay stops within cycles) sit close to
     # their main peak: a weaker peak within LOBE of a stronger one is counted as its lobe
-    found = [
-        m
-        for m in found
-        if not any(
-            b.height > m.height and abs(m.frequency / b.frequency - 1) < LOBE for b in found
-        )
-    ]
-    # a dry-friction decay rings at odd multiples of its frequency: harmonics, not modes
+    found = _without_lobes(found)
+    # a dry-friction decay rings at odd multiples of its frequency: harmonics, not modes;
+    # a harmonic is weaker than its fundamental (in a band every clear peak is kept, and a
+    # noise peak at 12 Hz had made the 23.8 Hz mode its "harmonic")
     out: list[Mode] = []
     for m in found:
         if out and any(
-            abs(m.frequency / b.frequency - k) < 0.015 * k for b in out for k in range(2, 10)
+            b.height > m.height and abs(m.frequency / b.frequency - k) < 0.015 * k
+            for b in out
+            for k in range(2, 10)
         ):
             continue
         out.append(m)
     return tuple(out)
+
+
+def _without_lobes(found: list[Mode]) -> list[Mode]:
+    """The peaks with no stronger one within :data:`LOBE` of their frequency.
+
+    A window of frequencies per peak (sorted, by bisection): thousands of noise peaks in a
+    band (every clear peak kept) took 12 s as all pairs.
+    """
+    if not found:
+        return found
+    f = np.array([m.frequency for m in found])
+    h = np.array([m.height for m in found])
+    order = np.argsort(f, kind="stable")
+    fs, hs = f[order], h[order]
+    lo = np.searchsorted(fs, fs / (1 + LOBE), side="right")
+    hi = np.searchsorted(fs, fs / (1 - LOBE), side="left")
+    keep = np.array([hs[a:b].max() <= hs[i] for i, (a, b) in enumerate(zip(lo, hi, strict=True))])
+    kept = set(order[keep].tolist())
+    return [m for i, m in enumerate(found) if i in kept]
 
 
 def _quality(freq: NDArray[np.float64], mag: NDArray[np.float64], i: int) -> float:
@@ -217,8 +234,8 @@ def choose_mode(
         return ModeChoice(modes, 0, None, "")
     lo = 0.5 * (freqs[k - 1] + freqs[k]) if k > 0 else 0.5 * freqs[k]
     hi = 0.5 * (freqs[k] + freqs[k + 1]) if k + 1 < len(freqs) else 1.5 * freqs[k]
-    if band is not None:
-        lo, hi = max(lo, band[0]), min(hi, band[1])
+    if band is not None:  # the band the user chose (its neighbours may be noise peaks)
+        lo, hi = band
     asked = mode is not None or band is not None
     how = "asked for" if asked else "the lowest; `mode` or `band` chooses another"
     note = (
@@ -251,6 +268,58 @@ def isolate_mode(
     from scipy import signal
 
     fs = 1.0 / float(t[1] - t[0])
+    return np.asarray(signal.sosfiltfilt(_band_sos(fs, band), acceleration))
+
+
+def _band_sos(fs: float, band: tuple[float, float]) -> NDArray[np.float64]:
+    from scipy import signal
+
     lo, hi = band[0], min(band[1], 0.49 * fs)
-    sos = signal.butter(4, [lo, hi], btype="bandpass", fs=fs, output="sos")
-    return signal.sosfiltfilt(sos, acceleration)
+    return np.asarray(signal.butter(4, [lo, hi], btype="bandpass", fs=fs, output="sos"))
+
+
+def band_settle(fs: float, band: tuple[float, float], level: float = 1e-4) -> float:
+    """Time (s) after an impulse until :func:`isolate_mode`'s response stays below ``level``.
+
+    The band-pass rings at its own poles after the hammer's pulse (and before the record's
+    end: the filter runs both ways); a decay fitted inside that time fits the filter too.
+
+    Parameters
+    ----------
+    fs : float
+        Sample rate, Hz.
+    band : (float, float)
+        The band-pass's edges, Hz.
+    level : float
+        Share of the response's peak.
+    """
+    from scipy import signal
+
+    sos = _band_sos(fs, band)
+    n = int(min(fs * 400.0 / max(band[1] - band[0], 1e-3), 2e6))  # ~400 filter periods
+    x = np.zeros(2 * n + 1)
+    x[n] = 1.0
+    h = np.abs(signal.sosfiltfilt(sos, x))[n:]
+    above = np.flatnonzero(h > level * h.max())
+    return float(above[-1] + 1) / fs if above.size else 0.0
+
+
+def band_noise_factor(fs: float, band: tuple[float, float]) -> float:
+    """White noise's variance over its variance at the mode after :func:`isolate_mode`.
+
+    The band-pass passes ``B = int |H|^4 df`` of the ``fs / 2`` the noise had (``|H|^4``:
+    the filter runs both ways): the residual variance of a fit then understates the noise
+    at the mode by ``(fs / 2) / B``, and the intervals from it are too narrow by its root.
+
+    Parameters
+    ----------
+    fs : float
+        Sample rate, Hz.
+    band : (float, float)
+        The band-pass's edges, Hz.
+    """
+    from scipy import signal
+
+    f, h = signal.sosfreqz(_band_sos(fs, band), worN=1 << 16, fs=fs)
+    b = float(np.trapezoid(np.abs(h) ** 4, f))
+    return 0.5 * fs / b if b > 0 else 1.0

@@ -22,7 +22,15 @@ from ..recordings import Recording, channel_si
 from ..results import Result
 from . import estimators
 from .estimators import Estimate
-from .modes import RELATIVE_HEIGHT, Mode, choose_mode, find_modes, isolate_mode
+from .modes import (
+    RELATIVE_HEIGHT,
+    Mode,
+    band_noise_factor,
+    band_settle,
+    choose_mode,
+    find_modes,
+    isolate_mode,
+)
 from .signals import Impact, Integration, find_impacts, pulse_extent, remove_baseline
 from .static import static_stiffness
 
@@ -165,6 +173,9 @@ class IdentificationResult(Result):
 #: A fit in a band the user chose must explain this share of its decay, or there is no
 #: mode there (a band around no peak "identified" 1959 Hz at R^2 0.005).
 MIN_BAND_R2 = 0.1
+#: Below this share of the decay explained a result is called doubtful (and a mode the
+#: pipeline isolated by itself, not asked for, is refused).
+DOUBTFUL_R2 = 0.8
 
 
 def _combine(ests: list[Estimate]) -> tuple[dict[str, float], dict[str, tuple[float, float]]]:
@@ -210,6 +221,59 @@ class HitWindow:
     force: NDArray[np.float64] | None
     start: int
     warnings: list[str]
+
+
+def _band_passed(
+    windows: list[HitWindow], band: tuple[float, float], source: str, decay_time: float
+) -> tuple[list[HitWindow], list[str]]:
+    """Each hit band-passed to ``band``, less the band-pass's ringing at both ends.
+
+    The ringing (to 1e-3 of its peak) is left out of the fit where the mode outlasts it
+    (``decay_time``, s, its 1/e time); a mode that dies faster keeps it, with a warning.
+    """
+    out, notes = [], []
+    for w in windows:
+        fs = 1.0 / float(w.t[1] - w.t[0])
+        settle = band_settle(fs, band, 1e-3)
+        trim = math.ceil(settle * fs) if settle < decay_time else 0
+        end = w.t.size - trim
+        if end - (w.start + trim) < 3 * fs / band[0]:
+            raise RecordingError(
+                f"{source}: the band-pass to {band[0]:g}-{band[1]:g} Hz rings for "
+                f"{trim / fs:.2g} s after the hit and before the record's end, which leaves "
+                "too little of the decay: choose a wider band (or a longer record)."
+            )
+        if not trim and not notes:
+            notes.append(
+                f"the band-pass to {band[0]:.0f}-{band[1]:.0f} Hz rings for {settle:.2g} s, "
+                f"longer than the mode decays ({decay_time:.2g} s): its ringing is in the fit "
+                "(a wider band rings shorter)."
+            )
+        acc = isolate_mode(w.t, w.acceleration, band)
+        out.append(
+            replace(
+                w,
+                t=w.t[:end],
+                acceleration=acc[:end],
+                force=None if w.force is None else w.force[:end],
+                start=w.start + trim,
+            )
+        )
+    return out, notes
+
+
+def _widen_for_the_band(res: IdentificationResult, factor: float) -> None:
+    """Intervals of a band-passed fit widened by ``sqrt(factor)`` about their estimates.
+
+    The fit's residual variance is the band's share of the noise only, while the noise at
+    the mode is all of it (:func:`band_noise_factor`): intervals from it were ~20x too
+    narrow for a 10 Hz band at 10 kHz and held the truth 7 % of the time, not 95 %.
+    """
+    g = math.sqrt(max(factor, 1.0))
+    for k, (lo, hi) in list(res.intervals.items()):
+        est = getattr(res, k, None)
+        if isinstance(est, float) and math.isfinite(est):
+            res.intervals[k] = (est - g * (est - lo), est + g * (hi - est))
 
 
 def locate_impacts(
@@ -553,6 +617,8 @@ def identify(
         res = combine_hits(
             hits, m, method=method, warnings=notes, integration=integration, source=rec.source
         )
+        if within is not None:
+            _widen_for_the_band(res, band_noise_factor(rec.fs, within))
         f = res.omega_d / (2 * math.pi)
         if within is not None and not within[0] <= f <= within[1]:
             # the band-pass kept only this band: a fit outside it fitted what is left of
@@ -580,11 +646,10 @@ def identify(
             raise RecordingError(f"{rec.source}: {exc}") from None
         if choice.band is None:
             return windows, [], None
-        ws = [
-            replace(w, acceleration=isolate_mode(w.t, w.acceleration, choice.band))
-            for w in windows
-        ]
-        return ws, [choice.note], choice.band
+        chosen = choice.modes[choice.index]
+        tau = chosen.quality / (math.pi * chosen.frequency)  # the mode's decay time, s
+        ws, extra = _band_passed(windows, choice.band, rec.source, tau)
+        return ws, [choice.note, *extra], choice.band
 
     if band is not None:
         lo, hi = band
@@ -622,10 +687,20 @@ def identify(
             ws, note, within = isolated(modes)
             if note:
                 res = run(ws, note, within)
+                if res.r_squared < DOUBTFUL_R2 and within is not None:
+                    # nobody asked for this mode: a band-passed decay the fit explains
+                    # this poorly is no mode's decay
+                    raise RecordingError(
+                        f"{rec.source}: the lowest mode, isolated in {within[0]:.0f}-"
+                        f"{within[1]:.0f} Hz, is too weak to identify: the fit at "
+                        f"{res.omega_d / (2 * math.pi):.0f} Hz explains "
+                        f"{max(res.r_squared, 0.0):.0%} of its decay (R^2 "
+                        f"{res.r_squared:.3f}); choose another with `mode` or `band`."
+                    )
         elif modes is not None:
             _name_other_modes(res, modes, "FRF" if w0.force is not None else "spectrum")
     fit = res.r_squared
-    if fit < 0.8:
+    if fit < DOUBTFUL_R2:
         res.warnings.append(
             f"the decay fit explains only {max(fit, 0.0):.0%} of the measured decay (R^2 = "
             f"{fit:.3f}): the parameters are doubtful."
