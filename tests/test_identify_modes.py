@@ -189,7 +189,8 @@ def test_measured_fit_outside_its_isolated_band_is_refused_and_mode_2_is_the_rin
     # band-pass's own ringing is left out of the fit, the fit stays in the band (2.56 kHz)
     # but explains 64 % of it: a mode nobody asked for that poorly fitted is refused too
     rec = read_recording(SHM.with_name("Test_011_trimmed.lvm"))
-    with pytest.raises(RecordingError, match=r"isolated in 1319-3613 Hz, is too weak.*R\^2 0\.[0-7]"):
+    weak = r"isolated in 1319-3613 Hz, is too weak.*R\^2 0\.[0-7]"
+    with pytest.raises(RecordingError, match=weak):
         identify(rec, 0.1, channel="Acceleration_1")
     res = identify(rec, 0.1, channel="Acceleration_1", mode=2)
     f_zero = _zero_crossing_rate(rec, "Acceleration_1")

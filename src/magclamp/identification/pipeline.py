@@ -231,7 +231,8 @@ def _band_passed(
     The ringing (to 1e-3 of its peak) is left out of the fit where the mode outlasts it
     (``decay_time``, s, its 1/e time); a mode that dies faster keeps it, with a warning.
     """
-    out, notes = [], []
+    out: list[HitWindow] = []
+    notes: list[str] = []
     for w in windows:
         fs = 1.0 / float(w.t[1] - w.t[0])
         settle = band_settle(fs, band, 1e-3)

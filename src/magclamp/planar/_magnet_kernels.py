@@ -149,8 +149,10 @@ def _profile(tabs, ds, k, s):
     t = x - i
     t2 = t * t
     t3 = t2 * t
-    a00, a10, a01, a11 = 2 * t3 - 3 * t2 + 1, (t3 - 2 * t2 + t) * ds, 3 * t2 - 2 * t3, (t3 - t2) * ds
-    f = a00 * tabs[0, k, i] + a10 * tabs[1, k, i] + a01 * tabs[0, k, i + 1] + a11 * tabs[1, k, i + 1]
+    a00, a01 = 2 * t3 - 3 * t2 + 1, 3 * t2 - 2 * t3
+    a10, a11 = (t3 - 2 * t2 + t) * ds, (t3 - t2) * ds
+    f = a00 * tabs[0, k, i] + a10 * tabs[1, k, i] + a01 * tabs[0, k, i + 1]
+    f += a11 * tabs[1, k, i + 1]
     fz = a00 * tabs[2, k, i] + a10 * tabs[3, k, i] + a01 * tabs[2, k, i + 1]
     fz += a11 * tabs[3, k, i + 1]
     return f, fz
