@@ -98,24 +98,11 @@ def radial_wrench(ex, ey, et, tabs, ds, dth):
     attraction. The attraction is row 0's times row 1's relative to alignment. Returns as
     :func:`magnet_wrench` (the master takes the opposite force and torque).
     """
-    r = math.hypot(ex, ey)
-    f, ur, fzr = _pair_table(tabs, ds, 0, r)
-    half = (tabs.shape[2] - 1) * dth
-    a = abs(et)
-    sgn = 1.0 if et >= 0.0 else -1.0
-    if a > half:  # rare: fold into the table
-        a = a % (2.0 * half)
-        if a > half:
-            a = 2.0 * half - a
-            sgn = -sgn
-    m, ua, fza = _pair_table(tabs, dth, 1, a)
-    fx = fy = 0.0
-    if r > 0.0:
-        fx, fy = -f * ex / r, -f * ey / r
-    mz = -sgn * m
-    fz0 = tabs[2, 0, 0]
-    fz = fzr * fza / fz0 if fz0 != 0.0 else 0.0
-    return fx, fy, mz, -fx, -fy, -mz, fz, ur + ua
+    fx, fy, mz, gx, gy, gm, fz = radial_force(ex, ey, et, tabs, ds, dth)
+    a, _ = _folded(et, (tabs.shape[2] - 1) * dth)
+    ur = _pair_table(tabs, ds, 0, math.hypot(ex, ey))[1]
+    ua = _pair_table(tabs, dth, 1, a)[1]
+    return fx, fy, mz, gx, gy, gm, fz, ur + ua
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -136,6 +123,19 @@ def magnet_profiles(pairs, tabs, ds, cx, cy, x, rotate):
             f[i] = -(w[0] * cx + w[1] * cy)
         fz[i] = w[6]
     return f, fz
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def _folded(et, half):
+    """``|et|`` folded into ``[0, half]`` (an odd function of period ``2 half``), its sign."""
+    a = abs(et)
+    sgn = 1.0 if et >= 0.0 else -1.0
+    if a > half:  # rare: beyond half a period
+        a = a % (2.0 * half)
+        if a > half:
+            a = 2.0 * half - a
+            sgn = -sgn
+    return a, sgn
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
@@ -163,14 +163,7 @@ def radial_force(ex, ey, et, tabs, ds, dth):
     """:func:`radial_wrench` without the potential (the stepper's many evaluations)."""
     r = math.hypot(ex, ey)
     f, fzr = _profile(tabs, ds, 0, r)
-    half = (tabs.shape[2] - 1) * dth
-    a = abs(et)
-    sgn = 1.0 if et >= 0.0 else -1.0
-    if a > half:  # rare: fold into the table
-        a = a % (2.0 * half)
-        if a > half:
-            a = 2.0 * half - a
-            sgn = -sgn
+    a, sgn = _folded(et, (tabs.shape[2] - 1) * dth)
     m, fza = _profile(tabs, dth, 1, a)
     fx = fy = 0.0
     if r > 0.0:
