@@ -7,6 +7,7 @@ can print them verbatim as a one-line error.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -92,3 +93,35 @@ def check_fit(sol: Any, what: str) -> None:
             RuntimeWarning,
             stacklevel=3,
         )
+
+
+def check_pose(name: str, value: ArrayLike) -> NDArray[np.float64]:
+    """A finite planar pose ``(x, y[, theta])`` (m, m, rad) as a 3-vector (theta 0 if absent)."""
+    v = np.asarray(value, dtype=float).ravel()
+    if v.size == 2:
+        v = np.r_[v, 0.0]
+    if v.shape != (3,) or not np.isfinite(v).all():
+        raise InputError(f"`{name}` must be finite (x, y[, theta]); got {value!r}.")
+    return v
+
+
+def read_text(path: Path | str, as_what: str, *, folder: str = "a file") -> str:
+    """A text file's contents (UTF-8), or one InputError line saying why not.
+
+    Parameters
+    ----------
+    path : Path or str
+    as_what : str
+        What the text should be, for the message ("G-code text", "TOML").
+    folder : str
+        What the path should have been when it is a folder ("a program").
+    """
+    p = Path(path)
+    try:
+        return p.read_text(encoding="utf-8", errors="strict")
+    except FileNotFoundError:
+        raise InputError(f"{p}: no such file.") from None
+    except IsADirectoryError:
+        raise InputError(f"{p}: is a folder, not {folder}.") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"{p}: cannot read as {as_what} ({exc}).") from None

@@ -41,6 +41,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from .._validation import read_text
 from ..errors import InputError
 from ..magnets import GRADES
 from ..units import parse_quantity
@@ -272,8 +273,4 @@ def read_design_spec(path: Path | str) -> DesignSpec:
         The TOML file.
     """
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"{p}: cannot read ({exc}).") from None
-    return parse_design_spec(text, source=str(p), base=p.parent)
+    return parse_design_spec(read_text(p, "a TOML spec"), source=str(p), base=p.parent)

@@ -9,6 +9,7 @@ estimators see it.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -278,6 +279,7 @@ def _band_sos(fs: float, band: tuple[float, float]) -> NDArray[np.float64]:
     return np.asarray(signal.butter(4, [lo, hi], btype="bandpass", fs=fs, output="sos"))
 
 
+@functools.lru_cache(maxsize=32)  # one per sample rate and band, not per hit
 def band_settle(fs: float, band: tuple[float, float], level: float = 1e-4) -> float:
     """Time (s) after an impulse until :func:`isolate_mode`'s response stays below ``level``.
 
@@ -304,6 +306,7 @@ def band_settle(fs: float, band: tuple[float, float], level: float = 1e-4) -> fl
     return float(above[-1] + 1) / fs if above.size else 0.0
 
 
+@functools.lru_cache(maxsize=32)
 def band_noise_factor(fs: float, band: tuple[float, float]) -> float:
     """White noise's variance over its variance at the mode after :func:`isolate_mode`.
 

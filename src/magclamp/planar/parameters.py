@@ -633,18 +633,19 @@ class PlanarParameters:
             p = cls._measured_linear(gp.params, table, inert, k_theta, r, sources, **kw)
             return p, sources
         scaled = ScaledWrench.fit(table, gp.params.stiffness, k_theta)
+        pull_out = scaled.pull_out_offset()
         kw["normal_weight"] = mass * 9.80665 if normal_weight is None else normal_weight
         p = cls.from_clamp(
             gp.params,
             inertia=inert,
             rotational_stiffness=k_theta,
             contact_radius=r,
-            pull_out_offset=scaled.pull_out_offset(),
+            pull_out_offset=pull_out,
             skip_angle=scaled.skip_angle(),
             magnets=scaled,
             **kw,  # type: ignore[arg-type]
         )
-        peak = float(scaled.restoring_force(scaled.pull_out_offset())[0])
+        peak = float(scaled.restoring_force(pull_out)[0])
         sources["wrench"] = (
             f"the magnets' force curve (layout '{lay.name}', weakest direction) scaled in offset "
             f"by {scaled.translation_scale:.3g} to the measured stiffness: the magnets' peak "

@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._validation import check_pose
 from ..errors import InputError
 from ..results import Result
 from ..slave.grid import check_time
@@ -184,14 +185,7 @@ class PlanarResult(Result):
 
 
 def _as_pose(name: str, a: ArrayLike | None, default: NDArray[np.float64]) -> NDArray[np.float64]:
-    if a is None:
-        return default.copy()
-    v = np.asarray(a, dtype=float).ravel()
-    if v.size == 2:
-        v = np.r_[v, 0.0]
-    if v.shape != (3,) or not np.isfinite(v).all():
-        raise InputError(f"`{name}` must be finite (x, y[, theta]); got {a!r}.")
-    return v
+    return default.copy() if a is None else check_pose(name, a)
 
 
 def simulate_planar(

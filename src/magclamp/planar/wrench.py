@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import optimize
 
-from .._validation import check_scalar
+from .._validation import check_pose, check_scalar
 from ..errors import InputError
 from ..magnets import MagnetLayout, pair_profiles
 from ..magnets.layout import MU0
@@ -52,15 +52,6 @@ class WrenchValue:
     torque: float
     attraction: float
     potential: float
-
-
-def _offset(offset: ArrayLike) -> NDArray[np.float64]:
-    q = np.asarray(offset, dtype=float).ravel()
-    if q.size == 2:
-        q = np.r_[q, 0.0]
-    if q.shape != (3,) or not np.isfinite(q).all():
-        raise InputError(f"`offset` must be finite (x, y[, theta]); got {offset!r}.")
-    return q
 
 
 class _Profiles:
@@ -272,7 +263,7 @@ class MagnetWrench(_Profiles):
         offset : array_like
             ``(x, y[, theta])`` of the slave from the master, m and rad.
         """
-        q = _offset(offset)
+        q = check_pose("offset", offset)
         args = self._packed
         r = _magnet_kernels.magnet_wrench(q[0], q[1], q[2], 0.0, 0.0, 0.0, *args)
         r0 = _magnet_kernels.magnet_wrench(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, *args)
@@ -424,7 +415,7 @@ class ScaledWrench(_Profiles):
         offset : array_like
             ``(x, y[, theta])`` of the slave from the master, m and rad.
         """
-        q = _offset(offset)
+        q = check_pose("offset", offset)
         r = _magnet_kernels.radial_wrench(
             q[0], q[1], q[2], self.tabs, self.spacing, self.angle_spacing
         )

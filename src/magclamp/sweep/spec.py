@@ -38,6 +38,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .._validation import read_text
 from ..errors import InputError
 from ..units import parse_quantity
 
@@ -305,14 +306,7 @@ def read_spec(path: Path | str) -> SweepSpec:
     path : Path or str
         The TOML file.
     """
-    p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError(f"{p}: no such file.") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"{p}: cannot read ({exc}).") from None
-    return parse_spec(text, source=str(p))
+    return parse_spec(read_text(path, "a TOML spec"), source=str(Path(path)))
 
 
 def parse_spec(text: str, *, source: str = "<spec>") -> SweepSpec:

@@ -29,6 +29,7 @@ import math
 import re
 from pathlib import Path
 
+from .._validation import read_text
 from ..errors import InputError
 from .geometry import Arc, Dwell, Line, Move, Toolpath
 
@@ -117,16 +118,8 @@ def read_gcode(path: Path | str, *, dialect: str = "linuxcnc") -> Toolpath:
     dialect : str
         The control it was written for (:data:`DIALECTS`), default LinuxCNC.
     """
-    p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8", errors="strict")
-    except FileNotFoundError:
-        raise InputError(f"{p}: no such file.") from None
-    except IsADirectoryError:
-        raise InputError(f"{p}: is a folder, not a program.") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"{p}: cannot read as G-code text ({exc}).") from None
-    return parse_gcode(text, source=str(p), dialect=dialect)
+    text = read_text(path, "G-code text", folder="a program")
+    return parse_gcode(text, source=str(Path(path)), dialect=dialect)
 
 
 def _fmt(code: str, value: float) -> str:
