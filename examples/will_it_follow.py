@@ -15,7 +15,7 @@ import numpy as np
 
 from magclamp import simulate, steady_state
 from magclamp.magnets import gap_parameters
-from magclamp.slave.motions import ramp
+from magclamp.motions import ramp
 
 
 def main() -> list[dict[str, float]]:

@@ -15,7 +15,7 @@ xr = pytest.importorskip("xarray")
 from magclamp import ClampParameters, simulate, steady_state  # noqa: E402
 from magclamp.cli import main  # noqa: E402
 from magclamp.errors import InputError  # noqa: E402
-from magclamp.slave.motions import sine  # noqa: E402
+from magclamp.motions import sine  # noqa: E402
 from magclamp.sweep import parse_spec, run  # noqa: E402
 
 SPEC = """

@@ -12,8 +12,8 @@ the regime and the lag; a feed gives the constant lag ``F_k / K``.
 
 from magclamp import simulate
 from magclamp.magnets import gap_parameters
+from magclamp.motions import sine
 from magclamp.slave import steady_state
-from magclamp.slave.motions import sine
 
 for panel in (1.5e-3, 2.54e-3, 4e-3):
     p = gap_parameters(panel).params

@@ -76,7 +76,18 @@ __getattr__, __dir__ = attach(
         "steady_state": ".slave",
         "transfer_function": ".slave",
     },
-    ("identification", "magnets", "planar", "recordings", "slave", "sweep", "toolpath"),
+    (
+        "design",
+        "grid",
+        "identification",
+        "magnets",
+        "motions",
+        "planar",
+        "recordings",
+        "slave",
+        "sweep",
+        "toolpath",
+    ),
 )
 
 __all__ = [

@@ -78,7 +78,7 @@ def _slave_motion(
 
 def _samples(duration: float, rate: float) -> int:
     """Samples of a record, refused up front beyond the simulators' limit (no allocation)."""
-    from .slave.motions import MAX_SAMPLES
+    from .grid import MAX_SAMPLES
 
     n = duration * rate + 1
     if not n <= MAX_SAMPLES:
@@ -253,7 +253,7 @@ def synth_hand(
     """
     from scipy import signal
 
-    from .slave.motions import hand_motion
+    from .motions import hand_motion
 
     mm = hand_motion(1.0, band[1], duration, fs, seed=seed)
     sos = signal.butter(2, band[0], btype="highpass", fs=fs, output="sos")

@@ -73,8 +73,8 @@ def cmd_steady_state(a: argparse.Namespace) -> str:
 
 
 def _master(a: argparse.Namespace) -> Any:
-    from ..slave import motions
-    from ..slave.motions import read_motion_channel
+    from .. import motions
+    from ..recordings import read_motion_channel
 
     spec = a.master
     kind, _, rest = spec.partition(":")

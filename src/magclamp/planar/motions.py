@@ -11,7 +11,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._validation import check_scalar
 from ..errors import InputError, RecordingError
-from ..slave.motions import sample_grid
+from ..grid import sample_grid
 
 __all__ = [
     "PlanarMotion",

@@ -12,8 +12,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._validation import check_pose
 from ..errors import InputError
+from ..grid import check_time
 from ..results import Result
-from ..slave.grid import check_time
 from . import _kernels, _limit
 from .parameters import PlanarParameters
 

@@ -7,6 +7,7 @@ turns a channel into SI with its declared unit or a sensor sensitivity.
 from __future__ import annotations
 
 from .base import SI_OF_KIND, STANDARD_GRAVITY, Recording, channel_si, parse_sensitivity
+from .motion import read_motion_channel
 from .registry import FORMATS, SUFFIXES, Format, format_for, read_recording, write_recording
 
 __all__ = [
@@ -19,6 +20,7 @@ __all__ = [
     "channel_si",
     "format_for",
     "parse_sensitivity",
+    "read_motion_channel",
     "read_recording",
     "write_recording",
 ]

@@ -7,7 +7,7 @@ and functions here validate inputs and assemble result objects around them.
 
 from __future__ import annotations
 
-from .motions import MasterMotion
+from ..motions import MasterMotion
 from .periodic import PeriodicOrbit, periodic_orbit
 from .simulation import MODELS, BatchResult, Events, SimulationResult, simulate, simulate_batch
 from .steady import (

@@ -11,11 +11,11 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._validation import check_scalar
 from ..errors import InputError
+from ..grid import check_time
 from ..parameters import ClampParameters
 from ..results import Result
 from ..sampling import dominant_component
 from . import _kernels
-from .grid import check_time
 from .transfer import AmplitudeFormula, Coupling, LinearisedFriction, linearised_friction
 
 __all__ = ["Events", "SimulationResult", "simulate", "simulate_batch"]

@@ -101,7 +101,7 @@ def _planar(items: tuple[tuple[str, Any], ...]) -> Any:
 
 def check_case(spec: SweepSpec) -> None:
     """Refuse, before any work, a spec whose cases cannot be built or are too long."""
-    from ..slave.motions import MAX_SAMPLES
+    from ..grid import MAX_SAMPLES
 
     kind = spec.kind
     v = spec.case(0)
@@ -157,8 +157,8 @@ def _lag_metrics(r: Any) -> dict[str, float]:
 
 
 def _sine(c: dict[str, Any]) -> dict[str, float]:
+    from ..motions import sine
     from ..slave import simulate
-    from ..slave.motions import sine
 
     m = sine(c["amplitude"], c["frequency"], c["duration"], c["fs"])
     return _lag_metrics(simulate(clamp_of(c), m.t, m.r1, model="coulomb"))
@@ -178,8 +178,8 @@ def _steady(c: dict[str, Any]) -> dict[str, float]:
 
 
 def _ramp(c: dict[str, Any]) -> dict[str, float]:
+    from ..motions import ramp
     from ..slave import simulate
-    from ..slave.motions import ramp
 
     m = ramp(c["speed"], c["duration"], c["fs"])
     return _lag_metrics(simulate(clamp_of(c), m.t, m.r1, model="coulomb"))

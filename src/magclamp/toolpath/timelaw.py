@@ -36,7 +36,7 @@ from numpy.typing import NDArray
 
 from .._validation import check_scalar
 from ..errors import InputError
-from ..slave.motions import MAX_SAMPLES
+from ..grid import MAX_SAMPLES
 from .geometry import Arc, Dwell, Line, Toolpath
 
 __all__ = ["CORNERS", "Trajectory", "plan"]

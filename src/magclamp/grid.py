@@ -1,14 +1,19 @@
-"""The time grid of a sampled input: one check, one compiled pass (:func:`scan_grid`)."""
+"""Time grids: the check of a sampled input and the grid of a generated one.
+
+Every simulator, generator and toolpath timing samples on these; the ground floor holds
+them so that no floor leans on the 1-D slave for a time vector.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..errors import InputError
-from ._kernels import scan_grid
+from ._grid_kernels import scan_grid
+from ._validation import check_scalar
+from .errors import InputError
 
-__all__ = ["check_time"]
+__all__ = ["MAX_SAMPLES", "check_time", "sample_grid"]
 
 
 def check_time(
@@ -69,3 +74,22 @@ def check_time(
     slack = 64.0 * np.spacing(max(abs(ta[0]), abs(ta[-1])))
     dt = float((ta[-1] - ta[0]) / (ta.size - 1)) if dev <= slack else 0.0
     return ta, ra, dt
+
+
+#: Samples a generated motion may have (a 60 s run at 10 kHz is 600 001).
+MAX_SAMPLES = 50_000_000
+
+
+def sample_grid(duration: float, fs: float) -> NDArray[np.float64]:
+    """Sample times ``0, 1/fs, ...`` over ``duration`` s; refused past :data:`MAX_SAMPLES`."""
+    d = check_scalar("duration", duration, "s", gt=0.0)
+    f = check_scalar("fs", fs, "Hz", gt=0.0)
+    n = round(d * f) + 1
+    if n < 2:
+        raise InputError(f"`duration` x `fs` gives {n} sample; need at least 2.")
+    if n > MAX_SAMPLES:
+        raise InputError(
+            f"`duration` x `fs` gives {n:.3g} samples, more than {MAX_SAMPLES:.3g}; "
+            "shorten the run or lower the sample rate."
+        )
+    return np.arange(n) / f
