@@ -36,6 +36,21 @@ def test_matches_event_driven_solve_ivp(clamp, f_static):
     np.testing.assert_array_equal(res.stuck, ref.stuck)
 
 
+def test_the_reference_acceleration_is_the_kernels(clamp):
+    # the synthetic recordings read the slave's acceleration off whichever simulator moved
+    # it: the reference's integrated right-hand side and the kernel's result must agree
+    # (independent methods, same trajectory to 1e-6 of the amplitude) where the master's
+    # velocity is the one both integrate, each interval's slope
+    p = clamp.with_(static_friction_force=15.0)
+    t = np.arange(1001) / 500.0
+    u = _drive(t)
+    res, ref, _ = _compare(p, t, u)
+    slope = np.concatenate([[0.0], np.diff(u) / np.diff(t)])
+    a = res.acceleration(slope)
+    assert ref.a2 is not None and np.count_nonzero(ref.a2) > 100
+    np.testing.assert_allclose(ref.a2, a, rtol=0, atol=1e-5 * np.max(np.abs(a)))
+
+
 @pytest.mark.parametrize(
     ("params", "fs", "duration", "drive"),
     [

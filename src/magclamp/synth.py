@@ -63,17 +63,8 @@ def _slave_motion(
     from .slave.reference import simulate_reference
 
     ref = simulate_reference(params, t, r1, rtol=1e-10, atol=1e-13, force=force)
-    assert ref.modes is not None
-    # Newton's law at each sample: the spring, the damper, the push and the friction of
-    # the state the integrator reached there; a stuck slave rests on the panel
-    push = 0.0 if force is None else force
-    slip = (
-        params.stiffness * (r1 - ref.r2)
-        + params.damping * (v1 - ref.v2)
-        + push
-        - ref.modes * params.friction_force
-    ) / params.mass
-    return ref.r2, np.where(ref.modes == 0, 0.0, slip)
+    assert ref.a2 is not None
+    return ref.r2, ref.a2
 
 
 def _samples(duration: float, rate: float) -> int:

@@ -7,6 +7,7 @@ the tests can check the compiled kernel against it and the benchmarks can time i
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -29,6 +30,9 @@ class ReferenceResult:
     event_kinds: NDArray[np.int8]
     #: The state at each sample: 0 stuck, +1 or -1 slipping forward or back.
     modes: NDArray[np.int8] | None = None
+    #: The slave's acceleration at each sample, m/s^2: the integrated right-hand side at
+    #: the state reached there (0 where the slave rests on the panel).
+    a2: NDArray[np.float64] | None = None
 
 
 def simulate_reference(
@@ -53,7 +57,7 @@ def simulate_reference(
     fk, fs = params.friction_force, params.static_friction
     x, v = float(r1[0]), 0.0
     mode = 0
-    xs, vs, st, md = [x], [v], [True], [0]
+    xs, vs, st, md, acc = [x], [v], [True], [0], [0.0]
     ev_t: list[float] = []
     ev_k: list[int] = []
     for i in range(t.size - 1):
@@ -70,6 +74,18 @@ def simulate_reference(
             tt: float, xx: float, u0: float = u0, t0: float = t0, s: float = s
         ) -> float:  # what friction must hold while the slave rests
             return k * (u0 + s * (tt - t0) - xx) + c * s + push(tt)
+
+        def accel(
+            tt: float,
+            xx: float,
+            vv: float,
+            sigma: float,
+            u0: float = u0,
+            t0: float = t0,
+            s: float = s,
+            push: Callable[[float], float] = push,
+        ) -> float:  # Newton's law of a slipping slave, the integrated right-hand side
+            return (k * (u0 + s * (tt - t0) - xx) + c * (s - vv) + push(tt) - sigma * fk) / m
 
         tc = t0
         while tc < t1:
@@ -101,12 +117,9 @@ def simulate_reference(
                 tt: float,
                 y: NDArray[np.float64],
                 sigma: float = sigma,
-                u0: float = u0,
-                t0: float = t0,
-                s: float = s,
+                accel: Callable[..., float] = accel,
             ) -> list[float]:
-                u = u0 + s * (tt - t0)
-                return [y[1], (k * (u - y[0]) + c * (s - y[1]) + push(tt) - sigma * fk) / m]
+                return [y[1], accel(tt, y[0], y[1], sigma)]
 
             def stop(tt: float, y: NDArray[np.float64]) -> float:
                 return float(y[1])
@@ -136,6 +149,7 @@ def simulate_reference(
         vs.append(v)
         st.append(mode == 0)
         md.append(mode)
+        acc.append(accel(t1, x, v, float(mode)) if mode else 0.0)
     return ReferenceResult(
         np.asarray(t, float),
         np.array(xs),
@@ -144,4 +158,5 @@ def simulate_reference(
         np.array(ev_t),
         np.array(ev_k, dtype=np.int8),
         np.array(md, dtype=np.int8),
+        np.array(acc),
     )
