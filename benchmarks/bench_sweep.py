@@ -37,7 +37,7 @@ fs = "10kHz"
 frequency = { start = "1Hz", stop = "40Hz", num = 40 }
 friction_force = { start = "2N", stop = "14N", num = 50 }
 [output]
-metrics = ["max_lag", "stick_fraction", "amplitude_ratio"]
+metrics = ["max_error", "stick_fraction", "amplitude_ratio"]
 [run]
 batch = 64
 """

@@ -160,7 +160,7 @@ def test_steady_state_answers_finitely_or_refuses(amplitude, frequency, fk):
     event(f"answered: {s.regime}")
     d = s.as_dict()
     assert isinstance(s.converged, bool)
-    for key in ("amplitude_exact", "amplitude_equivalent", "phase_equivalent", "max_lag"):
+    for key in ("amplitude_exact", "amplitude_equivalent", "phase_equivalent", "max_error"):
         v = d[key]
         assert v is None or math.isfinite(v), (key, v)
 
@@ -333,7 +333,7 @@ VALID_SPEC = {
         "fs": "2kHz",
     },
     "sweep": {"frequency": ["2Hz", "5Hz"]},
-    "output": {"metrics": ["max_lag"]},
+    "output": {"metrics": ["max_error"]},
 }
 spec_value = st.one_of(
     st.text(max_size=8),

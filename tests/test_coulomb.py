@@ -131,7 +131,7 @@ def test_below_breakaway_slave_never_moves(clamp):
 def test_friction_far_above_the_drive(clamp):
     t = np.arange(2000) / 1000.0
     res = simulate(clamp.with_(friction_force=1e4), t, 5e-3 * np.sin(2 * np.pi * 5.0 * t))
-    assert np.all(res.r2 == 0.0) and res.max_lag == pytest.approx(5e-3, rel=1e-3)
+    assert np.all(res.r2 == 0.0) and res.max_error == pytest.approx(5e-3, rel=1e-3)
 
 
 def test_zero_friction_equals_the_linear_model(clamp):
@@ -188,8 +188,8 @@ def test_lag_statistics(clamp):
     res = simulate(clamp, t, 3e-3 * np.sin(2 * np.pi * 1.0 * t))
     # at 1 Hz the motion is quasi-static: the lag never exceeds F_s/K by more than the
     # ringing after release, of order Y omega / omega_n
-    assert res.max_lag < clamp.dead_band + 3e-3 * 2 * np.pi / clamp.omega_n
-    assert 0 < res.rms_lag < res.max_lag
+    assert res.max_error < clamp.dead_band + 3e-3 * 2 * np.pi / clamp.omega_n
+    assert 0 < res.rms_error < res.max_error
     assert 0.0 < res.stick_fraction < 1.0
     # the dragged slave stops about once per natural period while the master is slow
     # (not just at the two reversals); the independent solve_ivp reference counts the same
@@ -229,7 +229,7 @@ def test_batch_equals_single_runs(clamp):
         np.testing.assert_array_equal(batch.r2[i], single.r2)
         np.testing.assert_array_equal(batch.stuck[i], single.stuck)
         assert batch.n_events[i] == len(single.events)
-    assert batch.max_lag.shape == (3,)
+    assert batch.max_error.shape == (3,)
 
 
 def test_initial_state_is_honoured(clamp):

@@ -23,10 +23,10 @@ def test_will_it_follow(capsys):
     for r in rows:
         # a constant feed: the slave slides behind by the friction's static deflection
         # F_k / K (quasi-static, the ringing after start-up decays within the second)
-        assert r["feed_lag"] == pytest.approx(r["friction"] / r["stiffness"], rel=0.05)
+        assert -r["feed_error"] == pytest.approx(r["friction"] / r["stiffness"], rel=0.05)
         assert 0 < r["ratio"] < 1.0  # stick-slip at 3 Hz: the slave moves less than the master
     # thicker panels: softer magnetic spring, so a larger lag
-    assert rows[-1]["max_lag"] > rows[0]["max_lag"]
+    assert rows[-1]["max_error"] > rows[0]["max_error"]
 
 
 def test_will_it_follow_pocket(capsys):

@@ -18,9 +18,11 @@ import pytest
 
 matplotlib.use("Agg")
 
-from magclamp import ClampParameters, simulate, steady_state
-from magclamp.planar import PlanarParameters, simulate_planar
+from magclamp import ClampParameters, simulate, simulate_batch, steady_state
+from magclamp.planar import PlanarParameters, simulate_planar, simulate_planar_batch
 from magclamp.results import Result, Summary
+from magclamp.sweep import parse_spec
+from magclamp.sweep import run as sweep_run
 from magclamp.toolpath import follow, optimize_feeds, parse_gcode
 
 GLOSSARY = Path(__file__).resolve().parents[1] / "docs" / "glossary.rst"
@@ -45,8 +47,50 @@ def _validation():
                     sensitivity=h.sensitivity)  # fmt: skip
 
 
+SWEEP = """
+[clamp]
+mass = "0.67kg"
+stiffness = "14967N/m"
+damping = 0.909
+friction_force = "11.3N"
+[motion]
+kind = "sine"
+amplitude = "2mm"
+frequency = "5Hz"
+duration = "0.2s"
+fs = "5kHz"
+[sweep]
+frequency = ["2Hz", "5Hz"]
+friction_force = ["2N", "8N", "12N"]
+"""
+
+DESIGN = """
+[program]
+path = "slot.nc"
+feed = "3m/min"
+tolerance = "2mm"
+[panels]
+min = "2.54mm"
+max = "2.54mm"
+[free]
+diameter = ["10mm", "14mm"]
+friction_coefficient = 0.1
+[search]
+population = 2
+generations = 0
+seed = 2
+"""
+
+
+def _design(folder):
+    from magclamp.design import parse_design_spec, search
+
+    (folder / "slot.nc").write_text("G21 G90\nG1 X30 F3000\nG1 Y4\nG1 X0\n")
+    return search(parse_design_spec(DESIGN, base=folder), engine="serial")
+
+
 @pytest.fixture(scope="module")
-def results():
+def results(tmp_path_factory):
     t = np.arange(4000) / 2e3
     r1 = 2e-3 * np.sin(2 * np.pi * 3 * t)
     pp = PlanarParameters.for_panel(2.54e-3)[0]
@@ -59,11 +103,50 @@ def results():
         "OptimizeResult": optimize_feeds(prog, pp, pp.static_dead_band + 0.3e-3),
         "IdentificationResult": _identification(),
         "ValidationResult": _validation(),
+        "BatchResult": simulate_batch([CLAMP, CLAMP.with_(friction_force=5.0)], t, r1),
+        "PlanarBatchResult": simulate_planar_batch(pp, t, [np.column_stack([r1, 0 * r1])] * 2),
+        "SweepResult": sweep_run(parse_spec(SWEEP), engine="serial", progress=False),
+        "DesignResult": _design(tmp_path_factory.mktemp("design")),
     }
 
 
 NAMES = ["SimulationResult", "SteadyState", "PlanarResult", "FollowResult", "OptimizeResult",
-         "IdentificationResult", "ValidationResult"]  # fmt: skip
+         "IdentificationResult", "ValidationResult", "BatchResult", "PlanarBatchResult",
+         "SweepResult", "DesignResult"]  # fmt: skip
+
+#: Public classes named like results that are not one, and why.
+NOT_RESULTS = {
+    "ReferenceResult": "the independent integrator's output, kept apart from the library's",
+    "HitResult": "one hit of an IdentificationResult, reached through it",
+    "FitResult": "the fit of a ValidationResult, reached through it",
+}
+#: The public units whose ``__all__`` the walk reads.
+PUBLIC = ["magclamp", "magclamp.design", "magclamp.grid", "magclamp.identification",
+          "magclamp.magnets", "magclamp.motions", "magclamp.planar", "magclamp.recordings",
+          "magclamp.slave", "magclamp.sweep", "magclamp.synth", "magclamp.toolpath",
+          "magclamp.validation"]  # fmt: skip
+
+
+def _public_classes() -> dict[str, type]:
+    import importlib
+
+    out = {}
+    for mod in PUBLIC:
+        m = importlib.import_module(mod)
+        for name in m.__all__:
+            obj = getattr(m, name)
+            if isinstance(obj, type):
+                out[name] = obj
+    return out
+
+
+def test_the_public_api_has_no_result_outside_the_protocol():
+    # walks every public unit's __all__: each result type is a Result and is checked below
+    classes = _public_classes()
+    results = {n for n, c in classes.items() if issubclass(c, Result) and c is not Result}
+    assert results == set(NAMES)
+    named = {n for n in classes if n.endswith("Result")}
+    assert named - results == set(NOT_RESULTS) & named
 
 
 @pytest.mark.parametrize("name", NAMES)
@@ -101,8 +184,13 @@ def test_one_sign_for_the_error(results):
     sim, pl = results["SimulationResult"], results["PlanarResult"]
     assert np.array_equal(sim.error, sim.r2 - sim.r1)
     assert np.array_equal(pl.error, pl.pose - pl.master)
-    assert sim.max_error == sim.max_lag  # the deprecated name, the same number
-    assert sim.as_dict()["max_error"] == sim.as_dict()["max_lag"]
+    with pytest.warns(DeprecationWarning, match="use `max_error`"):
+        assert sim.max_error == sim.max_lag  # the deprecated name, the same number
+    with pytest.warns(DeprecationWarning, match="its negative"):
+        assert np.array_equal(sim.lag, -sim.error)
+    d = sim.as_dict()
+    assert d["max_error"] == d["max_lag"] and d["rms_error"] == d["rms_lag"]
+    assert "max_lag" not in str(sim.summary())  # the text shows the new name only
 
 
 def _terms() -> set[str]:
@@ -159,8 +247,6 @@ NOT_QUANTITIES = {
     "worst_corner",
     "target",
     "rapid",
-    "lag",
-    "max_lag",
     "max_feed_note",
     "verdict_reason",
     "new_feeds",
@@ -175,6 +261,16 @@ NOT_QUANTITIES = {
     "coexisting",
     "converged",
     "mass",
+    "dataset",
+    "metrics",
+    "sizes",
+    "results",
+    "spec",
+    "designs",
+    "best",
+    "closest",
+    "front",
+    "paper",
 }
 
 

@@ -97,7 +97,7 @@ def test_quasi_static_limit(clamp):
     s = steady_state(clamp, y, f)
     tol = y * 2 * math.pi * f / clamp.omega_n
     assert abs(s.amplitude_simulated - (y - clamp.dead_band)) < tol
-    assert abs(s.max_lag - clamp.dead_band) < tol
+    assert abs(s.max_error - clamp.dead_band) < tol
 
 
 def test_as_dict_has_the_cli_keys(clamp):

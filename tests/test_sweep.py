@@ -34,7 +34,7 @@ fs = "10kHz"
 frequency = ["2Hz", "5Hz", "20Hz"]
 friction_force = { start = "2N", stop = "12N", num = 4 }
 [output]
-metrics = ["max_lag", "stick_fraction", "amplitude_ratio"]
+metrics = ["max_error", "stick_fraction", "amplitude_ratio"]
 [run]
 batch = 3
 """
@@ -50,13 +50,14 @@ def serial():
 
 
 def test_dimensions_coordinates_and_attributes(serial):
-    assert serial["max_lag"].dims == ("frequency", "friction_force")
+    assert serial["max_error"].dims == ("frequency", "friction_force")
     np.testing.assert_array_equal(serial["frequency"], [2.0, 5.0, 20.0])  # Hz, as named
     np.testing.assert_allclose(
         serial["friction_force"], [2.0, 5.333333333333333, 8.666666666666666, 12.0]
     )
     assert (
-        serial["friction_force"].attrs["units"] == "N" and serial["max_lag"].attrs["units"] == "m"
+        serial["friction_force"].attrs["units"] == "N"
+        and serial["max_error"].attrs["units"] == "m"
     )
     assert 'kind = "sine"' in serial.attrs["spec"] and serial.attrs["magclamp_version"]
     assert bool(serial["done"].all())
@@ -85,8 +86,19 @@ def test_a_sweep_value_is_the_direct_simulate_call(serial):
     m = sine(2e-3, 20.0, 0.5, 1e4)
     r = simulate(c, m.t, m.r1, model="coulomb")
     v = serial.sel(frequency=20.0, friction_force=12.0)
-    assert float(v["max_lag"]) == r.max_lag  # bitwise: the same kernel
+    assert float(v["max_error"]) == r.max_error  # bitwise: the same kernel
     assert float(v["stick_fraction"]) == r.stick_fraction
+
+
+def test_a_spec_of_the_old_metric_name_still_runs_and_says_so(serial):
+    # one release of grace for sweep specs written before the glossary: max_lag is
+    # max_error's number (round trip against the new name's sweep), under its old name
+    old = SPEC.replace('"max_error"', '"max_lag"')
+    with pytest.warns(FutureWarning, match="'max_lag' is now 'max_error'"):
+        spec = parse_spec(old)
+    ds = run(spec, engine="serial", progress=False)
+    assert np.array_equal(ds["max_lag"].values, serial["max_error"].values)
+    assert ds["max_lag"].attrs["units"] == "m"
 
 
 def test_steady_kind_is_the_direct_steady_state_call():
@@ -95,7 +107,7 @@ def test_steady_kind_is_the_direct_steady_state_call():
     ds = run(spec, engine="serial", progress=False)
     st = steady_state(ClampParameters(0.67, 14967.0, 0.909, 2.0), 2e-3, 5.0).as_dict()
     v = ds.sel(frequency=5.0, friction_force=2.0)
-    assert float(v["max_lag"]) == st["max_lag"]
+    assert float(v["max_error"]) == st["max_error"]
     assert float(v["amplitude_ratio"]) == st["amplitude_simulated"] / 2e-3
 
 
@@ -125,11 +137,11 @@ def test_a_store_with_a_lost_chunk_resumes_to_the_full_result(tmp_path, serial):
     # back as NaN under done = True, and resume said "12/12 done"; resume checks the data
     out = tmp_path / "r.zarr"
     run(parse_spec(SPEC), engine="serial", out=out, progress=False)
-    chunks = sorted(p for p in (out / "max_lag").iterdir() if not p.name.startswith("."))
+    chunks = sorted(p for p in (out / "max_error").iterdir() if not p.name.startswith("."))
     assert len(chunks) > 1
     chunks[0].unlink()
     hole = xr.open_zarr(out).load()
-    assert np.isnan(hole["max_lag"].values).any() and bool(hole["done"].all())
+    assert np.isnan(hole["max_error"].values).any() and bool(hole["done"].all())
     ds = run(parse_spec(SPEC), engine="serial", out=out, resume=True, progress=False)
     assert same(ds, serial) and same(xr.open_zarr(out).load(), serial)
 
@@ -142,7 +154,7 @@ def test_the_sweep_commands_never_overwrite_their_inputs(tmp_path, capsys, seria
     before = (spec.read_bytes(), result.read_bytes())
     for argv in (
         ["sweep", str(spec), "--out", str(spec), "--engine", "serial"],
-        ["sweep", "plot", str(result), "--x", "frequency", "--metric", "max_lag", "--out",
+        ["sweep", "plot", str(result), "--x", "frequency", "--metric", "max_error", "--out",
          str(result)],
         ["sweep", str(spec), "--out", str(tmp_path), "--engine", "serial"],  # a folder
     ):  # fmt: skip
@@ -189,7 +201,7 @@ stiffness = {{ dist = "lognormal", median = "14967N/m", sigma = 0.05 }}
         d = a.samples["damping"]
         assert d.min() >= 0.5 and d.max() <= 1.5
     ds = run(parse_spec(text.format(m="sobol")), engine="serial", progress=False)
-    assert ds["max_lag"].dims == ("sample",) and "friction_force" in ds.coords
+    assert ds["max_error"].dims == ("sample",) and "friction_force" in ds.coords
 
 
 @pytest.mark.parametrize(
@@ -206,7 +218,7 @@ stiffness = {{ dist = "lognormal", median = "14967N/m", sigma = 0.05 }}
         ),
         (("batch = 3", "batch = -1"), r"\[run\] batch"),
         (("[output]", "[outputs]"), r"unknown section \[outputs\]"),
-        (('"amplitude_ratio"]', '"max_error"]'), "not reported by kind"),
+        (('"amplitude_ratio"]', '"max_rotation"]'), "not reported by kind"),
         (('kind = "sine"', 'kind = "spiral"'), r"\[motion\] kind"),
     ],
 )
@@ -241,7 +253,7 @@ def test_cli_sweep_and_plot(tmp_path, capsys):
     d = json.loads(capsys.readouterr().out)
     assert d["cases"] == 12 and d["dims"] == {"frequency": 3, "friction_force": 4}
     fig = tmp_path / "m.png"
-    plot = ["sweep", "plot", str(out), "--metric", "max_lag", "--out", str(fig)]
+    plot = ["sweep", "plot", str(out), "--metric", "max_error", "--out", str(fig)]
     assert main([*plot, "--x", "frequency", "--y", "friction_force"]) == 0
     assert fig.read_bytes()[:4] == b"\x89PNG"
     capsys.readouterr()
@@ -265,32 +277,56 @@ def test_envelope_is_the_largest_value_within_the_limit_from_below():
     amp = np.array([1.0, 2.0, 3.0, 4.0])
     lag = np.array([[0.1, 0.2, 0.9, 0.3], [0.6, 0.7, 0.8, 0.9]])  # row 0: 4.0 is a lucky case
     ds = xr.Dataset(
-        {"max_lag": (("panel", "amplitude"), lag)},
+        {"max_error": (("panel", "amplitude"), lag)},
         coords={
             "panel": [1.0, 2.0],
             "amplitude": xr.Variable(("amplitude",), amp, {"units": "m"}),
         },
     )
-    env = envelope(ds, over="amplitude", metric="max_lag", limit=0.5)
+    env = envelope(ds, over="amplitude", metric="max_error", limit=0.5)
     assert env.sel(panel=1.0) == 2.0 and np.isnan(env.sel(panel=2.0))
     assert env.attrs["units"] == "m"
 
 
 def test_cli_sweep_summary_prints_units(tmp_path, capsys):
-    # issue 20, point 12: "max_lag: 0.000298621 .. 0.00912082" named no unit
+    # issue 20, point 12: "max_error: 0.000298621 .. 0.00912082" named no unit
     spec = tmp_path / "s.toml"
     spec.write_text(SPEC)
     assert main(["sweep", str(spec), "--out", str(tmp_path / "r.nc"), "--engine", "serial"]) == 0
     out = capsys.readouterr().out
-    line = next(ln for ln in out.splitlines() if ln.strip().startswith("max_lag:"))
+    line = next(ln for ln in out.splitlines() if ln.strip().startswith("max_error:"))
     assert line.endswith(" mm")
     lo = float(line.split(":")[1].split("..")[0])
     d = json.loads(_json_run(tmp_path, spec, capsys))
-    assert lo == pytest.approx(d["metrics"]["max_lag"]["min"] * 1e3, rel=1e-5)
-    assert d["metrics"]["max_lag"]["units"] == "m"
+    assert lo == pytest.approx(d["metrics"]["max_error"]["min"] * 1e3, rel=1e-5)
+    assert d["metrics"]["max_error"]["units"] == "m"
 
 
 def _json_run(tmp_path, spec, capsys):
     out = tmp_path / "j.nc"
     assert main(["sweep", str(spec), "--out", str(out), "--engine", "serial", "--json"]) == 0
     return capsys.readouterr().out
+
+
+def test_a_stored_sweep_loads_as_the_result_it_was(tmp_path, serial):
+    # round trip: run -> zarr -> load gives the same dataset and the same summary
+    from magclamp.sweep import SweepResult, load
+
+    out = tmp_path / "r.zarr"
+    res = run(parse_spec(SPEC), engine="serial", out=out, progress=False)
+    back = load(out, metrics=["max_error"])
+    assert isinstance(back, SweepResult) and same(back.dataset, res.dataset)
+    assert back.as_dict() == res.as_dict() == serial.as_dict()
+    d = serial.as_dict()
+    assert d["cases"] == d["done"] == 12 and d["dims"] == {"frequency": 3, "friction_force": 4}
+    assert d["metrics"]["max_error"]["max"] == float(serial.dataset["max_error"].max())
+    df = serial.to_dataframe()
+    assert len(df) == 12 and {"frequency", "friction_force", "max_error"} <= set(df.columns)
+    with pytest.raises(InputError, match="holds no 'rms_error'"):
+        load(out, metrics=["rms_error"])
+    with pytest.raises(InputError, match="`x`: 'panel' is not a dimension"):
+        serial.select("max_error", x="panel")
+    with pytest.raises(InputError, match="`metric`: 'stops' is not in the sweep"):
+        serial.select("stops")
+    da, x, y = serial.select()  # the first metric as a map over the first two dimensions
+    assert (da.name, x, y) == ("max_error", "frequency", "friction_force")

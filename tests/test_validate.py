@@ -44,12 +44,12 @@ def test_stick_slip_model_explains_the_recording(hand):
         "equivalent_damping",
         "equivalent_amplitude",
         "equivalent_frequency",
-        "stuck_fraction",
-        "max_lag",
+        "stick_fraction",
+        "max_error",
         "integration",
     ):
         assert k in d
-    assert 0 < d["stuck_fraction"] < 1
+    assert 0 < d["stick_fraction"] < 1 and d["stuck_fraction"] == d["stick_fraction"]
 
 
 def test_fit_recovers_friction_and_stiffness(hand):

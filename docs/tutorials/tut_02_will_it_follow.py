@@ -21,7 +21,7 @@ for panel in (1.5e-3, 2.54e-3, 4e-3):
     print(
         f"panel {panel * 1e3:4.2f} mm: K = {p.stiffness:6.0f} N/m, "
         f"F_k = {p.friction_force:5.2f} N, "
-        f"{st.regime}, max lag {st.max_lag * 1e3:.2f} mm, dead band {p.dead_band * 1e3:.2f} mm"
+        f"{st.regime}, max error {st.max_error * 1e3:.2f} mm, dead band {p.dead_band * 1e3:.2f} mm"
     )
 
 # %%
@@ -30,6 +30,6 @@ for panel in (1.5e-3, 2.54e-3, 4e-3):
 p = gap_parameters(2.54e-3).params
 m = sine(2e-3, 2.0, 2.0, 1e4)
 res = simulate(p, m.t, m.r1, model="coulomb")
-verdict = "follows within 1 mm" if res.max_lag <= 1e-3 else "exceeds 1 mm"
-print(f"max lag {res.max_lag * 1e3:.3f} mm: {verdict}")
+verdict = "follows within 1 mm" if res.max_error <= 1e-3 else "exceeds 1 mm"
+print(f"max error {res.max_error * 1e3:.3f} mm: {verdict}")
 fig = res.plot().figure  # master and slave, the stuck spans shaded

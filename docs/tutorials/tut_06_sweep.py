@@ -5,11 +5,10 @@
 A design sweep over frequency and friction of the paper's clamp, run on a Dask
 LocalCluster of two workers (the same spec runs serially, on local processes, or on a
 cluster given by its scheduler address, with bitwise the same result), then a map of the
-largest lag.
+largest error.
 """
 
 # %%
-from magclamp.report.figures import sweep_figure
 from magclamp.sweep import parse_spec, run
 
 spec = parse_spec(
@@ -29,11 +28,11 @@ fs = "10kHz"
 frequency = { start = "1Hz", stop = "30Hz", num = 8, log = true }
 friction_force = { start = "2N", stop = "14N", num = 6 }
 [output]
-metrics = ["max_lag", "stick_fraction"]
+metrics = ["max_error", "stick_fraction"]
 [run]
 batch = 8
 """
 )
-ds = run(spec, engine="dask", workers=2, progress=False)
-print(ds)
-fig = sweep_figure(ds["max_lag"], "frequency", "friction_force")
+res = run(spec, engine="dask", workers=2, progress=False)
+print(res.summary())
+fig = res.plot(metric="max_error", x="frequency", y="friction_force").figure

@@ -18,12 +18,31 @@ The names and signs of the quantities are the glossary's (``docs/glossary.rst``)
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Mapping
 from typing import Any
 
 from .errors import InputError
 
-__all__ = ["Result", "Summary"]
+__all__ = ["RENAMED_KEYS", "BatchOfResults", "Result", "Summary", "renamed"]
+
+#: JSON keys kept for one release under their old names (old -> new, the same number);
+#: the text tables leave them out where the new key is there.
+RENAMED_KEYS = {
+    "max_lag": "max_error",
+    "rms_lag": "rms_error",
+    "final_lag": "final_error",
+    "stuck_fraction": "stick_fraction",
+}
+
+
+def renamed(old: str, new: str, *, same: str = "the same number") -> None:
+    """Warn that the attribute ``old`` is deprecated for ``new`` (removed next release)."""
+    warnings.warn(
+        f"`{old}` is deprecated and goes in the next release: use `{new}` ({same}).",
+        DeprecationWarning,
+        stacklevel=3,
+    )
 
 
 def _fmt(v: Any) -> str:
@@ -59,8 +78,11 @@ class Summary(dict[str, Any]):
             return self.text
         width = max((len(k) for k in self), default=0)
         lines = [self.title] if self.title else []
-        lines += [f"{k:<{width}}  {_fmt(v)}" for k, v in self.items()]
+        lines += [f"{k:<{width}}  {_fmt(v)}" for k, v in self.items() if not self._old(k)]
         return "\n".join(lines)
+
+    def _old(self, key: str) -> bool:
+        return RENAMED_KEYS.get(key, "") in self
 
 
 class Result:
@@ -114,3 +136,23 @@ class Result:
             _, ax = plt.subplots(figsize=(7, 4.5), layout="constrained")
         self._draw(ax)
         return ax
+
+
+class BatchOfResults(Result):
+    """The protocol for many cases run at once: a row per case.
+
+    A batch defines ``_cases`` (each per-case metric as an array); ``as_dict`` gives them
+    as lists, ``to_dataframe`` a row per case.
+    """
+
+    def _cases(self) -> Mapping[str, Any]:
+        raise NotImplementedError
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready: the number of cases and each per-case metric as a list (SI)."""
+        cols = self._cases()
+        n = len(next(iter(cols.values()))) if cols else 0
+        return {"cases": n, **{k: [v.item() for v in vals] for k, vals in cols.items()}}
+
+    def _columns(self) -> Mapping[str, Any]:
+        return self._cases()

@@ -140,9 +140,10 @@ class ValidationResult(Result):
         co = self.scores.get("coulomb")
         if co is not None:
             d.update(
-                stuck_fraction=co.simulation.stick_fraction,
+                stick_fraction=co.simulation.stick_fraction,
                 max_error=co.simulation.max_error,
-                max_lag=co.simulation.max_lag,
+                stuck_fraction=co.simulation.stick_fraction,  # deprecated keys, one release
+                max_lag=co.simulation.max_error,
             )
         if self.fit is not None:
             d["fit"] = {

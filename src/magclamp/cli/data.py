@@ -294,8 +294,8 @@ def cmd_validate(a: argparse.Namespace) -> str:
             f"{d['equivalent_frequency']:.3g} Hz"
         )
     text += (
-        f"\nstick-slip model: stuck {d['stuck_fraction']:.0%} of the time, max lag "
-        f"{d['max_lag'] * 1e3:.3g} mm"
+        f"\nstick-slip model: stuck {d['stick_fraction']:.0%} of the time, max error "
+        f"{d['max_error'] * 1e3:.3g} mm"
     )
     if res.fit is not None:
         text += "\nfitted: " + ", ".join(

@@ -45,53 +45,6 @@ def _write(ds: Any, out: Path) -> None:
         shutil.rmtree(tmp, ignore_errors=True)
 
 
-def _figure(res: Any, title: str) -> Any:
-    from matplotlib.figure import Figure
-
-    from ..design import layout_of, slave_mass
-    from ..planar import PlanarParameters
-    from ..toolpath import follow
-    from ..toolpath.plotting import error_envelope, natural_period
-    from ..toolpath.sources import read_path
-
-    spec = res.spec
-    fig = Figure(figsize=(11, 4.5), layout="constrained")
-    ax_f, ax_e = fig.subplots(1, 2)
-    pts = [d for d in res.designs if d["feasible"]]
-    ax_f.plot([d["mass"] for d in res.designs], [min(d["margin"], 5) for d in res.designs],
-              ".", color="0.7", label="evaluated")  # fmt: skip
-    ax_f.plot([d["mass"] for d in pts], [d["margin"] for d in pts], ".", color="C0",
-              label="feasible")  # fmt: skip
-    ax_f.plot([d["mass"] for d in res.front], [d["certified_margin"] for d in res.front],
-              "o-", color="C3", label="front (certified)")  # fmt: skip
-    ax_f.plot(res.paper["mass"], min(res.paper["margin"], 5), "s", color="k",
-              label="the paper's clamp")  # fmt: skip
-    ax_f.axhline(1.0, color="C3", ls=":", lw=0.8)
-    ax_f.set_xlabel("slave mass (kg)")
-    ax_f.set_ylabel("margin: tolerance / worst error")
-    ax_f.legend(fontsize=8, loc="best", framealpha=0.9)
-    ax_f.set_title(title, fontsize=10)
-    best = res.best or res.closest
-    x = {k: best[k] for k in spec.variables}
-    prog = read_path(spec.program, feed=spec.feed, dialect=spec.dialect)
-    mass = slave_mass(x, spec)
-    for panel, color in ((spec.panels[0], "C0"), (spec.panels[1], "C3")):
-        p = PlanarParameters.from_magnets(
-            layout_of(x), panel + spec.pad_thickness, inertia=0.5 * mass * x["pad_radius"] ** 2,
-            mass=mass, friction_coefficient=x["friction_coefficient"], wrench="linear",
-            contact_radius=x["pad_radius"],
-        )  # fmt: skip
-        r = follow(prog, p, feed=spec.feed, acceleration=spec.acceleration)
-        s, env = error_envelope(r, natural_period(p))
-        ax_e.plot(s, env, color=color, lw=1.0, label=f"{panel * 1e3:g} mm panel")
-    ax_e.axhline(spec.tolerance * 1e3, color="C3", ls=":", lw=1.0, label="tolerance")
-    ax_e.set_xlabel("distance along the program (mm)")
-    ax_e.set_ylabel("largest error within a period (mm)")
-    ax_e.legend(fontsize=8, loc="lower right", framealpha=0.9)
-    ax_e.set_title("the best design at the thinnest and thickest panel", fontsize=10)
-    return fig
-
-
 def cmd_design(a: argparse.Namespace) -> str:
     """Run ``magclamp design``."""
     from ..design import read_design_spec, search
@@ -115,9 +68,9 @@ def cmd_design(a: argparse.Namespace) -> str:
     _write(res.to_dataset(), out)
     if a.plot is not None:
         from ..atomic import write_atomic
-        from ..report.figures import png_bytes
+        from ..report.figures import design_figure, png_bytes
 
-        write_atomic(Path(a.plot), png_bytes(_figure(res, Path(a.spec).name)))
+        write_atomic(Path(a.plot), png_bytes(design_figure(res, Path(a.spec).name)))
     d = res.as_dict()
     if a.json:
         return to_json(d)

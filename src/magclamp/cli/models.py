@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
+from ..results import RENAMED_KEYS
 from ..units import parse_quantity
 from ._util import (
     common,
@@ -55,7 +56,7 @@ def cmd_steady_state(a: argparse.Namespace) -> str:
             ("slave amplitude, paper's Eq. (6)", amp(d["amplitude_paper_formula"]), "mm"),
             ("stops per cycle", d["stops_per_cycle"], ""),
             ("stick fraction", d["stick_fraction"], ""),
-            ("max lag |r1 - r2|", amp(d["max_lag"]), "mm"),
+            ("max error |r2 - r1|", amp(d["max_error"]), "mm"),
             ("omega_n", d["omega_n"], "rad/s"),
             ("zeta", d["zeta"], ""),
             ("breakaway amplitude", d["breakaway_amplitude"] * mm, "mm"),
@@ -170,8 +171,8 @@ def cmd_simulate(a: argparse.Namespace) -> str:
     mm = 1e3
     units = {  # the table in readable units, as steady-state prints them
         "duration": (1.0, "s"),
-        "max_lag": (mm, "mm"),
-        "rms_lag": (mm, "mm"),
+        "max_error": (mm, "mm"),
+        "rms_error": (mm, "mm"),
         "jump_size_mean": (mm, "mm"),
         "jump_size_max": (mm, "mm"),
         "slave_amplitude": (mm, "mm"),
@@ -180,7 +181,7 @@ def cmd_simulate(a: argparse.Namespace) -> str:
     }
     rows = []
     for k, v in summ.items():
-        if isinstance(v, dict):
+        if isinstance(v, dict) or RENAMED_KEYS.get(k) in summ:  # JSON keeps the old names
             continue
         scale, unit = units.get(k, (1.0, ""))
         rows.append((k, v * scale if isinstance(v, float) else v, unit))

@@ -82,7 +82,7 @@ def _run(a: argparse.Namespace) -> str:
     from ..sweep import read_spec, run
 
     spec = read_spec(a.spec)
-    ds = run(
+    res = run(
         spec,
         engine=a.engine,
         workers=_workers(a.workers),
@@ -91,73 +91,39 @@ def _run(a: argparse.Namespace) -> str:
         resume=a.resume,
         progress=False if a.quiet else None,
     )
-    d = {
-        "out": a.out,
-        "cases": spec.n_cases,
-        "dims": {k: int(n) for k, n in zip(spec.dims, spec.shape, strict=True)},
-        "metrics": {
-            m: {
-                "min": float(ds[m].min()),
-                "max": float(ds[m].max()),
-                "units": ds[m].attrs.get("units", ""),
-            }
-            for m in spec.metrics
-            if ds[m].dtype.kind == "f"
-        },
-    }
+    d = res.as_dict()
+    d.pop("done")
     if a.json:
-        return to_json(d)
+        return to_json({"out": a.out, **d})
+    rows = str(res.summary()).splitlines()[1:]  # each metric's range, readable units
     dims = ", ".join(f"{k} {n}" for k, n in d["dims"].items()) or "one case"
-    lines = [f"{spec.n_cases} cases ({dims}) written to {a.out}"]
-    shown = {"m": (1e3, "mm"), "m/s": (60e3, "mm/min"), "rad": (57.29577951308232, "deg")}
-    for m, r in d["metrics"].items():
-        scale, unit = shown.get(r["units"], (1.0, r["units"]))
-        lo, hi = r["min"] * scale, r["max"] * scale
-        lines.append(f"  {m}: {lo:.6g} .. {hi:.6g}{' ' + unit if unit else ''}")
-    return "\n".join(lines)
-
-
-def _open(path: Path) -> Any:
-    import xarray as xr
-
-    if not path.exists():
-        raise InputError(f"{path}: no such result.")
-    try:
-        if path.suffix == ".zarr":
-            return xr.open_zarr(path).load()
-        return xr.open_dataset(path).load()
-    except (OSError, ValueError, KeyError) as exc:
-        raise InputError(f"{path}: not a sweep result ({exc}).") from None
+    return "\n".join([f"{d['cases']} cases ({dims}) written to {a.out}", *rows])
 
 
 def _plot(a: argparse.Namespace) -> str:
     from ..atomic import write_atomic
     from ..report.figures import png_bytes, sweep_figure
+    from ..sweep import load
 
-    ds = _open(Path(a.result))
-    if a.metric not in ds.data_vars or a.metric == "done":
-        names = ", ".join(v for v in ds.data_vars if v != "done")
-        raise InputError(f"--metric: {a.metric!r} is not in {a.result}; it holds {names}.")
-    da = ds[a.metric]
-    for opt, key in (("--x", a.x), ("--y", a.y)):
-        if key is not None and key not in da.dims:
-            raise InputError(f"{opt}: {key!r} is not a dimension; there are {', '.join(da.dims)}.")
-    if a.y is not None and a.y == a.x:
-        raise InputError("--x and --y must be two different dimensions.")
+    res = load(Path(a.result))
+    at = {}
     for item in a.at:
         key, sep, val = item.partition("=")
-        if not sep or key not in da.dims:
+        if not sep:
             raise InputError(f"--at: expected KEY=VALUE with KEY a dimension; got {item!r}.")
         try:
-            da = da.sel({key: float(val)}, method="nearest")
+            at[key] = float(val)
         except ValueError:
             raise InputError(f"--at {item}: the value must be a number in SI.") from None
-    left = [d for d in da.dims if d not in (a.x, a.y) and da.sizes[d] > 1]
-    if len(left) > (0 if a.y is not None else 1):  # curves: one dimension may remain
-        raise InputError(f"fix the other dimensions with --at: {', '.join(left)}.")
-    da = da.squeeze(drop=True)
+    try:
+        da, x, y = res.select(a.metric, a.x, a.y, at)
+    except InputError as exc:  # the library names its parameters; this command, its flags
+        text = str(exc)
+        for name in ("metric", "x", "y", "at"):
+            text = text.replace(f"`{name}`", f"--{name}")
+        raise InputError(text) from None
     out = Path(a.out)
-    write_atomic(out, png_bytes(sweep_figure(da, a.x, a.y)))
+    write_atomic(out, png_bytes(sweep_figure(da, x, y)))
     return to_json({"plot": str(out)}) if a.json else f"figure written to {out}"
 
 

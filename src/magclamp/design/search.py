@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError, MagclampError
+from ..results import Result
 from .evaluate import evaluate
 from .spec import PAPER_DESIGN, DesignSpec
 
@@ -41,7 +42,7 @@ CERTIFIED_FRONT = 4
 
 
 @dataclass(frozen=True)
-class DesignResult:
+class DesignResult(Result):
     """Every design evaluated, the best one, the front and their certificates. SI.
 
     Attributes
@@ -94,6 +95,17 @@ class DesignResult:
             "paper": self.paper,
             "notes": list(self.notes),
         }
+
+    def to_dataframe(self) -> Any:
+        """Every design evaluated, a row each: its variables and its verdict, SI."""
+        import pandas as pd
+
+        return pd.DataFrame(self.designs)
+
+    def _draw(self, ax: Any) -> None:
+        from .plotting import draw_front
+
+        draw_front(self, ax)
 
     def to_dataset(self) -> Any:
         """Every design as an xarray ``Dataset`` along ``design``."""

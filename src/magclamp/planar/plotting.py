@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["draw_planar"]
+__all__ = ["draw_batch", "draw_planar"]
 
 
 def draw_planar(res: Any, ax: Any) -> None:
@@ -24,3 +24,16 @@ def draw_planar(res: Any, ax: Any) -> None:
     ax.set_ylabel("y (mm)")
     ax.legend(loc="best", fontsize=8)
     ax.set_title(f"max error {res.max_error * mm:.3g} mm", fontsize=10)
+
+
+def draw_batch(res: Any, ax: Any) -> None:
+    """Each case's in-plane distance from the master (mm) against time."""
+    mm = 1e3
+    for i, r in enumerate(res.results):
+        dist = np.hypot(r.error[:, 0], r.error[:, 1])
+        ax.plot(r.t, dist * mm, lw=0.8, label=f"case {i}" if i < 10 else None)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("distance slave - master (mm)")
+    if len(res) <= 10:
+        ax.legend(loc="upper right", fontsize=8)
+    ax.set_title(f"{len(res)} cases: max error {res.max_error.max() * mm:.3g} mm", fontsize=10)

@@ -13,7 +13,7 @@ from numpy.typing import ArrayLike, NDArray
 from .._validation import check_pose
 from ..errors import InputError
 from ..grid import check_time
-from ..results import Result
+from ..results import BatchOfResults, Result
 from . import _kernels, _limit
 from .parameters import PlanarParameters
 
@@ -434,7 +434,7 @@ def _finish(case: _Case, out: tuple[Any, ...]) -> PlanarResult:
 
 
 @dataclass(frozen=True)
-class PlanarBatchResult:
+class PlanarBatchResult(BatchOfResults):
     """Many planar runs: each case's :class:`PlanarResult` and their metrics as arrays."""
 
     results: tuple[PlanarResult, ...]
@@ -474,6 +474,16 @@ class PlanarBatchResult:
     def converged(self) -> NDArray[np.bool_]:
         """Whether each case ran to the end with every friction step solved."""
         return self._metric("converged")
+
+    def _cases(self) -> dict[str, Any]:
+        names = ("max_error", "max_rotation", "residual_offset", "stick_fraction",
+                 "lost_coupling", "converged")  # fmt: skip
+        return {n: self._metric(n) for n in names}
+
+    def _draw(self, ax: Any) -> None:
+        from .plotting import draw_batch
+
+        draw_batch(self, ax)
 
 
 def simulate_planar_batch(

@@ -236,7 +236,7 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
                 mm(d["amplitude_simulated"]),
                 mm(d["amplitude_equivalent"]),
                 mm(d["amplitude_paper_formula"]),
-                mm(d["max_lag"]),
+                mm(d["max_error"]),
                 d["stops_per_cycle"],
             ]
         )

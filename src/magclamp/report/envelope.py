@@ -22,7 +22,7 @@ panel = {{ start = "1mm", stop = "6mm", num = {panels} }}
 frequency = {{ start = "1Hz", stop = "30Hz", num = {freqs}, log = true }}
 amplitude = {{ start = "0.1mm", stop = "10mm", num = {amps}, log = true }}
 [output]
-metrics = ["max_lag"]
+metrics = ["max_error"]
 [run]
 batch = 64
 """
@@ -38,14 +38,15 @@ def add_envelope(
     panels, freqs, amps = size
     spec = parse_spec(SPEC.format(panels=panels, freqs=freqs, amps=amps), source="envelope")
     ds = run(spec, engine="serial", progress=False)
-    from ..planar import PlanarParameters
+    from ..magnets import gap_parameters
 
-    lags = [PlanarParameters.for_panel(float(p))[0].dead_band for p in ds["panel"].values]
+    # the dead band of each panel's clamp, the one the sweep simulated (its [clamp] panel)
+    lags = [gap_parameters(float(p)).params.dead_band for p in ds["panel"].values]
     rep.heading("Envelope: how large a motion the clamp follows, against the panel")
     rep.paragraph(
         f"A sweep (magclamp.sweep, {spec.n_cases} cases) of the paper's clamp from its "
         "measured tables over panel thickness, master frequency and amplitude (1 s of sine "
-        "at 10 kHz, exact stick-slip), and the largest amplitude whose lag stays within "
+        "at 10 kHz, exact stick-slip), and the largest amplitude whose error stays within "
         "the tolerance (every smaller amplitude within it too). While the slave slides "
         f"it trails by at least F_k/K, {min(lags) * 1e3:.2f}-{max(lags) * 1e3:.2f} mm over "
         "these panels (computed from the same tables): below that tolerance "
@@ -53,7 +54,7 @@ def add_envelope(
         "itself."
     )
     for tol in tolerances:
-        env = envelope(ds, over="amplitude", metric="max_lag", limit=tol)
+        env = envelope(ds, over="amplitude", metric="max_error", limit=tol)
         rep.figure(
             figures.sweep_figure(env, "panel", "frequency"),
             f"The largest master amplitude (mm) the clamp follows within {tol * 1e3:g} mm, "

@@ -27,6 +27,7 @@ __all__ = [
     "amplitude_figure",
     "bode_figure",
     "decay_figure",
+    "design_figure",
     "follow_figure",
     "gap_figure",
     "magnets_figure",
@@ -74,10 +75,10 @@ def simulation_figure(res: SimulationResult, *, title: str = "") -> Figure:
     ax1.legend(loc="upper right", fontsize=8)
     ax1.set_title(title or f"Slave response, model '{res.model}'", fontsize=10)
     _shade_stuck(ax2, res.t, res.stuck)
-    ax2.plot(res.t, res.lag * 1e3, color="k", lw=0.8)
+    ax2.plot(res.t, res.error * 1e3, color="k", lw=0.8)
     ax2.axhline(res.params.dead_band * 1e3, color="C2", ls="--", lw=0.8, label="$\\pm F_k/K$")
     ax2.axhline(-res.params.dead_band * 1e3, color="C2", ls="--", lw=0.8)
-    ax2.set_ylabel("lag $r_1 - r_2$ (mm)")
+    ax2.set_ylabel("error $r_2 - r_1$ (mm)")
     ax2.set_xlabel("time (s)")
     ax2.legend(loc="upper right", fontsize=8)
     fig.align_ylabels()
@@ -204,60 +205,26 @@ def optimize_figure(res: OptimizeResult, *, title: str = "") -> Figure:
 
 
 def sweep_figure(da: Any, x: str, y: str | None = None) -> Figure:
-    """A sweep's metric: a map over ``x`` and ``y`` with contours, or curves along ``x``.
+    """A sweep's metric on a figure of its own (:func:`magclamp.sweep.plotting.draw_sweep`).
 
     ``da`` is an ``xarray.DataArray`` with dimensions ``x`` (and ``y``, or one more that
-    gives the curves); axis labels carry the coordinates' units, lengths shown in mm. A
-    map that holds one value is said to, in words on it, not drawn as a colour scale.
+    gives the curves).
     """
-
-    def shown(obj: Any) -> tuple[float, str]:
-        unit = obj.attrs.get("units", "")
-        return (1e3, "mm") if unit == "m" else (1.0, unit)
-
-    def label(name: str, obj: Any) -> str:
-        _, unit = shown(obj)
-        return f"{name} ({unit})" if unit else name
+    from ..sweep.plotting import draw_sweep
 
     fig = Figure(figsize=(7, 5), layout="constrained")
-    ax = fig.subplots()
-    zs, _ = shown(da)
-    z = da.astype(float) * zs
-    name = str(da.name).replace("0.0005", "0.5 mm").replace("0.0015", "1.5 mm")
-    if y is not None:
-        zz = z.transpose(y, x).values
-        xs, ys = da[x].values * shown(da[x])[0], da[y].values * shown(da[y])[0]
-        finite = zz[np.isfinite(zz)]
-        flat = finite.size > 0 and float(np.ptp(finite)) <= 1e-6 * max(abs(finite).max(), 1e-300)
-        mesh = ax.pcolormesh(xs, ys, zz, shading="auto", cmap="viridis")
-        if flat:
-            mesh.set_cmap("Greys")
-            mesh.set_clim(finite[0] - 1, finite[0] + 1)
-            ax.text(0.5, 0.5, f"{finite[0]:.4g} {shown(da)[1]} over the whole map",
-                    transform=ax.transAxes, ha="center", va="center", fontsize=11,
-                    bbox={"facecolor": "white", "alpha": 0.85, "edgecolor": "0.6"})  # fmt: skip
-        else:
-            fig.colorbar(mesh, ax=ax, label=label(name, da))
-        if finite.size > 3 and not flat and min(zz.shape) > 1:
-            cs = ax.contour(xs, ys, zz, levels=5, colors="w", linewidths=0.7)
-            ax.clabel(cs, fontsize=7, fmt="%.3g", inline_spacing=8)
-        ax.set_ylabel(label(y, da[y]))
-        if da[y].attrs.get("log") or (ys.size > 2 and ys.min() > 0 and ys.max() / ys.min() > 20):
-            ax.set_yscale("log")
-    else:
-        other = [d for d in da.dims if d != x]
-        xs = da[x].values * shown(da[x])[0]
-        if other:
-            os_, ou = shown(da[other[0]])
-            for v in da[other[0]].values:
-                ax.plot(xs, z.sel({other[0]: v}).values, marker=".",
-                        label=f"{other[0]} = {v * os_:.4g} {ou}".rstrip())  # fmt: skip
-            ax.legend(fontsize=8, loc="best", framealpha=0.9)
-        else:
-            ax.plot(xs, z.values, marker=".")
-        ax.set_ylabel(label(name, da))
-    ax.set_xlabel(label(x, da[x]))
-    ax.set_title(f"{name} over the sweep", fontsize=10)
+    draw_sweep(da, x, y, fig.subplots())
+    return fig
+
+
+def design_figure(res: Any, title: str = "") -> Figure:
+    """A design search: its front, and the best design's error at the extreme panels."""
+    from ..design.plotting import draw_best_on_panels, draw_front
+
+    fig = Figure(figsize=(11, 4.5), layout="constrained")
+    ax_f, ax_e = fig.subplots(1, 2)
+    draw_front(res, ax_f, title=title)
+    draw_best_on_panels(res, ax_e)
     return fig
 
 

@@ -17,6 +17,7 @@ from numpy.typing import NDArray
 from .._validation import check_scalar
 from ..errors import InputError
 from ..parameters import ClampParameters
+from ..results import renamed
 from ..sampling import parabolic_peak
 from .simulation import SimulationResult, simulate
 from .transfer import SlaveAmplitudeAlias
@@ -59,9 +60,15 @@ class PeriodicOrbit(SlaveAmplitudeAlias):
         return self.cycle.stick_fraction
 
     @property
+    def max_error(self) -> float:
+        """Largest ``|r2 - r1|`` over the period, m (:ref:`glossary <error>`)."""
+        return self.cycle.max_error
+
+    @property
     def max_lag(self) -> float:
-        """Largest ``|r1 - r2|`` over the period, m."""
-        return self.cycle.max_lag
+        """Deprecated name of :attr:`max_error`."""
+        renamed("max_lag", "max_error")
+        return self.max_error
 
 
 def _peak(y: NDArray[np.float64], sign: float) -> float:

@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["draw_simulation", "draw_steady_state"]
+__all__ = ["draw_batch", "draw_simulation", "draw_steady_state"]
 
 
 def draw_simulation(res: Any, ax: Any) -> None:
@@ -41,3 +41,15 @@ def draw_steady_state(res: Any, ax: Any) -> None:
     ax.invert_yaxis()
     ax.set_xlabel("amplitude (mm)")
     ax.set_title(f"{res.regime} at {res.frequency:g} Hz", fontsize=10)
+
+
+def draw_batch(res: Any, ax: Any) -> None:
+    """Each case's error ``r2 - r1`` (mm) against time."""
+    mm = 1e3
+    for i, e in enumerate(res.r2 - res.r1):
+        ax.plot(res.t, e * mm, lw=0.8, label=f"case {i}" if i < 10 else None)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("error $r_2 - r_1$ (mm)")
+    if len(res.r1) <= 10:
+        ax.legend(loc="upper right", fontsize=8)
+    ax.set_title(f"{len(res.r1)} cases: max error {res.max_error.max() * mm:.3g} mm", fontsize=10)

@@ -13,7 +13,7 @@ from .._validation import check_scalar
 from ..errors import InputError
 from ..grid import check_time
 from ..parameters import ClampParameters
-from ..results import Result
+from ..results import BatchOfResults, Result, renamed
 from ..sampling import dominant_component
 from . import _kernels
 from .transfer import AmplitudeFormula, Coupling, LinearisedFriction, linearised_friction
@@ -125,21 +125,28 @@ class SimulationResult(Result):
         return float(np.max(np.abs(self.error)))
 
     @property
+    def rms_error(self) -> float:
+        """Root-mean-square of ``r2 - r1`` in m (time-weighted, trapezoidal)."""
+        dur = self.t[-1] - self.t[0]
+        return float(math.sqrt(np.trapezoid(self.error**2, self.t) / dur))
+
+    @property
     def lag(self) -> NDArray[np.float64]:
         """``r1 - r2 = -error`` in m: the paper's lag (deprecated: use :attr:`error`)."""
-        return self.r1 - self.r2
+        renamed("lag", "error", same="its negative")
+        return -self.error
 
     @property
     def max_lag(self) -> float:
-        """Largest absolute lag in m, ``max_error`` (deprecated name)."""
+        """Deprecated name of :attr:`max_error`."""
+        renamed("max_lag", "max_error")
         return self.max_error
 
     @property
     def rms_lag(self) -> float:
-        """Root-mean-square lag in m (time-weighted, trapezoidal)."""
-        lag2 = self.lag**2
-        dur = self.t[-1] - self.t[0]
-        return float(math.sqrt(np.trapezoid(lag2, self.t) / dur))
+        """Deprecated name of :attr:`rms_error`."""
+        renamed("rms_lag", "rms_error")
+        return self.rms_error
 
     @property
     def stick_fraction(self) -> float:
@@ -217,15 +224,16 @@ class SimulationResult(Result):
         draw_simulation(self, ax)
 
     def as_dict(self) -> dict[str, Any]:
-        """JSON-ready summary in SI (``max_lag`` is ``max_error``'s deprecated key)."""
+        """JSON-ready summary in SI (``max_lag``, ``rms_lag``: deprecated keys, one release)."""
         jumps = self.events.jump_sizes()
         return {
             "model": self.model,
             "duration": float(self.t[-1] - self.t[0]),
             "samples": int(self.t.size),
             "max_error": self.max_error,
-            "max_lag": self.max_lag,
-            "rms_lag": self.rms_lag,
+            "rms_error": self.rms_error,
+            "max_lag": self.max_error,
+            "rms_lag": self.rms_error,
             "stick_fraction": self.stick_fraction,
             "n_stops": self.events.n_stops,
             "n_events": len(self.events),
@@ -393,7 +401,7 @@ def simulate(
     >>> p = ClampParameters(mass=0.67, stiffness=14967.0, damping=0.909, friction_force=11.3)
     >>> t = np.arange(20001) / 10000.0
     >>> res = simulate(p, t, 0.002 * np.sin(2 * np.pi * 2.0 * t))
-    >>> res.events.n_stops, round(res.max_lag * 1e3, 3), round(res.stick_fraction, 3)
+    >>> res.events.n_stops, round(res.max_error * 1e3, 3), round(res.stick_fraction, 3)
     (17, 0.92, 0.551)
     """
     if not isinstance(params, ClampParameters):
@@ -468,7 +476,7 @@ def simulate(
 
 
 @dataclass(frozen=True)
-class BatchResult:
+class BatchResult(BatchOfResults):
     """Stick-slip responses of many cases run at once.
 
     Attributes
@@ -490,9 +498,29 @@ class BatchResult:
     n_events: NDArray[np.int64]
 
     @property
+    def max_error(self) -> NDArray[np.float64]:
+        """Largest ``|r2 - r1|`` of each case in m (:ref:`glossary <error>`)."""
+        return np.max(np.abs(self.r2 - self.r1), axis=1)
+
+    @property
     def max_lag(self) -> NDArray[np.float64]:
-        """Largest absolute lag of each case in m."""
-        return np.max(np.abs(self.r1 - self.r2), axis=1)
+        """Deprecated name of :attr:`max_error`."""
+        renamed("max_lag", "max_error")
+        return self.max_error
+
+    @property
+    def stick_fraction(self) -> NDArray[np.float64]:
+        """Share of the samples each case is stuck (sampled, not from located events)."""
+        return np.mean(self.stuck, axis=1)
+
+    def _cases(self) -> dict[str, Any]:
+        return {"max_error": self.max_error, "stick_fraction": self.stick_fraction,
+                "n_events": self.n_events}  # fmt: skip
+
+    def _draw(self, ax: Any) -> None:
+        from .plotting import draw_batch
+
+        draw_batch(self, ax)
 
 
 def simulate_batch(

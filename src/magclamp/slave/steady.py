@@ -18,7 +18,7 @@ from numpy.typing import ArrayLike, NDArray
 from .._validation import check_scalar
 from ..errors import InputError
 from ..parameters import ClampParameters
-from ..results import Result
+from ..results import Result, renamed
 from ._kernels import _propagator, propagator_array
 from .transfer import linearised_friction
 
@@ -213,8 +213,8 @@ class SteadyState(Result):
         Stops per cycle on the simulated orbit.
     stick_fraction : float or None
         Fraction of the period stuck on the simulated orbit.
-    max_lag : float or None
-        Largest ``|r1 - r2|`` on the simulated orbit, m.
+    max_error : float or None
+        Largest ``|r2 - r1|`` on the simulated orbit, m (:ref:`glossary <error>`).
     amplitude_from_rest : float or None
         Amplitude of the orbit reached when master and slave start at rest together.
     coexisting : bool or None
@@ -246,7 +246,7 @@ class SteadyState(Result):
     params: ClampParameters
     stops_per_cycle: float | None = None
     stick_fraction: float | None = None
-    max_lag: float | None = None
+    max_error: float | None = None
     amplitude_from_rest: float | None = None
     coexisting: bool | None = None
     converged: bool = True
@@ -255,9 +255,10 @@ class SteadyState(Result):
     phase_turning_point: float | None = None
 
     @property
-    def max_error(self) -> float | None:
-        """Largest ``|r2 - r1|`` on the simulated orbit, m (:ref:`glossary <error>`)."""
-        return self.max_lag
+    def max_lag(self) -> float | None:
+        """Deprecated name of :attr:`max_error`."""
+        renamed("max_lag", "max_error")
+        return self.max_error
 
     def _draw(self, ax: Any) -> None:
         from .plotting import draw_steady_state
@@ -286,8 +287,8 @@ class SteadyState(Result):
             "frequency_ratio": 2.0 * math.pi * self.frequency / p.omega_n,
             "stops_per_cycle": num(self.stops_per_cycle),
             "stick_fraction": num(self.stick_fraction),
-            "max_error": num(self.max_lag),
-            "max_lag": num(self.max_lag),
+            "max_error": num(self.max_error),
+            "max_lag": num(self.max_error),
             "amplitude_from_rest": num(self.amplitude_from_rest),
             "coexisting": self.coexisting,
             "converged": self.converged,
@@ -394,7 +395,7 @@ def steady_state(
             coexist = bool(
                 orb_rest.stops_per_cycle != orb.stops_per_cycle or abs(rest - sim) > 1e-6 * sim
             )
-            stops, stick, lag = orb.stops_per_cycle, orb.stick_fraction, orb.max_lag
+            stops, stick, lag = orb.stops_per_cycle, orb.stick_fraction, orb.max_error
             harmonic = _first_harmonic_lag(orb.cycle, omega)
             converged = bool(orb.converged and orb_rest.converged)
             if not converged:

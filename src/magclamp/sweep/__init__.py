@@ -1,14 +1,16 @@
-"""Design sweeps and Monte Carlo: a TOML spec, one engine, an ``xarray.Dataset``.
+"""Design sweeps and Monte Carlo: a TOML spec, one engine, a :class:`SweepResult`.
 
 :func:`read_spec` checks a specification before any work; :func:`run` evaluates its cases
 serially, in local processes or on a Dask cluster, with the same batches and the same
-results; the results go to zarr (resumable) or netCDF. Needs the ``distributed`` extra
+results (an ``xarray.Dataset`` behind the result protocol); the results go to zarr
+(resumable) or netCDF, and :func:`load` opens them again. Needs the ``distributed`` extra
 (xarray, zarr, dask, distributed, netCDF4).
 """
 
 from __future__ import annotations
 
 from .analysis import envelope
+from .result import SweepResult, load
 from .run import ENGINES, batches, run
 from .spec import KINDS, METRICS, SweepSpec, parse_spec, read_spec
 
@@ -16,9 +18,11 @@ __all__ = [
     "ENGINES",
     "KINDS",
     "METRICS",
+    "SweepResult",
     "SweepSpec",
     "batches",
     "envelope",
+    "load",
     "parse_spec",
     "read_spec",
     "run",

@@ -16,12 +16,12 @@ def envelope(ds: Any, *, over: str, metric: str, limit: float) -> Any:
 
     Parameters
     ----------
-    ds : xarray.Dataset
-        A sweep result (:func:`magclamp.sweep.run`).
+    ds : SweepResult or xarray.Dataset
+        A sweep result (:func:`magclamp.sweep.run`) or its dataset.
     over : str
         The swept dimension to maximise (``amplitude``, ``speed``, ``feed`` ...).
     metric : str
-        The metric to bound (``max_lag``, ``max_error`` ...).
+        The metric to bound (``max_error``, ``stick_fraction`` ...).
     limit : float
         Its bound, SI.
 
@@ -32,6 +32,10 @@ def envelope(ds: Any, *, over: str, metric: str, limit: float) -> Any:
         that has every smaller value within the limit too (the envelope from below, so a
         lucky isolated case does not count); NaN where even the smallest exceeds it.
     """
+    from .result import SweepResult
+
+    if isinstance(ds, SweepResult):
+        ds = ds.dataset
     if over not in ds.dims:
         raise InputError(
             f"`over`: {over!r} is not a dimension of the sweep ({', '.join(ds.dims)})."

@@ -16,6 +16,7 @@ from numpy.typing import NDArray
 
 from ..errors import InputError
 from ..parameters import ClampParameters
+from ..results import RENAMED_KEYS
 from .spec import SweepSpec
 
 __all__ = ["check_case", "clamp_of", "evaluate", "planar_of"]
@@ -139,20 +140,21 @@ def evaluate(spec: SweepSpec, indices: NDArray[np.int64]) -> dict[str, NDArray[A
     cases = [spec.case(int(i)) for i in indices]
     fn = {"sine": _sine, "steady": _steady, "ramp": _ramp, "circle": _circle, "path": _path}
     rows = [fn[spec.kind](c) for c in cases]
-    return {m: np.array([r[m] for r in rows]) for m in spec.metrics}
+    # a deprecated metric name (max_lag ...) is the renamed one's number under its old name
+    return {m: np.array([r[RENAMED_KEYS.get(m, m)] for r in rows]) for m in spec.metrics}
 
 
-def _lag_metrics(r: Any) -> dict[str, float]:
+def _error_metrics(r: Any) -> dict[str, float]:
     """A 1-D run's metrics: its own properties, and the amplitude ratio of its second half."""
     half = r.t.size // 2
     span1 = float(np.ptp(r.r1[half:]))
     return {
-        "max_lag": r.max_lag,
-        "rms_lag": r.rms_lag,
+        "max_error": r.max_error,
+        "rms_error": r.rms_error,
         "stick_fraction": r.stick_fraction,
         "amplitude_ratio": float(np.ptp(r.r2[half:]) / span1) if span1 > 0 else math.nan,
         "stops": float(r.events.n_stops),
-        "final_lag": float(abs(r.lag[-1])),
+        "final_error": float(abs(r.error[-1])),
     }
 
 
@@ -161,7 +163,7 @@ def _sine(c: dict[str, Any]) -> dict[str, float]:
     from ..slave import simulate
 
     m = sine(c["amplitude"], c["frequency"], c["duration"], c["fs"])
-    return _lag_metrics(simulate(clamp_of(c), m.t, m.r1, model="coulomb"))
+    return _error_metrics(simulate(clamp_of(c), m.t, m.r1, model="coulomb"))
 
 
 def _steady(c: dict[str, Any]) -> dict[str, float]:
@@ -170,7 +172,7 @@ def _steady(c: dict[str, Any]) -> dict[str, float]:
     d = steady_state(clamp_of(c), c["amplitude"], c["frequency"]).as_dict()
     amp = d["amplitude_simulated"]
     return {
-        "max_lag": d["max_lag"],
+        "max_error": d["max_error"],
         "stick_fraction": d["stick_fraction"],
         "amplitude_ratio": amp / c["amplitude"] if amp is not None else math.nan,
         "stops_per_cycle": d["stops_per_cycle"],
@@ -182,7 +184,7 @@ def _ramp(c: dict[str, Any]) -> dict[str, float]:
     from ..slave import simulate
 
     m = ramp(c["speed"], c["duration"], c["fs"])
-    return _lag_metrics(simulate(clamp_of(c), m.t, m.r1, model="coulomb"))
+    return _error_metrics(simulate(clamp_of(c), m.t, m.r1, model="coulomb"))
 
 
 def _circle(c: dict[str, Any]) -> dict[str, float]:

@@ -24,8 +24,10 @@ from numpy.typing import NDArray
 from .. import __version__
 from ..errors import InputError
 from ..parallel import keep_dynamic_heap, progress_bar, start_method
+from ..results import RENAMED_KEYS
 from ..units import SI_UNITS
 from .cases import evaluate
+from .result import SweepResult
 from .spec import SweepSpec, _kind_of
 
 __all__ = ["ENGINES", "Batch", "batches", "run"]
@@ -114,7 +116,7 @@ def empty_dataset(spec: SweepSpec) -> Any:
     data["done"] = (spec.dims, np.zeros(shape, dtype=bool))
     ds = xr.Dataset(data, coords=coords)
     for m in spec.metrics:
-        if m in ("max_lag", "rms_lag", "final_lag", "max_error", "rms_error", "residual_offset"):
+        if RENAMED_KEYS.get(m, m) in ("max_error", "rms_error", "final_error", "residual_offset"):
             ds[m].attrs["units"] = "m"
         elif m == "max_rotation":
             ds[m].attrs["units"] = "rad"
@@ -262,8 +264,8 @@ def run(
     resume: bool = False,
     progress: bool | None = None,
     on_batch: Callable[[int], None] | None = None,
-) -> Any:
-    """Run a sweep and return its ``xarray.Dataset`` (one dimension per swept key).
+) -> SweepResult:
+    """Run a sweep: its metrics over the grid (one dimension per swept key).
 
     Parameters
     ----------
@@ -289,8 +291,9 @@ def run(
 
     Returns
     -------
-    xarray.Dataset
-        Metrics over the grid, coordinates in SI, ``attrs`` with the spec and the version.
+    SweepResult
+        Its ``dataset`` holds the metrics over the grid, coordinates in SI, ``attrs``
+        with the spec and the version (item and attribute look-ups reach it).
 
     Notes
     -----
@@ -391,7 +394,7 @@ def run(
             stream.close()
     if path is not None and path.suffix == ".nc":
         _write_netcdf(ds, path)
-    return ds
+    return SweepResult(ds)
 
 
 def _write_netcdf(ds: Any, path: Path) -> None:

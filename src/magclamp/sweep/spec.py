@@ -20,7 +20,7 @@
     method = "sobol"              # mc | sobol | lhs
     damping = { dist = "uniform", low = 0.5, high = 1.5 }
     [output]
-    metrics = ["max_lag", "stick_fraction", "amplitude_ratio"]
+    metrics = ["max_error", "stick_fraction", "amplitude_ratio"]
 
 Every value is a bare SI number or a quantity with a unit; every key is known; ranges are
 not empty; counts are positive. Each mistake names its key.
@@ -40,6 +40,7 @@ from numpy.typing import NDArray
 
 from .._validation import read_text
 from ..errors import InputError
+from ..results import RENAMED_KEYS
 from ..units import parse_quantity
 
 __all__ = ["KINDS", "METRICS", "SweepSpec", "read_spec"]
@@ -75,9 +76,9 @@ MOTION_KEYS = {
 TEXT_KEYS = {"kind", "source", "path", "corner", "model"}
 #: Motion kinds and the metrics each reports.
 KINDS: dict[str, tuple[str, ...]] = {
-    "sine": ("max_lag", "rms_lag", "stick_fraction", "amplitude_ratio", "stops"),
-    "steady": ("max_lag", "stick_fraction", "amplitude_ratio", "stops_per_cycle"),
-    "ramp": ("max_lag", "final_lag", "stick_fraction", "stops"),
+    "sine": ("max_error", "rms_error", "stick_fraction", "amplitude_ratio", "stops"),
+    "steady": ("max_error", "stick_fraction", "amplitude_ratio", "stops_per_cycle"),
+    "ramp": ("max_error", "final_error", "stick_fraction", "stops"),
     "circle": (
         "max_error",
         "max_rotation",
@@ -360,7 +361,16 @@ def parse_spec(text: str, *, source: str = "<spec>") -> SweepSpec:
     if not isinstance(metrics, list) or not metrics:
         raise InputError("[output] metrics: a non-empty list of metric names.")
     for m in metrics:
-        if m not in KINDS[kind]:
+        if RENAMED_KEYS.get(m) in KINDS[kind]:  # a spec written before the glossary
+            import warnings
+
+            warnings.warn(
+                f"[output] metrics: {m!r} is now {RENAMED_KEYS[m]!r} (the same number); "
+                "the old name goes in the next release.",
+                FutureWarning,
+                stacklevel=2,
+            )
+        elif m not in KINDS[kind]:
             raise InputError(
                 f"[output] metrics: {m!r} is not reported by kind {kind!r}; it reports "
                 f"{', '.join(KINDS[kind])}."
