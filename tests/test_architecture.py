@@ -254,3 +254,45 @@ def test_the_private_rule_catches_a_reach_into_another_unit():
     assert private_imports("magclamp.planar.fake", "from ..magnets import forces\n") == []
     assert private_imports("magclamp.planar.fake", "from ._kernels import k\n") == []
     assert private_imports("magclamp.planar.fake", "from .._validation import c\n") == []
+
+
+#: Functions whose length is data, not logic, and may pass the limit.
+LONG_DATA = {"magclamp.paper.errata": "the list of the paper's errata, text by text"}
+#: The longest a function's code (its docstring not counted) may be, outside the kernels.
+MAX_FUNCTION_LINES = 80
+
+
+def long_functions(module: str, source: str) -> list[str]:
+    """Functions of ``source`` whose code (docstring excluded) passes the limit."""
+    out = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+            body = node.body
+            doc = isinstance(body[0], ast.Expr) and isinstance(
+                getattr(body[0], "value", None), ast.Constant
+            )
+            start = body[1].lineno if doc and len(body) > 1 else body[0].lineno
+            lines = (node.end_lineno or start) - start + 1
+            name = f"{module}.{node.name}"
+            if lines > MAX_FUNCTION_LINES and name not in LONG_DATA:
+                out.append(f"{name}: {lines} lines")
+    return out
+
+
+def test_no_function_outside_the_kernels_is_longer_than_80_lines():
+    # issue 22: identify() was 165 lines, build_demo 294; the compiled kernels
+    # (_kernels.py, _limit.py, _pads.py ...) are exempt: numba calls cost there
+    found = []
+    for module, path, _ in _modules():
+        if path.name.startswith("_") and path.name not in ("__init__.py", "__main__.py"):
+            if "kernel" in path.name or path.name in ("_limit.py", "_pads.py", "_pair.py"):
+                continue
+        found += long_functions(module, path.read_text(encoding="utf-8"))
+    assert found == []
+
+
+def test_the_length_rule_counts_code_not_docstrings():
+    body = "\n".join(f"    x{i} = {i}" for i in range(81))
+    assert long_functions("m", f'def f():\n    """Doc."""\n{body}\n') == ["m.f: 81 lines"]
+    short = "\n".join(f"    x{i} = {i}" for i in range(80))
+    assert long_functions("m", f'def f():\n    """Doc\n\n    more.\n    """\n{short}\n') == []

@@ -47,75 +47,66 @@ def _mode_options(a: argparse.Namespace) -> dict[str, Any]:
 def cmd_identify(a: argparse.Namespace) -> str:
     """Run ``magclamp identify``."""
     from ..identification import identify
-    from ..recordings import SUFFIXES, read_recording
+    from ..recordings import read_recording
 
     mass = parse_quantity(a.mass, "mass", "--mass")
     sens, hsens = sensitivities(a)
     fs = parse_quantity(a.fs, "frequency", "--fs", gt=0.0) if a.fs else None
     path = Path(a.file)
-    modal = _mode_options(a)
+    kw = dict(channel=a.channel, hammer=a.hammer, sensitivity=sens, hammer_sensitivity=hsens,
+              method=a.method, **_mode_options(a))  # fmt: skip
     if path.is_dir():
-        files = sorted(p for p in path.iterdir() if p.suffix.lower() in SUFFIXES)
-        if not files:
-            raise InputError(f"{path}: no recordings ({', '.join(SUFFIXES)}) in folder.")
-        rows: list[list[Any]] = []
-        out: list[dict[str, Any]] = []
-        for f in progress(files, a.quiet):
-            try:
-                r = identify(
-                    read_recording(f, fs=fs, time=a.time),
-                    mass,
-                    channel=a.channel,
-                    hammer=a.hammer,
-                    sensitivity=sens,
-                    hammer_sensitivity=hsens,
-                    method=a.method,
-                    **modal,
-                )
-            except MagclampError as exc:
-                out.append({"file": str(f), "error": str(exc)})
-                rows.append([f.name, "-", "-", "-", "-", "-", "error (below)"])
-                continue
-            d = r.as_dict()
-            d["file"] = str(f)
-            out.append(d)
-            rows.append(
-                [f.name, r.omega_n, r.zeta, r.stiffness, r.damping, r.friction_force, r.decay]
-            )
-        if a.json:
-            return to_json({"files": out})
-        errors = [  # each whole, the file named once
-            d["error"]
-            if d["error"].startswith(d["file"])
-            else f"{Path(d['file']).name}: {d['error']}"
-            for d in out
-            if "error" in d
-        ]
-        text = grid_table(
-            f"{path}: one row per recording",
-            ["file", "omega_n rad/s", "zeta", "K N/m", "C N s/m", "F_k N", "decay"],
-            rows,
-        )
-        return text + "".join(f"\nerror: {e}" for e in errors)  # each whole, per file
+        return _identify_folder(a, path, mass, fs, kw)
     show = not a.quiet and sys.stderr.isatty()  # bars for a long file, quiet in a pipe
     res = identify(
-        read_recording(path, fs=fs, progress=show, time=a.time),
-        mass,
-        channel=a.channel,
-        hammer=a.hammer,
-        sensitivity=sens,
-        hammer_sensitivity=hsens,
-        method=a.method,
-        progress=show,
-        **modal,
+        read_recording(path, fs=fs, progress=show, time=a.time), mass, progress=show, **kw
     )
     if a.plot is not None:
         from ..identification import decay_curves
         from ..report.figures import decay_figure, save_figure
 
         save_figure(decay_figure(decay_curves(res)), Path(a.plot))
+    return to_json(res.as_dict()) if a.json else _identification_text(res)
+
+
+def _identify_folder(
+    a: argparse.Namespace, path: Path, mass: float, fs: float | None, kw: dict[str, Any]
+) -> str:
+    """Every recording of a folder identified, a row each; a file's error does not stop it."""
+    from ..identification import identify
+    from ..recordings import SUFFIXES, read_recording
+
+    files = sorted(p for p in path.iterdir() if p.suffix.lower() in SUFFIXES)
+    if not files:
+        raise InputError(f"{path}: no recordings ({', '.join(SUFFIXES)}) in folder.")
+    rows: list[list[Any]] = []
+    out: list[dict[str, Any]] = []
+    for f in progress(files, a.quiet):
+        try:
+            r = identify(read_recording(f, fs=fs, time=a.time), mass, **kw)
+        except MagclampError as exc:
+            out.append({"file": str(f), "error": str(exc)})
+            rows.append([f.name, "-", "-", "-", "-", "-", "error (below)"])
+            continue
+        out.append({**r.as_dict(), "file": str(f)})
+        rows.append([f.name, r.omega_n, r.zeta, r.stiffness, r.damping, r.friction_force, r.decay])
     if a.json:
-        return to_json(res.as_dict())
+        return to_json({"files": out})
+    errors = [  # each whole, the file named once
+        d["error"] if d["error"].startswith(d["file"]) else f"{Path(d['file']).name}: {d['error']}"
+        for d in out
+        if "error" in d
+    ]
+    text = grid_table(
+        f"{path}: one row per recording",
+        ["file", "omega_n rad/s", "zeta", "K N/m", "C N s/m", "F_k N", "decay"],
+        rows,
+    )
+    return text + "".join(f"\nerror: {e}" for e in errors)  # each whole, per file
+
+
+def _identification_text(res: Any) -> str:
+    """One recording's identification: the parameters with intervals, each hit, warnings."""
     ci = res.intervals
 
     def row(name: str, key: str, unit: str) -> tuple[str, str, str]:
@@ -139,21 +130,13 @@ def cmd_identify(a: argparse.Namespace) -> str:
     ]
     text = table(lines) + "\n(95 % confidence intervals in brackets)"
     if len(res.hits) > 1:
-        text += "\n\n" + grid_table(
-            "per hit",
-            ["time s", "peak force N", "omega_n rad/s", "zeta", "K N/m", "F_k N"],
-            [
-                [
-                    h.impact.time,
-                    h.impact.peak_force,
-                    h.estimate.omega_n,
-                    h.estimate.zeta,
-                    h.estimate.stiffness,
-                    h.estimate.friction_force,
-                ]
-                for h in res.hits
-            ],
-        )
+        per_hit = [
+            [h.impact.time, h.impact.peak_force, h.estimate.omega_n, h.estimate.zeta,
+             h.estimate.stiffness, h.estimate.friction_force]
+            for h in res.hits
+        ]  # fmt: skip
+        head = ["time s", "peak force N", "omega_n rad/s", "zeta", "K N/m", "F_k N"]
+        text += "\n\n" + grid_table("per hit", head, per_hit)
     if res.warnings:
         text += "\n\nwarnings:\n" + "\n".join(f"- {w}" for w in res.warnings)
     return text

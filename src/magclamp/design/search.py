@@ -220,22 +220,8 @@ def search(
         raise InputError(f"`engine` must be 'processes' or 'serial'; got {engine!r}.")
     program = read_path(spec.program, feed=spec.feed, dialect=spec.dialect)
     panels = spec.panel_grid()
-    cache: dict[str, dict[str, Any]] = {}
     logp = None if log is None else Path(log)
-    # a log answers only the spec and program it was written for
-    stamp = hashlib.sha256(spec.text.encode() + spec.program.read_bytes()).hexdigest()[:16]
-    if logp is not None and logp.exists():
-        lines = logp.read_text(encoding="utf-8").splitlines()
-        if lines and json.loads(lines[0]).get("_spec") != stamp:
-            raise InputError(
-                f"{logp}: written for another spec or program; remove it or choose another output."
-            )
-        for line in lines[1:]:
-            if line.strip():
-                d = json.loads(line)
-                cache[d.pop("_key")] = d
-    elif logp is not None:
-        logp.write_text(json.dumps({"_spec": stamp}) + "\n", encoding="utf-8")
+    cache = _read_log(logp, spec)
     designs: list[dict[str, Any]] = []
     _init(spec, program)
     pool = (
@@ -274,14 +260,7 @@ def search(
                   end="", file=sys.stderr, flush=True)  # fmt: skip
         return [_objective(d, spec) for d in res]
 
-    bounds, integrality = [], []
-    for var in spec.free:
-        if var.kind == "choice":
-            bounds.append((0.0, len(var.choices) - 1.0))
-            integrality.append(True)
-        else:
-            bounds.append((var.low, var.high))
-            integrality.append(var.kind == "integer")
+    bounds, integrality = _bounds(spec)
     try:
         paper = evaluate_all([dict(PAPER_DESIGN)], record=False)[0]
         opt = differential_evolution(
@@ -298,6 +277,41 @@ def search(
         _WORK = None
     return DesignResult(spec, designs, best, closest, front, paper, bool(opt.success),
                         tuple(notes))  # fmt: skip
+
+
+def _read_log(logp: Path | None, spec: DesignSpec) -> dict[str, dict[str, Any]]:
+    """The evaluations a log holds (a new log is begun with the spec's stamp)."""
+    cache: dict[str, dict[str, Any]] = {}
+    if logp is None:
+        return cache
+    # a log answers only the spec and program it was written for
+    stamp = hashlib.sha256(spec.text.encode() + spec.program.read_bytes()).hexdigest()[:16]
+    if not logp.exists():
+        logp.write_text(json.dumps({"_spec": stamp}) + "\n", encoding="utf-8")
+        return cache
+    lines = logp.read_text(encoding="utf-8").splitlines()
+    if lines and json.loads(lines[0]).get("_spec") != stamp:
+        raise InputError(
+            f"{logp}: written for another spec or program; remove it or choose another output."
+        )
+    for line in lines[1:]:
+        if line.strip():
+            d = json.loads(line)
+            cache[d.pop("_key")] = d
+    return cache
+
+
+def _bounds(spec: DesignSpec) -> tuple[list[tuple[float, float]], list[bool]]:
+    """Differential evolution's bounds and integrality: a choice is its index."""
+    bounds, integrality = [], []
+    for var in spec.free:
+        if var.kind == "choice":
+            bounds.append((0.0, len(var.choices) - 1.0))
+            integrality.append(True)
+        else:
+            bounds.append((var.low, var.high))
+            integrality.append(var.kind == "integer")
+    return bounds, integrality
 
 
 def _front(feasible: list[dict[str, Any]]) -> list[dict[str, Any]]:

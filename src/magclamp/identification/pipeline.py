@@ -592,32 +592,78 @@ def identify(
     if method not in METHOD_NAMES:
         raise InputError(f"`method` must be one of {', '.join(METHOD_NAMES)}; got {method!r}.")
     rec = recording
+    if band is not None:
+        _check_band(band, rec)
+    acc, force = _channels(rec, channel, hammer, sensitivity, hammer_sensitivity, pre_trigger)
+    impacts = locate_impacts(rec, acc, force, pre_trigger=pre_trigger)
+    windows = hit_windows(rec, acc, force, impacts, pre_trigger=pre_trigger, guard=guard)
+    job = _Identification(rec, m, windows, method, integration, mode, band, progress, workers)
+    res = job.chosen_mode() if mode is not None or band is not None else job.lowest_mode()
+    _refuse_or_warn(res, rec)
+    return res
+
+
+def _check_band(band: tuple[float, float], rec: Recording) -> None:
+    lo, hi = band
+    if not 0.0 <= lo < hi:
+        raise InputError(f"`band` must be (low, high) Hz with 0 <= low < high; got {band}.")
+    if hi > 0.5 * rec.fs:
+        raise InputError(
+            f"{rec.source}: `band` reaches {hi:g} Hz, past the recording's Nyquist "
+            f"frequency {0.5 * rec.fs:g} Hz (fs {rec.fs:g} Hz)."
+        )
+
+
+def _channels(
+    rec: Recording,
+    channel: str | None,
+    hammer: str | None,
+    sensitivity: float | None,
+    hammer_sensitivity: float | None,
+    pre_trigger: float,
+) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
+    """The slave's acceleration and the hammer's force (its baseline removed), SI."""
     ch = channel if channel is not None or "slave" not in rec.channels else "slave"
     if ch is None and hammer is not None:
         rest = [k for k in rec.channels if k != hammer]
         ch = rest[0] if len(rest) == 1 else None
     _, acc = channel_si(rec, ch, "acceleration", sensitivity=sensitivity)
-    force = None
-    if hammer is not None:
-        _, force = channel_si(
-            rec, hammer, "force", sensitivity=hammer_sensitivity, check_clipping=False
-        )
-        base = float(np.mean(force[: max(8, int(pre_trigger * rec.fs))]))
-        # in place on our own copy (volts converted); a view of the file's channel is new
-        force = np.subtract(force, base, out=force if force.flags.writeable else None)
-    impacts = locate_impacts(rec, acc, force, pre_trigger=pre_trigger)
-    windows = hit_windows(rec, acc, force, impacts, pre_trigger=pre_trigger, guard=guard)
+    if hammer is None:
+        return acc, None
+    _, force = channel_si(
+        rec, hammer, "force", sensitivity=hammer_sensitivity, check_clipping=False
+    )
+    base = float(np.mean(force[: max(8, int(pre_trigger * rec.fs))]))
+    # in place on our own copy (volts converted); a view of the file's channel is new
+    return acc, np.subtract(force, base, out=force if force.flags.writeable else None)
 
-    def run(
-        ws: list[HitWindow], extra: list[str], within: tuple[float, float] | None = None
+
+@dataclass
+class _Identification:
+    """One recording's hits, fitted as a whole or with one mode isolated by a band-pass."""
+
+    rec: Recording
+    mass: float
+    windows: list[HitWindow]
+    method: str
+    integration: Integration | None
+    mode: int | None
+    band: tuple[float, float] | None
+    progress: bool
+    workers: int | None
+
+    def fit(
+        self, ws: list[HitWindow], extra: list[str], within: tuple[float, float] | None = None
     ) -> IdentificationResult:
+        """Every hit of ``ws`` analysed and combined; ``within``: the band-pass's band."""
+        rec = self.rec
         share = 0.5 if extra else 0.05  # extra: the mode isolated by a band-pass
-        kw = {"method": method, "integration": integration, "source": rec.source}
-        hits, notes = _analyse_all(ws, m, share, kw, progress=progress, workers=workers)
-        notes = list(extra) + notes
-        res = combine_hits(
-            hits, m, method=method, warnings=notes, integration=integration, source=rec.source
+        kw = {"method": self.method, "integration": self.integration, "source": rec.source}
+        hits, notes = _analyse_all(
+            ws, self.mass, share, kw, progress=self.progress, workers=self.workers
         )
+        res = combine_hits(hits, self.mass, method=self.method, warnings=list(extra) + notes,
+                           integration=self.integration, source=rec.source)  # fmt: skip
         if within is not None:
             _widen_for_the_band(res, band_noise_factor(rec.fs, within))
         f = res.omega_d / (2 * math.pi)
@@ -631,48 +677,45 @@ def identify(
             )
         return res
 
-    w0 = windows[0]
-
     def isolated(
-        found: tuple[Mode, ...] | None = None,
+        self, found: tuple[Mode, ...] | None = None
     ) -> tuple[list[HitWindow], list[str], tuple[float, float] | None]:
-        floor = 0.0 if band is not None else RELATIVE_HEIGHT  # in a band: any clear peak
+        """The hits band-passed around the chosen mode (unchanged when it stands alone)."""
+        w0 = self.windows[0]
+        floor = 0.0 if self.band is not None else RELATIVE_HEIGHT  # in a band: any clear peak
         try:
             if found is None:
                 found = find_modes(
                     w0.t, w0.acceleration, w0.force, start=w0.start, relative_height=floor
                 )
-            choice = choose_mode(found, mode=mode, band=band)
+            choice = choose_mode(found, mode=self.mode, band=self.band)
         except RecordingError as exc:
-            raise RecordingError(f"{rec.source}: {exc}") from None
+            raise RecordingError(f"{self.rec.source}: {exc}") from None
         if choice.band is None:
-            return windows, [], None
+            return self.windows, [], None
         chosen = choice.modes[choice.index]
         tau = chosen.quality / (math.pi * chosen.frequency)  # the mode's decay time, s
-        ws, extra = _band_passed(windows, choice.band, rec.source, tau)
+        ws, extra = _band_passed(self.windows, choice.band, self.rec.source, tau)
         return ws, [choice.note, *extra], choice.band
 
-    if band is not None:
-        lo, hi = band
-        if not 0.0 <= lo < hi:
-            raise InputError(f"`band` must be (low, high) Hz with 0 <= low < high; got {band}.")
-        if hi > 0.5 * rec.fs:
-            raise InputError(
-                f"{rec.source}: `band` reaches {hi:g} Hz, past the recording's Nyquist "
-                f"frequency {0.5 * rec.fs:g} Hz (fs {rec.fs:g} Hz)."
-            )
-    if mode is not None or band is not None:
-        res = run(*isolated())
+    def chosen_mode(self) -> IdentificationResult:
+        """The mode the user named by ``mode`` or ``band``."""
+        res = self.fit(*self.isolated())
+        band = self.band
         if band is not None and res.r_squared < MIN_BAND_R2:
             raise RecordingError(
-                f"{rec.source}: no mode to identify between {band[0]:g} and {band[1]:g} Hz: "
-                f"the fit at {res.omega_n / (2 * math.pi):.4g} Hz explains "
+                f"{self.rec.source}: no mode to identify between {band[0]:g} and {band[1]:g} "
+                f"Hz: the fit at {res.omega_n / (2 * math.pi):.4g} Hz explains "
                 f"{100 * res.r_squared:.2g} % of the band-passed decay (R^2 "
                 f"{res.r_squared:.3g} < {MIN_BAND_R2:g}); choose a band around a peak."
             )
-    else:
+        return res
+
+    def lowest_mode(self) -> IdentificationResult:
+        """The whole decay fitted; the lowest mode isolated where that fit is not one mode's."""
+        rec, w0 = self.rec, self.windows[0]
         with np.errstate(over="ignore", invalid="ignore"):  # a fit of mixed modes may diverge
-            res = run(windows, [])
+            res = self.fit(self.windows, [])
         nyquist = res.omega_n / (2 * math.pi) > 0.45 * rec.fs
         span = float(w0.t[-1] - w0.t[w0.start])
         crawl = res.omega_d / (2 * math.pi) * span < 3  # drift, not a ringing mode
@@ -682,24 +725,31 @@ def identify(
             )
         except RecordingError:
             modes = None
-        if res.zeta < 0 or nyquist or crawl or _above_the_lowest_mode(res, modes):
-            # a fit of several modes at once, of drift, or of a higher mode than the
-            # lowest: fit the lowest mode, alone
-            ws, note, within = isolated(modes)
-            if note:
-                res = run(ws, note, within)
-                if res.r_squared < DOUBTFUL_R2 and within is not None:
-                    # nobody asked for this mode: a band-passed decay the fit explains
-                    # this poorly is no mode's decay
-                    raise RecordingError(
-                        f"{rec.source}: the lowest mode, isolated in {within[0]:.0f}-"
-                        f"{within[1]:.0f} Hz, is too weak to identify: the fit at "
-                        f"{res.omega_d / (2 * math.pi):.0f} Hz explains "
-                        f"{max(res.r_squared, 0.0):.0%} of its decay (R^2 "
-                        f"{res.r_squared:.3f}); choose another with `mode` or `band`."
-                    )
-        elif modes is not None:
-            _name_other_modes(res, modes, "FRF" if w0.force is not None else "spectrum")
+        if not (res.zeta < 0 or nyquist or crawl or _above_the_lowest_mode(res, modes)):
+            if modes is not None:
+                _name_other_modes(res, modes, "FRF" if w0.force is not None else "spectrum")
+            return res
+        # a fit of several modes at once, of drift, or of a higher mode than the lowest:
+        # fit the lowest mode, alone
+        ws, note, within = self.isolated(modes)
+        if not note:
+            return res
+        res = self.fit(ws, note, within)
+        if res.r_squared < DOUBTFUL_R2 and within is not None:
+            # nobody asked for this mode: a band-passed decay the fit explains this poorly
+            # is no mode's decay
+            raise RecordingError(
+                f"{rec.source}: the lowest mode, isolated in {within[0]:.0f}-"
+                f"{within[1]:.0f} Hz, is too weak to identify: the fit at "
+                f"{res.omega_d / (2 * math.pi):.0f} Hz explains "
+                f"{max(res.r_squared, 0.0):.0%} of its decay (R^2 "
+                f"{res.r_squared:.3f}); choose another with `mode` or `band`."
+            )
+        return res
+
+
+def _refuse_or_warn(res: IdentificationResult, rec: Recording) -> None:
+    """A poor fit warns; a growing decay or a frequency past the sampling is refused."""
     fit = res.r_squared
     if fit < DOUBTFUL_R2:
         res.warnings.append(
@@ -716,7 +766,6 @@ def identify(
             f"{rec.source}: the fitted frequency {res.omega_n / (2 * math.pi):.0f} Hz is "
             f"beyond what {rec.fs:g} Hz sampling can hold."
         )
-    return res
 
 
 #: From this many hits on, ``"auto"`` and ``"all"`` analyse them in several processes.

@@ -129,7 +129,7 @@ def _wrench(P, qx, qy, qt, px, py, pt, pairs, tabs):
     return fx, fy, mz, -fx, -fy, -mz, 1.0, u
 
 
-@numba.njit(cache=True, inline="always", error_model="numpy")
+@numba.njit(cache=True, error_model="numpy")
 def _applied(P, master, qx, qy, qt, x, pairs, tabs, pull):
     """The wrench on the slave but friction, the master's magnet wrench, two scales.
 
@@ -183,7 +183,7 @@ def _fail(P):
         P[STATUS] = NOT_CONVERGED
 
 
-@numba.njit(cache=True, inline="always", error_model="numpy")
+@numba.njit(cache=True, error_model="numpy")
 def _held(P, tab, pads, zx, zy, zw, fn, qt, warm_ok):
     """Whether the wrench ``z`` (N, N, N m) lies in the limit surface of force ``fn``.
 
@@ -224,7 +224,7 @@ def _held(P, tab, pads, zx, zy, zw, fn, qt, warm_ok):
     return lam <= 1.0
 
 
-@numba.njit(cache=True, inline="always", error_model="numpy")
+@numba.njit(cache=True, error_model="numpy")
 def _project(P, tab, pads, ufx, ufy, ufw, mt, it, hh, fk, qt):
     """The step's mean twist (``hh`` is half the step).
 
@@ -283,7 +283,7 @@ def _dissipation(P, tab, pads, ux, uy, uw, fn, qt):
     return fn * (f * v + m * w)
 
 
-@numba.njit(cache=True, inline="always", error_model="numpy")
+@numba.njit(cache=True, error_model="numpy")
 def _account(P, hh, ubx, uby, ubw, gx, gy, gm, d_fric, kap):
     """Add a piece's master work, friction and damper dissipation (mean twist ``u_bar``)."""
     vmx, vmy, vmw = P[VM0], P[VM0 + 1], P[VM0 + 2]
@@ -296,14 +296,14 @@ def _account(P, hh, ubx, uby, ubw, gx, gy, gm, d_fric, kap):
     P[DF] += d_fric
 
 
-@numba.njit(cache=True, inline="always", error_model="numpy")
+@numba.njit(cache=True, error_model="numpy")
 def _held_at(P, master, tab, pads, pairs, tabs, x, warm_ok):
     """Whether the resting slave is held (static surface) at offset ``x`` of the interval."""
     fx, fy, fm, _, _, _, sc, _ = _applied(P, master, P[QX], P[QY], P[QT], x, pairs, tabs, True)
     return _held(P, tab, pads, fx, fy, fm, P[FS] * sc, P[QT], warm_ok)
 
 
-@numba.njit(cache=True, inline="always", error_model="numpy")
+@numba.njit(cache=True, error_model="numpy")
 def _rest_account(P, master, pairs, tabs, tau, hh):
     """Account a piece ``[tau, tau + hh]`` in which the slave does not move."""
     x = tau + 0.5 * hh

@@ -14,6 +14,9 @@ from .._validation import check_scalar
 from ..errors import ParameterError
 from ..parameters import ClampParameters
 
+#: Where the pad's normal load comes from when none is given.
+_RESTING = "the slave resting on a horizontal panel, m g"
+
 if TYPE_CHECKING:
     from ..magnets import MagnetLayout
     from .wrench import MagnetWrench, ScaledWrench
@@ -594,11 +597,7 @@ class PlanarParameters:
         if source == "magnets":
             if wrench == "nonlinear":
                 kw["normal_weight"] = mass * 9.80665 if normal_weight is None else normal_weight
-                sources["normal_weight"] = (
-                    "given"
-                    if normal_weight is not None
-                    else "the slave resting on a horizontal panel, m g"
-                )
+                sources["normal_weight"] = "given" if normal_weight is not None else _RESTING
             p = cls.from_magnets(
                 lay,
                 gap,
@@ -632,35 +631,47 @@ class PlanarParameters:
         if wrench == "linear":
             p = cls._measured_linear(gp.params, table, inert, k_theta, r, sources, **kw)
             return p, sources
-        scaled = ScaledWrench.fit(table, gp.params.stiffness, k_theta)
-        pull_out = scaled.pull_out_offset()
         kw["normal_weight"] = mass * 9.80665 if normal_weight is None else normal_weight
+        sources["normal_weight"] = "given" if normal_weight is not None else _RESTING
+        scaled = ScaledWrench.fit(table, gp.params.stiffness, k_theta)
+        p = cls._measured_scaled(gp.params, scaled, inert, k_theta, r, lay.name, sources, **kw)
+        return p, sources
+
+    @classmethod
+    def _measured_scaled(
+        cls,
+        clamp: ClampParameters,
+        scaled: Any,
+        inertia: float,
+        k_theta: float,
+        r: float,
+        layout_name: str,
+        sources: dict[str, str],
+        **kw: Any,
+    ) -> PlanarParameters:
+        """The measured clamp with the magnets' force curve scaled to its stiffness."""
+        pull_out = scaled.pull_out_offset()
         p = cls.from_clamp(
-            gp.params,
-            inertia=inert,
+            clamp,
+            inertia=inertia,
             rotational_stiffness=k_theta,
             contact_radius=r,
             pull_out_offset=pull_out,
             skip_angle=scaled.skip_angle(),
             magnets=scaled,
-            **kw,  # type: ignore[arg-type]
+            **kw,
         )
         peak = float(scaled.restoring_force(pull_out)[0])
         sources["wrench"] = (
-            f"the magnets' force curve (layout '{lay.name}', weakest direction) scaled in offset "
-            f"by {scaled.translation_scale:.3g} to the measured stiffness: the magnets' peak "
-            f"{peak:.3g} N, reached at a {scaled.translation_scale:.3g}x smaller offset"
+            f"the magnets' force curve (layout '{layout_name}', weakest direction) scaled in "
+            f"offset by {scaled.translation_scale:.3g} to the measured stiffness: the magnets' "
+            f"peak {peak:.3g} N, reached at a {scaled.translation_scale:.3g}x smaller offset"
         )
         sources["pull_out_offset"] = "peak of the scaled force curve"
         sources["skip_angle"] = (
             f"peak of the magnets' torque curve scaled in rotation by {scaled.rotation_scale:.3g}"
         )
-        sources["normal_weight"] = (
-            "given"
-            if normal_weight is not None
-            else "the slave resting on a horizontal panel, m g"
-        )
-        return p, sources
+        return p
 
     @classmethod
     def _measured_linear(

@@ -132,37 +132,29 @@ def read_csv(
         raise RecordingError(f"{src}: cannot read as CSV text ({exc}).") from None
 
 
-def _read(
-    fh: io.TextIOWrapper, src: str, fs: float | None, progress: bool, time: str | None
-) -> Recording:
-    size = os.fstat(fh.fileno()).st_size
-    line_no, first = 0, ""
-    for first in fh:  # the header: the first line that is not blank
-        line_no += 1
-        if first.strip(", ;\t\r\n"):
-            break
-    else:
-        raise RecordingError(f"{src}: empty file.")
+def _layout(first: str, sample: str) -> tuple[str | None, bool, list[str]]:
+    """The delimiter (None: white space), whether a comma is the decimal mark, the header.
+
+    ``first`` is the header line, ``sample`` the first data line.
+    """
     # a semicolon or tab between header cells: the European layout, where a comma is the
     # decimal mark
     sep = ";" if first.count(";") > first.count(",") else "\t" if "\t" in first else ","
-    delim: str | None = sep
-    pending = fh.readlines(BLOCK_CHARS)  # the first block: its data lines settle the layout
-    sample = next((ln for ln in pending if ln.strip()), "")
-    if first.lstrip().startswith("#") or (sample and sep not in sample):
-        # a text export (numpy.savetxt, a logger's .txt): a commented header and columns
-        # apart by white space, or by whichever delimiter the data lines show
-        head = first.lstrip().lstrip("#")
-        delim = next((d for d in ("\t", ";", ",") if d in sample), None)
-        comma_decimal = delim is None and "," in sample
-        if delim is not None and delim in head:
-            cells = next(csv.reader([head], delimiter=delim))
-        else:  # the header's names apart by commas or wide gaps, or by any white space
-            cells = re.split(r",|\s{2,}|\t" if "," in head else r"\s+", head)
-        header = [c.strip() for c in cells if c.strip()]
-    else:
-        comma_decimal = sep != ","
-        header = next(csv.reader([first], delimiter=sep))
+    if not (first.lstrip().startswith("#") or (sample and sep not in sample)):
+        return sep, sep != ",", next(csv.reader([first], delimiter=sep))
+    # a text export (numpy.savetxt, a logger's .txt): a commented header and columns apart
+    # by white space, or by whichever delimiter the data lines show
+    head = first.lstrip().lstrip("#")
+    delim = next((d for d in ("\t", ";", ",") if d in sample), None)
+    if delim is not None and delim in head:
+        cells = next(csv.reader([head], delimiter=delim))
+    else:  # the header's names apart by commas or wide gaps, or by any white space
+        cells = re.split(r",|\s{2,}|\t" if "," in head else r"\s+", head)
+    return delim, delim is None and "," in sample, [c.strip() for c in cells if c.strip()]
+
+
+def _names(src: str, header: list[str]) -> tuple[list[str], dict[str, str]]:
+    """The columns' names and units from the header cells (``name [unit]``, ``name (unit)``)."""
     names, units = [], {}
     for h in header:
         m = _HEAD.match(h)
@@ -174,6 +166,24 @@ def _read(
         raise RecordingError(f"{src}: the header names no column.")
     if len(set(names)) != len(names):
         raise RecordingError(f"{src}: header row must name every column once; got {names}.")
+    return names, units
+
+
+def _read(
+    fh: io.TextIOWrapper, src: str, fs: float | None, progress: bool, time: str | None
+) -> Recording:
+    size = os.fstat(fh.fileno()).st_size
+    line_no, first = 0, ""
+    for first in fh:  # the header: the first line that is not blank
+        line_no += 1
+        if first.strip(", ;\t\r\n"):
+            break
+    else:
+        raise RecordingError(f"{src}: empty file.")
+    pending = fh.readlines(BLOCK_CHARS)  # the first block: its data lines settle the layout
+    sample = next((ln for ln in pending if ln.strip()), "")
+    delim, comma_decimal, header = _layout(first, sample)
+    names, units = _names(src, header)
     tname = "time" if time is None else time
     if time is not None and time not in names:
         raise RecordingError(f"{src}: no time column {time!r}; it holds {', '.join(names)}.")

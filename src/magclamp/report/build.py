@@ -97,6 +97,21 @@ def build_report(
         for f, prog, g in inp.programs:  # a gap in the name: the panel is it less the pads
             panel = max((g if g is not None else (gap or 5.04e-3)) - 2.5e-3, 0.0)
             add_follow(rep, [(f.name, prog)], [panel])
+    _add_regimes_and_parameters(rep, p)
+    rep.heading("Errata of Mahmud, Mayer & Baron (2015)")
+    rep.table(
+        "What the paper gets wrong or leaves implicit.",
+        ["where", "what"],
+        [[e["where"], e["what"]] for e in paper.errata()],
+        left=2,
+    )
+    if not out.parent.is_dir():
+        out.parent.mkdir(parents=True)
+    return rep.write(out)
+
+
+def _add_regimes_and_parameters(rep: Report, p: ClampParameters) -> None:
+    """The regime map of the clamp used, the envelope sweep, and that clamp's parameters."""
     rep.heading("Steady state under harmonic master motion")
     rm = regime_map(p, np.logspace(np.log10(0.3), 2, 60), np.logspace(-4, np.log10(2e-2), 50))
     rep.figure(
@@ -129,13 +144,3 @@ def build_report(
         ],
         left=1,
     )
-    rep.heading("Errata of Mahmud, Mayer & Baron (2015)")
-    rep.table(
-        "What the paper gets wrong or leaves implicit.",
-        ["where", "what"],
-        [[e["where"], e["what"]] for e in paper.errata()],
-        left=2,
-    )
-    if not out.parent.is_dir():
-        out.parent.mkdir(parents=True)
-    return rep.write(out)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -52,6 +53,42 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
     )
 
     _progress(quiet, "parameters and tables")
+    _add_parameters(rep, p)
+    _add_tables(rep, s)
+    _progress(quiet, "transfer functions")
+    _add_transfer_functions(rep, p)
+    _add_stiffness_gap(rep, s)
+    _progress(quiet, "magnets")
+    cal = _add_magnets(rep)
+
+    _progress(quiet, "the slave in the plane")
+    from .planar import add_planar
+
+    add_planar(rep, cal.layout, 5.04e-3)
+
+    _progress(quiet, "following a pocket program")
+    from ..toolpath.pockets import pocket, rectangle
+    from .follow import add_follow
+
+    prog = pocket(rectangle(0.08, 0.05, center=(0.04, 0.025)), 0.01, 0.006, feed=0.05)
+    add_follow(rep, [("80 x 50 mm pocket, 10 mm tool, 3000 mm/min", prog)], [1.5e-3, 2.54e-3])
+
+    _progress(quiet, "envelope sweep")
+    from .envelope import add_envelope
+
+    add_envelope(rep)
+
+    _progress(quiet, "steady state and regime map")
+    _add_steady_state(rep, p)
+    _progress(quiet, "virtual experiments: impact tests and hand-driven tests")
+    _add_virtual_experiments(rep, out)
+    _add_errata(rep, s)
+    _progress(quiet, "writing")
+    return rep.write(out / "report.html")
+
+
+def _add_parameters(rep: Report, p: ClampParameters) -> None:
+    """The clamp at the paper's 5.04 mm gap: its parameters and what follows from them."""
     rep.heading("The clamp at the 5.04 mm gap")
     rep.table(
         "Parameters (Eq. 14, Table 1 at 5 mm, Table 2 at 5.04 mm).",
@@ -70,6 +107,9 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
         left=1,
     )
 
+
+def _add_tables(rep: Report, s: dict[str, Any]) -> None:
+    """Tables 1 and 2 of the paper, recomputed, and the static test of Eq. (8)."""
     rep.heading("The paper's tables, recomputed")
     rep.table(
         "Table 1 of the paper with K = m omega_n^2 (Eq. 12) and C = 2 sqrt(K m) zeta "
@@ -118,7 +158,9 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
         ],
     )
 
-    _progress(quiet, "transfer functions")
+
+def _add_transfer_functions(rep: Report, p: ClampParameters) -> None:
+    """Eq. (3) at each gap of Table 1 and Eq. (7) with the equivalent damping."""
     rep.heading("Transfer functions (Eq. 3 and Eq. 7)")
     fr = np.logspace(-1, 2.5, 600)
     cases = [
@@ -147,6 +189,10 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
         "Eq. (4) for two master amplitudes at 2 Hz.",
     )
 
+
+def _add_stiffness_gap(rep: Report, s: dict[str, Any]) -> None:
+    """Measured stiffness against the gap, beside what Table 2's attraction implies."""
+    e8 = s["eq8"]
     rep.heading("Stiffness versus gap (the paper's Fig. 12)")
     a, length = paper.axial_force_fit()
     gi = np.linspace(4e-3, 15e-3, 100)
@@ -164,7 +210,9 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
         "disagree by 1.5-3.3x: see the errata.",
     )
 
-    _progress(quiet, "magnets")
+
+def _add_magnets(rep: Report) -> Any:
+    """The magnet model fitted to Table 2 and its stiffness against Table 1; the fit."""
     from ..magnets import calibrate_magnets, magnet_forces
 
     rep.heading("Magnets: attraction and stiffness from geometry")
@@ -192,25 +240,11 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
             )
         ],
     )
+    return cal
 
-    _progress(quiet, "the slave in the plane")
-    from .planar import add_planar
 
-    add_planar(rep, cal.layout, 5.04e-3)
-
-    _progress(quiet, "following a pocket program")
-    from ..toolpath.pockets import pocket, rectangle
-    from .follow import add_follow
-
-    prog = pocket(rectangle(0.08, 0.05, center=(0.04, 0.025)), 0.01, 0.006, feed=0.05)
-    add_follow(rep, [("80 x 50 mm pocket, 10 mm tool, 3000 mm/min", prog)], [1.5e-3, 2.54e-3])
-
-    _progress(quiet, "envelope sweep")
-    from .envelope import add_envelope
-
-    add_envelope(rep)
-
-    _progress(quiet, "steady state and regime map")
+def _add_steady_state(rep: Report, p: ClampParameters) -> None:
+    """The steady amplitude by every method, its sweep over frequency, the regime map."""
     rep.heading("Steady state under harmonic master motion")
     rows = []
     for y, f in (
@@ -252,7 +286,7 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
             "simulated (mm)",
             "equivalent (mm)",
             "Eq. (6) printed (mm)",
-            "max lag (mm)",
+            "max error (mm)",
             "stops/cycle",
         ],
         rows,
@@ -274,7 +308,9 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
         "Grey: the slave never moves (Y sqrt(K^2 + (C omega)^2) <= F_s).",
     )
 
-    _progress(quiet, "virtual experiments: impact tests and hand-driven tests")
+
+def _add_virtual_experiments(rep: Report, out: Path) -> None:
+    """Synthetic impact and hand-driven recordings written to ``out``, then analysed."""
     recs = out / "recordings"
     recs.mkdir(exist_ok=True)
     for row in paper.TABLE1:
@@ -299,6 +335,9 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
         rep, inp, params_for_gap=sections.default_params_for_gap, sensitivity=sens, synthetic=True
     )
 
+
+def _add_errata(rep: Report, s: dict[str, Any]) -> None:
+    """What the paper gets wrong or leaves implicit."""
     rep.heading("Errata")
     rep.table(
         "What the paper gets wrong or leaves implicit.",
@@ -306,5 +345,3 @@ def build_demo(out: Path, *, quiet: bool = True) -> Path:
         [[e["where"], e["what"]] for e in s["errata"]],
         left=2,
     )
-    _progress(quiet, "writing")
-    return rep.write(out / "report.html")

@@ -119,46 +119,20 @@ def add_identification(
     order = sorted(inp.impacts, key=lambda x: (x[2] is None, x[2] or 0.0, x[0].name))
     for f, rec, gap in order:
         hammer = "hammer" if "hammer" in rec.channels else None
+        gap_mm = "-" if gap is None else gap * 1e3
         try:
-            res = identify(
-                rec,
-                mass,
-                hammer=hammer,
-                sensitivity=sensitivity,
-                hammer_sensitivity=hammer_sensitivity,
-            )
+            res = identify(rec, mass, hammer=hammer, sensitivity=sensitivity,
+                           hammer_sensitivity=hammer_sensitivity)  # fmt: skip
         except MagclampError as exc:
-            rows.append(
-                [
-                    f.name,
-                    "-" if gap is None else gap * 1e3,
-                    "-",
-                    "-",
-                    "-",
-                    "-",
-                    "-",
-                    "-",
-                    f"not identified: {exc}",
-                ]
-            )
+            rows.append([f.name, gap_mm, *["-"] * 6, f"not identified: {exc}"])
             continue
         shown.setdefault("viscous" if res.decay == "viscous" else "friction", res)
         if gap is not None and res.decay == "viscous":  # the string rig: Fig. 12's data
             by_gap[gap] = res
         iv = res.intervals.get("stiffness")
-        rows.append(
-            [
-                f.name,
-                "-" if gap is None else gap * 1e3,
-                res.omega_n,
-                res.zeta,
-                res.stiffness,
-                "-" if iv is None else _interval(iv),
-                res.damping,
-                res.friction_force,
-                f"{res.decay}, {res.method}, {len(res.hits)} hit(s)",
-            ]
-        )
+        rows.append([f.name, gap_mm, res.omega_n, res.zeta, res.stiffness,
+                     "-" if iv is None else _interval(iv), res.damping, res.friction_force,
+                     f"{res.decay}, {res.method}, {len(res.hits)} hit(s)"])  # fmt: skip
     rep.table(
         "Identified parameters per recording (95 % interval of the stiffness).",
         [
@@ -175,6 +149,14 @@ def add_identification(
         rows,
         left=1,
     )
+    _add_decays_and_gaps(rep, shown, by_gap)
+    return by_gap
+
+
+def _add_decays_and_gaps(
+    rep: Report, shown: dict[str, IdentificationResult], by_gap: dict[float, IdentificationResult]
+) -> None:
+    """The first decay of each kind, and stiffness and damping against the gap."""
     for kind, res in shown.items():
         what = (
             "a viscous decay (the paper's Fig. 10)"
@@ -202,7 +184,6 @@ def add_identification(
             f"{fit.params[2] * 1e3:.2f} mm) N/m and its one-sigma band, beside the "
             "paper's Table 1.",
         )
-    return by_gap
 
 
 def add_validation(

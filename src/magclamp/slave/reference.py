@@ -7,8 +7,8 @@ the tests can check the compiled kernel against it and the benchmarks can time i
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -53,103 +53,23 @@ def simulate_reference(
     event); a stick ends where ``|K (u - x) + C u' + F|`` reaches ``F_s`` (found with
     ``brentq``).
     """
-    m, k, c = params.mass, params.stiffness, params.damping
-    fk, fs = params.friction_force, params.static_friction
     x, v = float(r1[0]), 0.0
     mode = 0
     xs, vs, st, md, acc = [x], [v], [True], [0], [0.0]
     ev_t: list[float] = []
     ev_k: list[int] = []
+    solver = {"method": method, "rtol": rtol, "atol": atol}
     for i in range(t.size - 1):
         t0, t1 = float(t[i]), float(t[i + 1])
-        s = (r1[i + 1] - r1[i]) / (t1 - t0)
-        u0 = float(r1[i])
         p0 = 0.0 if force is None else float(force[i])
         ps = 0.0 if force is None else (float(force[i + 1]) - p0) / (t1 - t0)
-
-        def push(tt: float, p0: float = p0, ps: float = ps, t0: float = t0) -> float:
-            return p0 + ps * (tt - t0)
-
-        def holding(
-            tt: float, xx: float, u0: float = u0, t0: float = t0, s: float = s
-        ) -> float:  # what friction must hold while the slave rests
-            return k * (u0 + s * (tt - t0) - xx) + c * s + push(tt)
-
-        def accel(
-            tt: float,
-            xx: float,
-            vv: float,
-            sigma: float,
-            u0: float = u0,
-            t0: float = t0,
-            s: float = s,
-            push: Callable[[float], float] = push,
-        ) -> float:  # Newton's law of a slipping slave, the integrated right-hand side
-            return (k * (u0 + s * (tt - t0) - xx) + c * (s - vv) + push(tt) - sigma * fk) / m
-
-        tc = t0
-        while tc < t1:
-            if mode == 0:
-                f0 = holding(tc, x)
-                if abs(f0) > fs:
-                    mode = 1 if f0 > 0 else -1
-                else:
-                    f1 = holding(t1, x)
-                    if abs(f1) <= fs:
-                        tc = t1
-                        break
-                    target = fs if f1 > 0 else -fs
-                    tc = brentq(
-                        lambda tt, tg=target, xx=x: holding(tt, xx) - tg,
-                        tc,
-                        t1,
-                        xtol=1e-15,
-                        rtol=1e-15,
-                    )
-                    mode = 1 if f1 > 0 else -1
-                v = 0.0
-                ev_t.append(tc)
-                ev_k.append(mode)
-                continue
-            sigma = float(mode)
-
-            def rhs(
-                tt: float,
-                y: NDArray[np.float64],
-                sigma: float = sigma,
-                accel: Callable[..., float] = accel,
-            ) -> list[float]:
-                return [y[1], accel(tt, y[0], y[1], sigma)]
-
-            def stop(tt: float, y: NDArray[np.float64]) -> float:
-                return float(y[1])
-
-            stop.terminal = True  # type: ignore[attr-defined]
-            stop.direction = -sigma  # type: ignore[attr-defined]
-            sol = solve_ivp(
-                rhs, (tc, t1), [x, v], method=method, rtol=rtol, atol=atol, events=stop
-            )
-            if sol.status == 1 and sol.t_events[0].size:
-                tc = float(sol.t_events[0][0])
-                x = float(sol.y_events[0][0][0])
-                v = 0.0
-                f = holding(tc, x)
-                if abs(f) <= fs:
-                    mode = 0
-                else:
-                    mode = 1 if f > 0 else -1
-                ev_t.append(tc)
-                ev_k.append(mode)
-                if tc >= t1:
-                    break
-                continue
-            x, v = float(sol.y[0, -1]), float(sol.y[1, -1])
-            tc = t1
+        iv = _Interval(params, t0, float(r1[i]), (r1[i + 1] - r1[i]) / (t1 - t0), p0, ps)
+        x, v, mode = iv.advance(t1, x, v, mode, ev_t, ev_k, solver)
         xs.append(x)
         vs.append(v)
         st.append(mode == 0)
         md.append(mode)
-        acc.append(accel(t1, x, v, float(mode)) if mode else 0.0)
+        acc.append(iv.accel(t1, x, v, float(mode)) if mode else 0.0)
     return ReferenceResult(
         np.asarray(t, float),
         np.array(xs),
@@ -160,3 +80,81 @@ def simulate_reference(
         np.array(md, dtype=np.int8),
         np.array(acc),
     )
+
+
+@dataclass(frozen=True)
+class _Interval:
+    """One sample interval: the master ``u0 + s (t - t0)``, the push ``p0 + ps (t - t0)``."""
+
+    params: ClampParameters
+    t0: float
+    u0: float
+    s: float
+    p0: float
+    ps: float
+
+    def holding(self, tt: float, xx: float) -> float:
+        """What friction must hold while the slave rests at ``xx``."""
+        p = self.params
+        u = self.u0 + self.s * (tt - self.t0)
+        return p.stiffness * (u - xx) + p.damping * self.s + self.p0 + self.ps * (tt - self.t0)
+
+    def accel(self, tt: float, xx: float, vv: float, sigma: float) -> float:
+        """Newton's law of a slave slipping in direction ``sigma``: the right-hand side."""
+        p = self.params
+        u = self.u0 + self.s * (tt - self.t0)
+        push = self.p0 + self.ps * (tt - self.t0)
+        spring = p.stiffness * (u - xx) + p.damping * (self.s - vv)
+        return (spring + push - sigma * p.friction_force) / p.mass
+
+    def advance(
+        self,
+        t1: float,
+        x: float,
+        v: float,
+        mode: int,
+        ev_t: list[float],
+        ev_k: list[int],
+        solver: dict[str, Any],
+    ) -> tuple[float, float, int]:
+        """The state at ``t1``, every stick and slip on the way appended to the events."""
+        fs = self.params.static_friction
+        tc = self.t0
+        while tc < t1:
+            if mode == 0:
+                f0 = self.holding(tc, x)
+                if abs(f0) > fs:
+                    mode = 1 if f0 > 0 else -1
+                else:
+                    f1 = self.holding(t1, x)
+                    if abs(f1) <= fs:
+                        break
+                    target = fs if f1 > 0 else -fs
+                    tc = brentq(lambda tt, tg=target, xx=x: self.holding(tt, xx) - tg, tc, t1,
+                                xtol=1e-15, rtol=1e-15)  # fmt: skip
+                    mode = 1 if f1 > 0 else -1
+                v = 0.0
+                ev_t.append(tc)
+                ev_k.append(mode)
+                continue
+            sigma = float(mode)
+
+            def rhs(tt: float, y: NDArray[np.float64], sigma: float = sigma) -> list[float]:
+                return [y[1], self.accel(tt, y[0], y[1], sigma)]
+
+            def stop(tt: float, y: NDArray[np.float64]) -> float:
+                return float(y[1])
+
+            stop.terminal = True  # type: ignore[attr-defined]
+            stop.direction = -sigma  # type: ignore[attr-defined]
+            sol = solve_ivp(rhs, (tc, t1), [x, v], events=stop, **solver)
+            if not (sol.status == 1 and sol.t_events[0].size):
+                return float(sol.y[0, -1]), float(sol.y[1, -1]), mode
+            tc = float(sol.t_events[0][0])
+            x = float(sol.y_events[0][0][0])
+            v = 0.0
+            f = self.holding(tc, x)
+            mode = 0 if abs(f) <= fs else (1 if f > 0 else -1)
+            ev_t.append(tc)
+            ev_k.append(mode)
+        return x, v, mode

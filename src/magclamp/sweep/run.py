@@ -303,8 +303,6 @@ def run(
     entry point with
     ``if __name__ == "__main__":``.
     """
-    import xarray as xr
-
     if engine not in ENGINES:
         raise InputError(f"`engine` must be one of {', '.join(ENGINES)}; got {engine!r}.")
     if scheduler is not None and engine != "dask":
@@ -312,46 +310,13 @@ def run(
     nw = (os.cpu_count() or 1) if workers is None else int(workers)
     if nw < 1:
         raise InputError(f"`workers` must be >= 1; got {workers!r}.")
-    path = Path(out) if out is not None else None
+    path = _checked_output(out, resume)
     zarr_out = path is not None and path.suffix == ".zarr"
-    if path is not None and path.suffix not in (".zarr", ".nc"):
-        raise InputError(f"{path}: the result must be .zarr or .nc.")
-    if resume and not zarr_out:
-        raise InputError("resuming needs a .zarr result.")
-    if path is not None:
-        folder = path.parent if str(path.parent) else Path(".")
-        if not folder.is_dir():
-            raise InputError(f"{path}: folder {folder} does not exist.")
-        if not os.access(folder, os.W_OK | os.X_OK):
-            raise InputError(f"{path}: folder {folder} is not writable.")
-        if path.suffix == ".nc" and path.is_dir():
-            raise InputError(f"{path}: is a folder; name a .nc file.")
-        if path.suffix == ".nc" and path.exists() and not os.access(path, os.W_OK):
-            raise InputError(f"{path}: is read-only.")
     all_batches = batches(spec)
     ds = empty_dataset(spec)
-    chunks = _chunks(spec)
     if zarr_out:
         assert path is not None
-        if path.exists():
-            if not resume:
-                raise InputError(f"{path}: exists; resume it (`resume`) or choose another name.")
-            old = xr.open_zarr(path)
-            if old.attrs.get("spec_values") != spec.as_json():
-                raise InputError(f"{path}: holds the results of another spec; cannot resume.")
-            ds = old.load()
-            old.close()
-            # trust "done" only where its data are there: an interrupted write or a lost
-            # chunk file reads back as the fill value (NaN), and that case is run again
-            lost = np.zeros(ds["done"].shape, dtype=bool)
-            for m in spec.metrics:
-                vals = ds[m].values
-                if vals.dtype.kind == "f":
-                    lost |= np.isnan(vals)
-            ds["done"].values[lost] = False
-        else:
-            enc = {v: {"chunks": tuple(chunks[d] for d in ds[v].dims)} for v in ds.data_vars}
-            ds.to_zarr(path, mode="w", encoding=enc, compute=True, zarr_format=2)
+        ds = _open_store(spec, path, resume, ds)
     done = ds["done"].values
     todo = [b for b in all_batches if not done.ravel()[b.indices].all()]
     if todo:
@@ -395,6 +360,53 @@ def run(
     if path is not None and path.suffix == ".nc":
         _write_netcdf(ds, path)
     return SweepResult(ds)
+
+
+def _checked_output(out: Path | str | None, resume: bool) -> Path | None:
+    """The result's path, refused up front where it cannot be written."""
+    path = Path(out) if out is not None else None
+    if path is not None and path.suffix not in (".zarr", ".nc"):
+        raise InputError(f"{path}: the result must be .zarr or .nc.")
+    if resume and (path is None or path.suffix != ".zarr"):
+        raise InputError("resuming needs a .zarr result.")
+    if path is not None:
+        folder = path.parent if str(path.parent) else Path(".")
+        if not folder.is_dir():
+            raise InputError(f"{path}: folder {folder} does not exist.")
+        if not os.access(folder, os.W_OK | os.X_OK):
+            raise InputError(f"{path}: folder {folder} is not writable.")
+        if path.suffix == ".nc" and path.is_dir():
+            raise InputError(f"{path}: is a folder; name a .nc file.")
+        if path.suffix == ".nc" and path.exists() and not os.access(path, os.W_OK):
+            raise InputError(f"{path}: is read-only.")
+    return path
+
+
+def _open_store(spec: SweepSpec, path: Path, resume: bool, ds: Any) -> Any:
+    """A new zarr store of ``ds``'s layout, or the one to resume (its cases to redo unset)."""
+    import xarray as xr
+
+    if not path.exists():
+        chunks = _chunks(spec)
+        enc = {v: {"chunks": tuple(chunks[d] for d in ds[v].dims)} for v in ds.data_vars}
+        ds.to_zarr(path, mode="w", encoding=enc, compute=True, zarr_format=2)
+        return ds
+    if not resume:
+        raise InputError(f"{path}: exists; resume it (`resume`) or choose another name.")
+    old = xr.open_zarr(path)
+    if old.attrs.get("spec_values") != spec.as_json():
+        raise InputError(f"{path}: holds the results of another spec; cannot resume.")
+    ds = old.load()
+    old.close()
+    # trust "done" only where its data are there: an interrupted write or a lost chunk
+    # file reads back as the fill value (NaN), and that case is run again
+    lost = np.zeros(ds["done"].shape, dtype=bool)
+    for m in spec.metrics:
+        vals = ds[m].values
+        if vals.dtype.kind == "f":
+            lost |= np.isnan(vals)
+    ds["done"].values[lost] = False
+    return ds
 
 
 def _write_netcdf(ds: Any, path: Path) -> None:

@@ -157,155 +157,192 @@ def parse_gcode(text: str, *, source: str = "<string>", dialect: str = "linuxcnc
     """
     if dialect not in DIALECTS:
         raise InputError(f"`dialect` must be one of {', '.join(DIALECTS)}; got {dialect!r}.")
-    dwell_words = DIALECTS[dialect]
-    scale = 1e-3  # G21 (mm) by default
-    absolute = True
-    arc_absolute = False
-    motion: int | None = None
-    feed: float | None = None  # m/s
-    x = y = z = 0.0
-    moves: list[Move] = []
-    notes: list[str] = []
-    noted: set[str] = set()
-
-    def fail(n: int, what: str) -> InputError:
-        return InputError(f"{source}:{n}: {what}")
-
-    def note(n: int, key: str, what: str) -> None:
-        if key not in noted:
-            noted.add(key)
-            notes.append(f"line {n}: {key} ignored ({what})")
-
+    run = _Interpreter(source, dialect)
     for n, raw in enumerate(text.splitlines(), start=1):
-        line = _COMMENT.sub(" ", raw).split(";", 1)[0].strip()
-        if "(" in line or ")" in line:
-            raise fail(n, "unbalanced parenthesis in a comment")
-        for ch in ("#", "["):
-            if ch in line:
-                raise fail(n, _FEATURES[ch])
-        if dialect in _PROGRAM_NUMBERS and _PROGRAM_NUMBER.match(line):
-            note(n, "O", "the program number")
-            continue
-        if _OWORD.match(line):
-            raise fail(n, _FEATURES["O"])
-        if not line or line == "%":
-            continue
-        words: list[tuple[str, float]] = []
-        pos = 0
-        for m in _WORD.finditer(line):
-            if line[pos : m.start()].strip():
-                raise fail(n, f"cannot read {line[pos : m.start()].strip()!r}")
-            value = float(m.group(2))
-            if not math.isfinite(value):  # 400 digits: a float of infinity
-                raise fail(n, f"{m.group(1).upper()}{m.group(2)[:12]}...: not a finite number")
-            words.append((m.group(1).upper(), value))
-            pos = m.end()
-        if line[pos:].strip():
-            raise fail(n, f"cannot read {line[pos:].strip()!r}")
-        values: dict[str, float] = {}
-        new_motion: int | None = None
-        dwell = False
-        s_dwell = "S" in dwell_words and any(lt == "G" and _fmt("G", v) == "G4" for lt, v in words)
-        for letter, v in words:
-            if letter == "G":
-                code = _fmt("G", v)
-                if code in ("G0", "G1", "G2", "G3"):
-                    if new_motion is not None:
-                        raise fail(n, "two motion codes on one line")
-                    new_motion = int(v)
-                elif code == "G4":
-                    dwell = True
-                elif code == "G17":
-                    pass
-                elif code == "G20":
-                    scale = 25.4e-3
-                elif code == "G21":
-                    scale = 1e-3
-                elif code == "G90":
-                    absolute = True
-                elif code == "G91":
-                    absolute = False
-                elif code == "G90.1":
-                    arc_absolute = True
-                elif code == "G91.1":
-                    arc_absolute = False
-                elif code in _IGNORED_G:
-                    note(n, code, _IGNORED_G[code])
-                elif code in _REFUSED_G or (81 <= v <= 89):
-                    raise fail(n, _REFUSED_G.get(code, _REFUSED_G["G81"]))
-                else:
-                    raise fail(n, f"{code} is not supported")
-            elif letter == "M":
-                note(n, _fmt("M", v), "machine function")
-            elif letter in ("T", "H", "D") or (letter == "S" and not s_dwell):
-                note(n, letter, "spindle, tool and offset words")
-            elif letter == "N":
-                continue
-            elif letter in "XYZIJKRFP" or letter == "S":
-                if letter in values:
-                    raise fail(n, f"{letter} given twice")
-                values[letter] = v
-            elif letter in _FEATURES:
-                raise fail(n, _FEATURES[letter])
-            else:
-                raise fail(n, f"word {letter}{v:g} is not supported")
+        run.line(n, raw)
+    if not run.moves:
+        raise InputError(f"{source}: an empty program (no move).")
+    return Toolpath(tuple(run.moves), source, tuple(run.notes), dialect)
+
+
+class _Interpreter:
+    """The modal state of a G-code program, advanced one line at a time."""
+
+    def __init__(self, source: str, dialect: str) -> None:
+        self.source, self.dialect = source, dialect
+        self.dwell_words = DIALECTS[dialect]
+        self.scale = 1e-3  # G21 (mm) by default
+        self.absolute = True
+        self.arc_absolute = False
+        self.motion: int | None = None
+        self.feed: float | None = None  # m/s
+        self.x = self.y = self.z = 0.0
+        self.moves: list[Move] = []
+        self.notes: list[str] = []
+        self.noted: set[str] = set()
+
+    def fail(self, n: int, what: str) -> InputError:
+        return InputError(f"{self.source}:{n}: {what}")
+
+    def note(self, n: int, key: str, what: str) -> None:
+        if key not in self.noted:
+            self.noted.add(key)
+            self.notes.append(f"line {n}: {key} ignored ({what})")
+
+    def line(self, n: int, raw: str) -> None:
+        """Interpret line ``n``: its modal codes, a dwell or a move."""
+        words = self.words(n, raw)
+        if words is None:
+            return
+        values, new_motion, dwell = self.codes(n, words)
         if "F" in values:
             if not values["F"] > 0:
-                raise fail(n, f"a feed of {values['F']:g} is not > 0")
-            feed = values["F"] * scale / 60.0
+                raise self.fail(n, f"a feed of {values['F']:g} is not > 0")
+            self.feed = values["F"] * self.scale / 60.0
         if dwell:
-            given = [w for w in dwell_words if w in values]
-            if len(given) != 1 or values[given[0]] < 0:
-                words_s = " or ".join(
-                    f"{w} ({'seconds' if u == 1.0 else 'milliseconds'})"
-                    for w, u in dwell_words.items()
-                )
-                raise fail(n, f"G4 needs one of {words_s} >= 0 in the {dialect} dialect")
-            moves.append(Dwell((x, y), values[given[0]] * dwell_words[given[0]], n))
-            continue
+            self.dwell(n, values)
+            return
         if "P" in values:
-            raise fail(n, "P outside a G4 dwell is not supported")
+            raise self.fail(n, "P outside a G4 dwell is not supported")
         if "K" in values:
             if values["K"] != 0.0:
-                raise fail(
+                raise self.fail(
                     n,
                     f"K{values['K']:g}: an arc centre offset along Z is not supported on G17 "
                     "(XY) arcs; a zero K, as CAM posts emit, is accepted",
                 )
             values.pop("K")
         if new_motion is not None:
-            motion = new_motion
-        axes = [k for k in "XYZ" if k in values]
-        has_arc_words = any(k in values for k in "IJR")
-        if not axes and not has_arc_words:
-            continue  # modal settings only
-        if motion is None:
-            raise fail(n, "a move before any G0/G1/G2/G3")
+            self.motion = new_motion
+        if any(k in values for k in "XYZIJR"):  # else modal settings only
+            self.move(n, values)
 
+    def words(self, n: int, raw: str) -> list[tuple[str, float]] | None:
+        """The line's words (letter, value), comments removed; None for no words."""
+        line = _COMMENT.sub(" ", raw).split(";", 1)[0].strip()
+        if "(" in line or ")" in line:
+            raise self.fail(n, "unbalanced parenthesis in a comment")
+        for ch in ("#", "["):
+            if ch in line:
+                raise self.fail(n, _FEATURES[ch])
+        if self.dialect in _PROGRAM_NUMBERS and _PROGRAM_NUMBER.match(line):
+            self.note(n, "O", "the program number")
+            return None
+        if _OWORD.match(line):
+            raise self.fail(n, _FEATURES["O"])
+        if not line or line == "%":
+            return None
+        words: list[tuple[str, float]] = []
+        pos = 0
+        for m in _WORD.finditer(line):
+            if line[pos : m.start()].strip():
+                raise self.fail(n, f"cannot read {line[pos : m.start()].strip()!r}")
+            value = float(m.group(2))
+            if not math.isfinite(value):  # 400 digits: a float of infinity
+                raise self.fail(
+                    n, f"{m.group(1).upper()}{m.group(2)[:12]}...: not a finite number"
+                )
+            words.append((m.group(1).upper(), value))
+            pos = m.end()
+        if line[pos:].strip():
+            raise self.fail(n, f"cannot read {line[pos:].strip()!r}")
+        return words
+
+    def codes(
+        self, n: int, words: list[tuple[str, float]]
+    ) -> tuple[dict[str, float], int | None, bool]:
+        """Apply the line's G codes; its axis and parameter words, motion code, dwell."""
+        values: dict[str, float] = {}
+        new_motion: int | None = None
+        dwell = False
+        s_dwell = "S" in self.dwell_words and any(
+            lt == "G" and _fmt("G", v) == "G4" for lt, v in words
+        )
+        for letter, v in words:
+            if letter == "G":
+                code = _fmt("G", v)
+                if code in ("G0", "G1", "G2", "G3"):
+                    if new_motion is not None:
+                        raise self.fail(n, "two motion codes on one line")
+                    new_motion = int(v)
+                elif code == "G4":
+                    dwell = True
+                else:
+                    self.modal(n, code, v)
+            elif letter == "M":
+                self.note(n, _fmt("M", v), "machine function")
+            elif letter in ("T", "H", "D") or (letter == "S" and not s_dwell):
+                self.note(n, letter, "spindle, tool and offset words")
+            elif letter == "N":
+                continue
+            elif letter in "XYZIJKRFP" or letter == "S":
+                if letter in values:
+                    raise self.fail(n, f"{letter} given twice")
+                values[letter] = v
+            elif letter in _FEATURES:
+                raise self.fail(n, _FEATURES[letter])
+            else:
+                raise self.fail(n, f"word {letter}{v:g} is not supported")
+        return values, new_motion, dwell
+
+    def modal(self, n: int, code: str, v: float) -> None:
+        """A G code that sets a mode (units, distance modes), is ignored, or is refused."""
+        if code == "G17":
+            pass
+        elif code in ("G20", "G21"):
+            self.scale = 25.4e-3 if code == "G20" else 1e-3
+        elif code in ("G90", "G91"):
+            self.absolute = code == "G90"
+        elif code in ("G90.1", "G91.1"):
+            self.arc_absolute = code == "G90.1"
+        elif code in _IGNORED_G:
+            self.note(n, code, _IGNORED_G[code])
+        elif code in _REFUSED_G or (81 <= v <= 89):
+            raise self.fail(n, _REFUSED_G.get(code, _REFUSED_G["G81"]))
+        else:
+            raise self.fail(n, f"{code} is not supported")
+
+    def dwell(self, n: int, values: dict[str, float]) -> None:
+        """G4: the dwell's one word, in the dialect's unit."""
+        given = [w for w in self.dwell_words if w in values]
+        if len(given) != 1 or values[given[0]] < 0:
+            words_s = " or ".join(
+                f"{w} ({'seconds' if u == 1.0 else 'milliseconds'})"
+                for w, u in self.dwell_words.items()
+            )
+            raise self.fail(n, f"G4 needs one of {words_s} >= 0 in the {self.dialect} dialect")
+        self.moves.append(
+            Dwell((self.x, self.y), values[given[0]] * self.dwell_words[given[0]], n)
+        )
+
+    def move(self, n: int, values: dict[str, float]) -> None:
+        """A straight move or an arc from the current point, in the modal motion."""
+        motion, feed, x, y, z = self.motion, self.feed, self.x, self.y, self.z
+        if motion is None:
+            raise self.fail(n, "a move before any G0/G1/G2/G3")
         nx, ny, nz = (
-            _target(values, k, c, scale, absolute) for k, c in zip("XYZ", (x, y, z), strict=True)
+            _target(values, k, c, self.scale, self.absolute)
+            for k, c in zip("XYZ", (x, y, z), strict=True)
         )
         if motion in (0, 1):
-            if has_arc_words:
-                raise fail(n, "I, J or R on a straight move")
+            if any(k in values for k in "IJR"):
+                raise self.fail(n, "I, J or R on a straight move")
             f = None if motion == 0 else feed
             if motion == 1 and f is None:
-                raise fail(n, "G1 before any feed F")
+                raise self.fail(n, "G1 before any feed F")
             if (nx, ny) == (x, y):
                 if nz != z:
-                    moves.append(Dwell((x, y), 0.0, n, nz - z, f))
+                    self.moves.append(Dwell((x, y), 0.0, n, nz - z, f))
             else:
-                moves.append(Line((x, y), (nx, ny), f, n, nz - z))
+                self.moves.append(Line((x, y), (nx, ny), f, n, nz - z))
         else:
             if feed is None:
-                raise fail(n, f"G{motion} before any feed F")
-            moves.append(
-                _arc(motion, (x, y), (nx, ny), values, scale, arc_absolute, feed, n, nz - z, fail)
-            )
-        x, y, z = nx, ny, nz
-    if not moves:
-        raise InputError(f"{source}: an empty program (no move).")
-    return Toolpath(tuple(moves), source, tuple(notes), dialect)
+                raise self.fail(n, f"G{motion} before any feed F")
+            start, end = (x, y), (nx, ny)
+            sc, arc_abs = self.scale, self.arc_absolute
+            arc = _arc(motion, start, end, values, sc, arc_abs, feed, n, nz - z, self.fail)
+            self.moves.append(arc)
+        self.x, self.y, self.z = nx, ny, nz
 
 
 def _target(values: dict[str, float], k: str, cur: float, scale: float, absolute: bool) -> float:

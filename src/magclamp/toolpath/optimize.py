@@ -603,17 +603,9 @@ def optimize_feeds(
     program_time = plan(path, rapid=rapid, **law).duration  # type: ignore[arg-type]
     notes: list[str] = []
     old = {i: float(path.moves[i].feed) for i in feed_moves}  # type: ignore[arg-type]
-
-    def cannot(limit: str, why: str, sims: int = 0) -> OptimizeResult:
-        changes = tuple(
-            FeedChange(path.moves[i].line, i, old[i], old[i], limit) for i in feed_moves
-        )
-        return OptimizeResult(
-            path, None, changes, "cannot follow", tol, margin, None, None, None, cap,
-            program_time, None, None, None, {}, False, 0, sims, dead, (*notes, why), rapid,
-            target,
-        )  # fmt: skip
-
+    job = _Job(path, params, tol, margin, feed_moves, old, cap, program_time, dead, notes,
+               rapid, law, run, indexed, box)  # fmt: skip
+    cannot = job.cannot
     target = tol
     if tol <= dead:
         why = (
@@ -622,7 +614,7 @@ def optimize_feeds(
             "no feed gets under it."
         )
         if not best_effort:
-            return cannot("dead_band", why)
+            return cannot("dead_band", why, target=tol)
         notes.append(why)
         target = math.nan
     # the uniform feed: follow's search over the same family of programs
@@ -634,11 +626,12 @@ def optimize_feeds(
             f"({target / dead:.2g} x the dead band), the smallest the uniform feed holds."
         )
     if uniform_feed is None:
-        return cannot("tolerance", f"no uniform feed holds the tolerance: {u_note}", run.runs)
+        why = f"no uniform feed holds the tolerance: {u_note}"
+        return cannot("tolerance", why, run.runs, target=target)
     floor = floor_feed(uniform_feed)
     rapid_v = uniform_feed if rapid is None else rapid
     if floor <= 0:
-        return cannot("tolerance", "the uniform feed rounds to 0 mm/min.", run.runs)
+        return cannot("tolerance", "the uniform feed rounds to 0 mm/min.", run.runs, target=target)
     window = WINDOW_PERIODS * max(natural_period(p) for _, p in box)
     search = _Ascent(run, indexed, feed_moves, target, window, rapid_v, progress)
     feeds, limit, converged = search(floor, floor_feed(cap))
@@ -648,51 +641,103 @@ def optimize_feeds(
             f"the search stopped after {MAX_ITERATIONS} whole-program runs; the feeds are the "
             "last ones verified."
         )
-    # a feed above the speed its move reaches (the acceleration limit binds first) would let
-    # a machine that accelerates harder than the time law run faster than was verified
-    capped = _reached(indexed, feeds, limit, floor, rapid_v, law)
-    candidates = (capped, (feeds, limit))
-    feeds, limit, ver, per_corner, ok = _verified(path, indexed, params, run, candidates,
-                                                  rapid_v, target, law)  # fmt: skip
-    worst = int(np.argmax(per_corner))
-    optimised = _with_feeds(path, feeds)
-    if converged and not ok:
-        notes.append("the verification run disagrees with the search's last run.")
-    uniform = follow(
-        _with_feeds(path, dict.fromkeys(feed_moves, uniform_feed)), params, rapid=rapid_v,
-        tolerance=target, **law,  # type: ignore[arg-type]
-    )  # fmt: skip
-    sims = run.runs + run.follows + 1
-    changes = tuple(
-        FeedChange(path.moves[i].line, i, old[i], feeds[i], limit[i]) for i in feed_moves
-    )
-    if not (converged and ok) and not best_effort:
-        return replace(cannot("tolerance", "the search did not reach a verified program.",
-                              sims), feeds=changes, iterations=it)  # fmt: skip
-    return OptimizeResult(
-        path=path,
-        optimised=optimised,
-        feeds=changes,
-        verdict="follows" if converged and ok else "cannot follow",
-        tolerance=tol,
-        margin=margin,
-        verification=ver,
-        uniform=uniform,
-        uniform_feed=uniform_feed,
-        max_feed=cap,
-        program_cycle_time=program_time,
-        uniform_cycle_time=uniform.trajectory.duration,
-        cycle_time=ver.trajectory.duration,
-        worst_error=float(per_corner[worst]),
-        worst_corner=dict(box[worst][0]),
-        converged=converged and ok,
-        iterations=it,
-        simulations=sims,
-        static_dead_band=dead,
-        notes=(*notes, f"uniform feed: {u_note}"),
-        rapid=rapid_v,
-        target=target,
-    )
+    return job.verified(feeds, limit, converged, it, uniform_feed, rapid_v, target, u_note,
+                        floor, best_effort)  # fmt: skip
+
+
+@dataclass
+class _Job:
+    """One optimisation's fixed inputs: what its refusal and its verified result need."""
+
+    path: Toolpath
+    params: Params
+    tol: float
+    margin: float
+    feed_moves: list[int]
+    old: dict[int, float]
+    cap: float
+    program_time: float
+    dead: float
+    notes: list[str]
+    rapid: float | None
+    law: dict[str, Any]
+    run: _Runner
+    indexed: Any
+    box: Any
+
+    def cannot(self, limit: str, why: str, sims: int = 0, *, target: float) -> OptimizeResult:
+        """The program as written, refused: no feed holds the tolerance."""
+        changes = tuple(
+            FeedChange(self.path.moves[i].line, i, self.old[i], self.old[i], limit)
+            for i in self.feed_moves
+        )
+        return OptimizeResult(
+            self.path, None, changes, "cannot follow", self.tol, self.margin, None, None, None,
+            self.cap, self.program_time, None, None, None, {}, False, 0, sims, self.dead,
+            (*self.notes, why), self.rapid, target,
+        )  # fmt: skip
+
+    def verified(
+        self,
+        feeds: dict[int, float],
+        limit: dict[int, str],
+        converged: bool,
+        it: int,
+        uniform_feed: float,
+        rapid_v: float,
+        target: float,
+        u_note: str,
+        floor: float,
+        best_effort: bool,
+    ) -> OptimizeResult:
+        """The search's feeds verified by whole-program runs, beside the uniform program."""
+        path, law, run = self.path, self.law, self.run
+        # a feed above the speed its move reaches (the acceleration limit binds first) would
+        # let a machine that accelerates harder than the time law run faster than verified
+        capped = _reached(self.indexed, feeds, limit, floor, rapid_v, law)
+        feeds, limit, ver, per_corner, ok = _verified(
+            path, self.indexed, self.params, run, (capped, (feeds, limit)), rapid_v, target, law
+        )
+        worst = int(np.argmax(per_corner))
+        if converged and not ok:
+            self.notes.append("the verification run disagrees with the search's last run.")
+        uniform = follow(
+            _with_feeds(path, dict.fromkeys(self.feed_moves, uniform_feed)), self.params,
+            rapid=rapid_v, tolerance=target, **law,
+        )  # fmt: skip
+        sims = run.runs + run.follows + 1
+        changes = tuple(
+            FeedChange(path.moves[i].line, i, self.old[i], feeds[i], limit[i])
+            for i in self.feed_moves
+        )
+        if not (converged and ok) and not best_effort:
+            why = "the search did not reach a verified program."
+            refused = self.cannot("tolerance", why, sims, target=target)
+            return replace(refused, feeds=changes, iterations=it)
+        return OptimizeResult(
+            path=path,
+            optimised=_with_feeds(path, feeds),
+            feeds=changes,
+            verdict="follows" if converged and ok else "cannot follow",
+            tolerance=self.tol,
+            margin=self.margin,
+            verification=ver,
+            uniform=uniform,
+            uniform_feed=uniform_feed,
+            max_feed=self.cap,
+            program_cycle_time=self.program_time,
+            uniform_cycle_time=uniform.trajectory.duration,
+            cycle_time=ver.trajectory.duration,
+            worst_error=float(per_corner[worst]),
+            worst_corner=dict(self.box[worst][0]),
+            converged=converged and ok,
+            iterations=it,
+            simulations=sims,
+            static_dead_band=self.dead,
+            notes=(*self.notes, f"uniform feed: {u_note}"),
+            rapid=rapid_v,
+            target=target,
+        )
 
 
 def _checked(
