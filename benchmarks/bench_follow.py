@@ -9,20 +9,10 @@ cost less than the simulation. Issue 20's: the max-feed search for a tolerance w
 
 from __future__ import annotations
 
-import time
-
 from magclamp.planar import PlanarParameters, simulate_planar
 from magclamp.toolpath import follow, parse_gcode, plan
 from magclamp.toolpath.pockets import pocket, rectangle
-
-
-def best(fn, repeat=3):
-    out, times = None, []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return min(times), out
+from timing import best
 
 
 def main() -> None:

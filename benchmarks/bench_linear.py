@@ -6,23 +6,12 @@ of 3 after a warm-up; the answers must agree to 1e-9 relative. Prints the ratios
 
 from __future__ import annotations
 
-import time
-
 import control
 import numpy as np
 import scipy.signal
 
 from magclamp import ClampParameters, simulate
-
-
-def best(fn, repeat=3):
-    fn()
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return min(times), out
+from timing import best
 
 
 def main() -> None:

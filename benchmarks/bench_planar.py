@@ -12,12 +12,12 @@ contender best of 3 in one process.
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 
 from magclamp import ClampParameters, simulate
 from magclamp.planar import PlanarParameters, simulate_planar, simulate_planar_batch
+from timing import best
 
 REPEAT = 3
 CLAMP = ClampParameters(0.67, 14967.0, 0.909, 11.3, static_friction_force=13.0)
@@ -27,16 +27,6 @@ CONTACTS = {
     "pads": {"pads": tuple((0.05 * math.cos(a), 0.05 * math.sin(a)) for a in (0, 2.1, 4.2))},
     "ellipsoid": {},
 }
-
-
-def best(fn, repeat=REPEAT):
-    out = None
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return min(times), out
 
 
 def params(contact: str) -> PlanarParameters:

@@ -19,21 +19,15 @@ from __future__ import annotations
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 from magclamp.sweep import parse_spec, run
 
-SPEC = """
-[clamp]
-mass = "0.67kg"
-stiffness = "14967N/m"
-damping = 0.909
-friction_force = "11.3N"
-[motion]
-kind = "sine"
-amplitude = "2mm"
-duration = "2s"
-fs = "10kHz"
-[sweep]
+#: The example spec (examples/sweep.toml), its grid widened to 40 x 50 in batches of 64.
+EXAMPLE = (Path(__file__).resolve().parents[1] / "examples" / "sweep.toml").read_text()
+SPEC = (
+    EXAMPLE.split("[sweep]")[0]
+    + """[sweep]
 frequency = { start = "1Hz", stop = "40Hz", num = 40 }
 friction_force = { start = "2N", stop = "14N", num = 50 }
 [output]
@@ -41,6 +35,7 @@ metrics = ["max_error", "stick_fraction", "amplitude_ratio"]
 [run]
 batch = 64
 """
+)
 
 
 REPEAT = 3

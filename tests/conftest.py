@@ -13,23 +13,46 @@ def clamp() -> ClampParameters:
     return ClampParameters(mass=0.67, stiffness=14967.0, damping=0.9, friction_force=11.3)
 
 
+def _once_per_run(tmp_path_factory, name, make):
+    """``make()`` once per test run, the workers of pytest-xdist sharing its answer.
+
+    The workers of one run share the parent of their base temp folders; a lock lets the
+    first make ``name`` and the others wait for it. ``make`` writes what it makes into the
+    folder it is given and returns a JSON-ready or picklable value, stored beside it.
+    """
+    import fcntl
+    import os
+    import pickle
+
+    base = tmp_path_factory.getbasetemp()
+    root = base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base
+    folder, done = root / f"shared-{name}", root / f"shared-{name}.pickle"
+    with open(root / f"shared-{name}.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if not done.exists():
+            value = make(folder)
+            part = done.with_suffix(".part")
+            part.write_bytes(pickle.dumps(value))
+            part.replace(done)
+    return folder, pickle.loads(done.read_bytes())
+
+
+@pytest.fixture(scope="session")
+def once_per_run(tmp_path_factory):
+    """``once_per_run(name, make)``: :func:`_once_per_run` for the fixtures of a module."""
+    return lambda name, make: _once_per_run(tmp_path_factory, name, make)[1]
+
+
 @pytest.fixture(scope="session")
 def demo_folder(tmp_path_factory):
     """``magclamp demo`` run once per test run (30 s), shared by the workers of pytest-xdist.
 
-    Returns the folder and the command's exit status. The workers of one run share the
-    parent of their base temp folders; a lock lets the first build it and the others wait.
+    Returns the folder and the command's exit status.
     """
-    import fcntl
-    import os
 
-    base = tmp_path_factory.getbasetemp()
-    root = base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base
-    out, status = root / "shared-demo", root / "shared-demo.status"
-    with open(root / "shared-demo.lock", "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        if not status.exists():
-            from magclamp.cli import main
+    def build(out):
+        from magclamp.cli import main
 
-            status.write_text(str(main(["demo", "--out", str(out), "--quiet"])))
-    return out, int(status.read_text())
+        return main(["demo", "--out", str(out), "--quiet"])
+
+    return _once_per_run(tmp_path_factory, "demo", build)

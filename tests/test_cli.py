@@ -35,18 +35,12 @@ def test_steady_state_json_keys_and_reference_value(capsys):
     )
     assert code == 0 and err == ""
     d = json.loads(out)
-    for key in (
-        "regime",
-        "amplitude_exact",
-        "amplitude_equivalent",
-        "amplitude_paper_formula",
-        "amplitude_simulated",
-        "omega_n",
-        "zeta",
-        "breakaway_amplitude",
-        "dead_band",
-    ):
-        assert key in d
+    # the command's JSON is the library's as_dict for the same clamp (its keys are checked
+    # in test_steady.py), number for number
+    from magclamp import ClampParameters, steady_state
+
+    lib = steady_state(ClampParameters(0.67, 14967.0, 0.9, 11.3), 2e-3, 20.0).as_dict()
+    assert set(d) == set(lib) and d["amplitude_exact"] == pytest.approx(lib["amplitude_exact"])
     assert d["regime"] == "continuous"
     assert d["amplitude_exact"] == pytest.approx(6.0770e-3, abs=5e-8)  # physics notes
 
@@ -241,41 +235,12 @@ def test_console_script_and_debug():
     exe = [sys.executable, "-m", "magclamp.cli"]
     ok = subprocess.run([*exe, "--version"], capture_output=True, text=True)
     assert ok.returncode == 0 and "magclamp" in ok.stdout
-    bad = subprocess.run(
-        [
-            *exe,
-            "steady-state",
-            "--mass",
-            "0",
-            "--stiffness",
-            "1",
-            "--damping",
-            "0",
-            "--amplitude",
-            "1",
-            "--frequency",
-            "1",
-        ],
-        capture_output=True,
-        text=True,
-    )
+    args = ["steady-state", "--mass", "0", "--stiffness", "1", "--damping", "0",
+            "--amplitude", "1", "--frequency", "1"]  # fmt: skip
+    bad = subprocess.run([*exe, *args], capture_output=True, text=True)
     assert bad.returncode == 2 and "Traceback" not in bad.stderr
     dbg = subprocess.run(
-        [
-            *exe,
-            "steady-state",
-            "--mass",
-            "0",
-            "--stiffness",
-            "1",
-            "--damping",
-            "0",
-            "--amplitude",
-            "1",
-            "--frequency",
-            "1",
-            "--debug",
-        ],
+        [*exe, *args, "--debug"],
         capture_output=True,
         text=True,
     )
@@ -363,20 +328,14 @@ def test_synth_then_identify(tmp_path, capsys):
     )
     assert code == 0, err
     d = json.loads(out)
-    for key in (
-        "omega_n",
-        "omega_d",
-        "zeta",
-        "stiffness",
-        "damping",
-        "friction_force",
-        "decay",
-        "method",
-        "hits",
-        "confidence_intervals",
-        "warnings",
-    ):
-        assert key in d
+    # the command's JSON is the library's answer on the same file, key for key
+    from magclamp.identification import identify
+    from magclamp.recordings import read_recording
+
+    lib = identify(read_recording(path), 0.67, channel="slave", hammer="hammer",
+                   sensitivity=10e-3 / 9.80665, hammer_sensitivity=0.23e-3)  # fmt: skip
+    assert set(d) == set(lib.as_dict())
+    assert d["stiffness"] == pytest.approx(lib.stiffness, rel=1e-9)  # 10 mV/g, either way
     assert d["stiffness"] == pytest.approx(14967.0, rel=3e-3)  # the synthesised clamp
     assert png.read_bytes()[:4] == b"\x89PNG"
     # a folder: one row per file

@@ -21,7 +21,7 @@ matplotlib.use("Agg")
 from magclamp import ClampParameters, simulate, simulate_batch, steady_state
 from magclamp.planar import PlanarParameters, simulate_planar, simulate_planar_batch
 from magclamp.results import Result, Summary
-from magclamp.sweep import parse_spec
+from magclamp.sweep import read_spec
 from magclamp.sweep import run as sweep_run
 from magclamp.toolpath import follow, optimize_feeds, parse_gcode
 
@@ -47,38 +47,24 @@ def _validation():
                     sensitivity=h.sensitivity)  # fmt: skip
 
 
-SWEEP = """
-[clamp]
-mass = "0.67kg"
-stiffness = "14967N/m"
-damping = 0.909
-friction_force = "11.3N"
-[motion]
-kind = "sine"
-amplitude = "2mm"
-frequency = "5Hz"
-duration = "0.2s"
-fs = "5kHz"
-[sweep]
-frequency = ["2Hz", "5Hz"]
-friction_force = ["2N", "8N", "12N"]
-"""
+#: The example sweep (24 cases of the paper's clamp): what a user runs first.
+SWEEP = Path(__file__).resolve().parents[1] / "examples" / "sweep.toml"
 
+#: The smallest search: two designs of the pad's friction, on a slot, one panel.
 DESIGN = """
 [program]
 path = "slot.nc"
-feed = "3m/min"
-tolerance = "2mm"
+feed = "2m/min"
+tolerance = "2.5mm"
 [panels]
-min = "2.54mm"
-max = "2.54mm"
+min = "3mm"
+max = "3mm"
 [free]
-diameter = ["10mm", "14mm"]
-friction_coefficient = 0.1
+friction_coefficient = [0.05, 0.2]
 [search]
 population = 2
 generations = 0
-seed = 2
+seed = 3
 """
 
 
@@ -105,7 +91,7 @@ def results(tmp_path_factory):
         "ValidationResult": _validation(),
         "BatchResult": simulate_batch([CLAMP, CLAMP.with_(friction_force=5.0)], t, r1),
         "PlanarBatchResult": simulate_planar_batch(pp, t, [np.column_stack([r1, 0 * r1])] * 2),
-        "SweepResult": sweep_run(parse_spec(SWEEP), engine="serial", progress=False),
+        "SweepResult": sweep_run(read_spec(SWEEP), engine="serial", progress=False),
         "DesignResult": _design(tmp_path_factory.mktemp("design")),
     }
 

@@ -17,12 +17,16 @@ from magclamp.validation import validate
 
 
 @pytest.fixture(scope="module", params=[5.04e-3, 7.55e-3], ids=["5.04mm", "7.55mm"])
-def hand(request):
+def hand(request, once_per_run):
     # the slave moved by the independent solve_ivp integrator (slave/reference.py), not
     # by the kernel that validate() scores: evidence that does not come from the code it
-    # checks (the two agree to 1e-14 of the acceleration on these recordings anyway)
+    # checks (the two agree to 1e-14 of the acceleration on these recordings anyway);
+    # 15 s of solve_ivp each, made once per run for both workers
     p = paper_gap_parameters(request.param).params
-    return p, synth_hand(p, seed=3, integrator="reference")
+    test = once_per_run(
+        f"hand-{request.param}", lambda _: synth_hand(p, seed=3, integrator="reference")
+    )
+    return p, test
 
 
 def test_stick_slip_model_explains_the_recording(hand):

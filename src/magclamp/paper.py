@@ -260,6 +260,24 @@ def table1_rows(s: dict[str, Any]) -> list[list[float]]:
     return [[r["gap"] * 1e3, *(r[k] for k in keys)] for r in s["table1"]]
 
 
+def table2_rows(s: dict[str, Any], *, sources: bool = False) -> list[list[Any]]:
+    """Table 2 with the stiffness used at each gap and the breakaway amplitude (mm).
+
+    Parameters
+    ----------
+    s : dict
+        ``summary()``.
+    sources : bool
+        End each row with where its stiffness comes from.
+    """
+    return [
+        [r["plate_thickness"] * 1e3, r["gap"] * 1e3, r["axial_force"], r["friction_force"],
+         r["friction_recomputed"], r["stiffness"], r["breakaway_amplitude"] * 1e3,
+         *([r["stiffness_source"]] if sources else [])]
+        for r in s["table2"]
+    ]  # fmt: skip
+
+
 def summary() -> dict[str, Any]:
     """The paper's data and derived values as a JSON-ready dict in SI (``magclamp paper``)."""
     return {

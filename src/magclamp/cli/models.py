@@ -190,7 +190,7 @@ def cmd_simulate(a: argparse.Namespace) -> str:
 
 def cmd_paper(a: argparse.Namespace) -> str:
     """Run ``magclamp paper``."""
-    from ..paper import summary, table1_rows
+    from ..paper import summary, table1_rows, table2_rows
 
     s = summary()
     if a.json:
@@ -208,18 +208,7 @@ def cmd_paper(a: argparse.Namespace) -> str:
     t2 = grid_table(
         "Table 2: friction at different plate thickness (F_k = 0.17 F_z)",
         ["plate mm", "gap mm", "F_z N", "F_k N", "0.17 F_z", "K used N/m", "breakaway mm"],
-        [
-            [
-                r["plate_thickness"] * 1e3,
-                r["gap"] * 1e3,
-                r["axial_force"],
-                r["friction_force"],
-                r["friction_recomputed"],
-                r["stiffness"],
-                r["breakaway_amplitude"] * 1e3,
-            ]
-            for r in s["table2"]
-        ],
+        table2_rows(s),
     )
     e14 = s["eq14"]
     eq14 = (

@@ -143,19 +143,7 @@ def _add_tables(rep: Report, s: dict[str, Any]) -> None:
             "breakaway (mm)",
             "stiffness from",
         ],
-        [
-            [
-                r["plate_thickness"] * 1e3,
-                r["gap"] * 1e3,
-                r["axial_force"],
-                r["friction_force"],
-                r["friction_recomputed"],
-                r["stiffness"],
-                r["breakaway_amplitude"] * 1e3,
-                r["stiffness_source"],
-            ]
-            for r in s["table2"]
-        ],
+        paper.table2_rows(s, sources=True),
     )
 
 
