@@ -9,7 +9,6 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._grid_kernels import scan_grid
 from ._validation import check_scalar
 from .errors import InputError
 
@@ -60,6 +59,8 @@ def check_time(
         raise InputError(
             f"`t` and `{name}` must have the same length; got {ta.size} and {ra.size}."
         )
+    from ._grid_kernels import scan_grid  # numba, loaded by the first check, not on import
+
     bad_t, bad_u, bad_inc, dev = scan_grid(ta, ra)
     if bad_t >= 0:
         raise InputError(f"`t` must be finite; sample {bad_t} is {ta[bad_t]!r}.")

@@ -72,23 +72,18 @@ def _advance(
 
 @numba.njit(cache=True)
 def linear_kernel(
-    t: np.ndarray,
-    u: np.ndarray,
-    mass: float,
-    stiffness: float,
-    c_rel: float,
-    c_abs: float,
-    x0: float,
-    v0: float,
-    dt: float,
-    x_out: np.ndarray,
-    v_out: np.ndarray,
+    t: np.ndarray, u: np.ndarray, prm: np.ndarray, state: np.ndarray, dt: float, out: tuple
 ) -> None:
     """Exact response of the linear base-excited oscillator to piecewise-linear ``u``.
 
-    ``dt > 0`` declares the grid uniform (its steps differ from ``dt`` only by rounding
-    of the times) and uses ``dt`` for every step; ``dt = 0`` uses each step as given.
+    ``prm`` is ``(m, K, C_rel, C_abs)``, ``state`` the initial ``(x0, v0)``, ``out`` the
+    arrays ``(x, v)`` it fills. ``dt > 0`` declares the grid uniform (its steps differ
+    from ``dt`` only by rounding of the times) and uses ``dt`` for every step; ``dt = 0``
+    uses each step as given.
     """
+    mass, stiffness, c_rel, c_abs = prm[0], prm[1], prm[2], prm[3]
+    x0, v0 = state[0], state[1]
+    x_out, v_out = out
     n = t.shape[0]
     wn = math.sqrt(stiffness / mass)
     zeta = (c_rel + c_abs) / (2.0 * math.sqrt(stiffness * mass))
@@ -187,20 +182,11 @@ def coulomb_kernel(
     u: np.ndarray,
     f_ext: np.ndarray,
     has_force: bool,
-    mass: float,
-    stiffness: float,
-    damping: float,
-    f_kinetic: float,
-    f_static: float,
-    x0: float,
-    v0: float,
+    prm: np.ndarray,
+    state: np.ndarray,
     dt: float,
-    x_out: np.ndarray,
-    v_out: np.ndarray,
-    stuck_out: np.ndarray,
-    ev_t: np.ndarray,
-    ev_kind: np.ndarray,
-    ev_x: np.ndarray,
+    out: tuple,
+    events: tuple,
 ) -> int:
     """Exact stick-slip response; returns the number of events (may exceed capacity).
 
@@ -213,7 +199,15 @@ def coulomb_kernel(
     linear between samples like ``u``, read only when ``has_force``; with ``u`` and
     ``F`` linear in an interval the particular solution is ``u + (F - sigma F_k)/K -
     C F'/K^2``.
+
+    ``prm`` is ``(m, K, C, F_k, F_s)`` (a row of :func:`coulomb_batch`'s), ``state`` the
+    initial ``(x0, v0)``, ``out`` the arrays ``(x, v, stuck)`` it fills and ``events``
+    ``(time, kind, x)`` the event store (its capacity their length).
     """
+    mass, stiffness, damping, f_kinetic, f_static = prm[0], prm[1], prm[2], prm[3], prm[4]
+    x0, v0 = state[0], state[1]
+    x_out, v_out, stuck_out = out
+    ev_t, ev_kind, ev_x = events
     n = t.shape[0]
     cap = ev_t.shape[0]
     wn = math.sqrt(stiffness / mass)
@@ -387,22 +381,6 @@ def coulomb_batch(
     f_ext = np.zeros(1)
     for i in numba.prange(prm.shape[0]):
         n_events[i] = coulomb_kernel(
-            t,
-            u[i],
-            f_ext,
-            False,
-            prm[i, 0],
-            prm[i, 1],
-            prm[i, 2],
-            prm[i, 3],
-            prm[i, 4],
-            init[i, 0],
-            init[i, 1],
-            dt,
-            x_out[i],
-            v_out[i],
-            stuck_out[i],
-            ev_t,
-            ev_k,
-            ev_t,
-        )
+            t, u[i], f_ext, False, prm[i], init[i], dt, (x_out[i], v_out[i], stuck_out[i]),
+            (ev_t, ev_k, ev_t),
+        )  # fmt: skip

@@ -259,7 +259,8 @@ def _run_linear(
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     x = np.empty_like(t)
     v = np.empty_like(t)
-    _kernels.linear_kernel(t, r1, params.mass, params.stiffness, c_rel, c_abs, x0, v0, dt, x, v)
+    prm = np.array([params.mass, params.stiffness, c_rel, c_abs])
+    _kernels.linear_kernel(t, r1, prm, np.array([x0, v0]), dt, (x, v))
     return x, v
 
 
@@ -300,30 +301,16 @@ def _run_coulomb(
     x = np.empty_like(t)
     v = np.empty_like(t)
     st = np.empty(t.size, dtype=np.bool_)
+    prm = np.array([params.mass, params.stiffness, params.damping, params.friction_force,
+                    params.static_friction])  # fmt: skip
+    state = np.array([x0, v0])
     cap = 2 * t.size + 16
     while True:
         ev_t = np.empty(cap)
         ev_k = np.empty(cap, dtype=np.int8)
         ev_x = np.empty(cap)
         n = _kernels.coulomb_kernel(
-            t,
-            r1,
-            force,
-            f_ext is not None,
-            params.mass,
-            params.stiffness,
-            params.damping,
-            params.friction_force,
-            params.static_friction,
-            x0,
-            v0,
-            dt,
-            x,
-            v,
-            st,
-            ev_t,
-            ev_k,
-            ev_x,
+            t, r1, force, f_ext is not None, prm, state, dt, (x, v, st), (ev_t, ev_k, ev_x)
         )
         if n < 0:
             raise InputError(
