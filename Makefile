@@ -28,7 +28,9 @@ test: $(STAMP)
 	$(BIN)/mypy
 	@# both cores for the suite; the tests that start worker processes or Dask clusters
 	@# run after it in the main process (a worker of pytest-xdist is multi-threaded)
-	$(BIN)/python -m pytest -n 2 -m "not serial" src tests
+	@# worksteal: an idle worker takes tests queued on the other (the compile-heavy
+	@# first planar runs made one worker finish long after the other: 4:32 against 5:04)
+	$(BIN)/python -m pytest -n 2 --dist worksteal -m "not serial" src tests
 	$(BIN)/python -m pytest -m serial tests
 
 docs: $(STAMP)
