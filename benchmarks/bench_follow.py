@@ -56,7 +56,7 @@ def main() -> None:
         t_tol, rt = best(lambda: follow(prog, params, acceleration=2.0, tolerance=1.2e-3))
     finally:
         follow_mod._simulate = inner
-    n_sims = len(calls) // 3
+    n_sims = len(calls) // 4  # the warm-up call and the three timed ones
     print(
         f"  follow --tolerance 1.2mm    {t_tol * 1e3:8.2f} ms = {t_tol / t_all:.2f}x one follow "
         f"(goal ~10x), {n_sims} simulations; max feed "

@@ -129,7 +129,7 @@ def _wrench(P, qx, qy, qt, px, py, pt, pairs, tabs):
     return fx, fy, mz, -fx, -fy, -mz, 1.0, u
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _applied(P, master, qx, qy, qt, x, pairs, tabs, pull):
     """The wrench on the slave but friction, the master's magnet wrench, two scales.
 
