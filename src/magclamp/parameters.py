@@ -4,15 +4,48 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING
 
 from ._validation import check_scalar
 from .errors import ParameterError
 
-__all__ = ["ClampParameters"]
+__all__ = ["ClampParameters", "DeadBands"]
+
+
+class DeadBands:
+    """The two dead bands of a slave with friction, 1-D or planar (one definition).
+
+    The class that mixes it in has ``friction_force``, ``static_friction`` and
+    ``stiffness`` (N, N, N/m).
+    """
+
+    if TYPE_CHECKING:
+        friction_force: float
+        stiffness: float
+
+        @property
+        def static_friction(self) -> float: ...  # noqa: D102
+
+    @property
+    def dead_band(self) -> float:
+        """``F_k / K`` (``mu_k N / K`` in the plane) in m: the lag of quasi-static sliding.
+
+        See the :ref:`glossary <dead-band>`.
+        """
+        return self.friction_force / self.stiffness
+
+    @property
+    def static_dead_band(self) -> float:
+        """``F_s / K`` (``mu_s N / K``) in m: the offset static friction holds.
+
+        A slave at rest may stay anywhere within it, so no tolerance below it can be met
+        (:ref:`glossary <dead-band>`).
+        """
+        return self.static_friction / self.stiffness
 
 
 @dataclass(frozen=True)
-class ClampParameters:
+class ClampParameters(DeadBands):
     """Lumped parameters of the slave module, in SI units.
 
     The slave (mass ``m``) is tied to the master by the lateral magnetic spring ``K``
@@ -106,19 +139,6 @@ class ClampParameters:
     def omega_d(self) -> float:
         """Damped natural frequency ``omega_n sqrt(1 - zeta^2)`` in rad/s (0 if overdamped)."""
         return self.omega_n * math.sqrt(max(0.0, 1.0 - self.zeta**2))
-
-    @property
-    def dead_band(self) -> float:
-        """``F_k / K`` in m: the lag of quasi-static sliding (:ref:`glossary <dead-band>`)."""
-        return self.friction_force / self.stiffness
-
-    @property
-    def static_dead_band(self) -> float:
-        """``F_s / K`` in m: the offset static friction holds (:ref:`glossary <dead-band>`).
-
-        A slave at rest may stay anywhere within it, so no tolerance below it can be met.
-        """
-        return self.static_friction / self.stiffness
 
     @property
     def breakaway_amplitude(self) -> float:

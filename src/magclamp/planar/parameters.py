@@ -12,7 +12,7 @@ from numpy.typing import ArrayLike, NDArray
 from .. import paper
 from .._validation import check_scalar
 from ..errors import ParameterError
-from ..parameters import ClampParameters
+from ..parameters import ClampParameters, DeadBands
 
 #: Where the pad's normal load comes from when none is given.
 _RESTING = "the slave resting on a horizontal panel, m g"
@@ -29,7 +29,7 @@ CONTACTS: tuple[str, ...] = ("disc", "annulus", "pads", "ellipsoid")
 
 
 @dataclass(frozen=True)
-class PlanarParameters:
+class PlanarParameters(DeadBands):
     """The planar slave (x, y, theta about the cutter axis), SI units.
 
     Parameters
@@ -369,19 +369,6 @@ class PlanarParameters:
             "pads": self.pads,
             "pad_shares": self.pad_shares,
         }
-
-    @property
-    def dead_band(self) -> float:
-        """``mu_k N / K`` in m: the lag of quasi-static sliding (:ref:`glossary <dead-band>`)."""
-        return self.friction_force / self.stiffness
-
-    @property
-    def static_dead_band(self) -> float:
-        """``mu_s N / K`` in m: the offset static friction holds (:ref:`glossary <dead-band>`).
-
-        A slave at rest may stay anywhere within it, so no tolerance below it can be met.
-        """
-        return self.static_friction / self.stiffness
 
     @classmethod
     def from_clamp(
