@@ -7,8 +7,8 @@ import json
 import numpy as np
 import pytest
 
-# its engines start worker processes and Dask clusters: in the main pytest process
-pytestmark = pytest.mark.serial
+# the tests whose engines start worker processes or Dask clusters are marked serial (they
+# run in the main pytest process); the serial engine's run in the xdist workers
 
 xr = pytest.importorskip("xarray")
 
@@ -63,12 +63,14 @@ def test_dimensions_coordinates_and_attributes(serial):
     assert bool(serial["done"].all())
 
 
+@pytest.mark.serial  # starts worker processes or a Dask cluster
 @pytest.mark.parametrize("engine", ["processes", "dask"])
 def test_every_engine_gives_the_same_dataset(engine, serial):
     ds = run(parse_spec(SPEC), engine=engine, workers=2, progress=False)
     assert same(ds, serial) and ds.attrs == serial.attrs
 
 
+@pytest.mark.serial  # starts worker processes or a Dask cluster
 def test_dask_tasks_of_several_batches_give_the_same_dataset(serial):
     # one case a batch: 12 batches, three a task for 1 worker (sweep.run._groups), each
     # written back to its own region
@@ -111,6 +113,7 @@ def test_steady_kind_is_the_direct_steady_state_call():
     assert float(v["amplitude_ratio"]) == st["amplitude_simulated"] / 2e-3
 
 
+@pytest.mark.serial  # starts worker processes or a Dask cluster
 def test_a_killed_sweep_resumed_gives_the_same_dataset(tmp_path, serial):
     out = tmp_path / "r.zarr"
 
