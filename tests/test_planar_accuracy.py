@@ -16,6 +16,7 @@ no ``substeps`` given. Each reduction must stay within 2e-4 of its amplitude:
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numba
@@ -142,15 +143,21 @@ def _disc_quadrature(eps):
 
 
 _NPHI = 40_001
-_PHI = np.linspace(0.0, 0.5 * np.pi, _NPHI)  # twist direction atan2(|v|, |omega| R)
-with np.errstate(divide="ignore"):
-    _EPS = np.tan(_PHI[:-1])
-_F, _M = np.empty(_NPHI), np.empty(_NPHI)
-_low = _EPS <= 2.0
-_F[:-1][_low], _M[:-1][_low] = _disc_closed_form(_EPS[_low])
-_F[:-1][~_low], _M[:-1][~_low] = _disc_quadrature(_EPS[~_low])
-_F[-1], _M[-1] = 1.0, 0.0  # pure translation
-_F[_NPHI // 2], _M[_NPHI // 2] = 8 / (3 * np.pi), 8 / (9 * np.pi)  # eps = 1 exactly
+
+
+@functools.cache
+def _surface() -> tuple[np.ndarray, np.ndarray]:
+    """The reference's disc surface at ``_NPHI`` twist directions (4 s: built when used)."""
+    phi = np.linspace(0.0, 0.5 * np.pi, _NPHI)  # twist direction atan2(|v|, |omega| R)
+    with np.errstate(divide="ignore"):
+        eps = np.tan(phi[:-1])
+    f, m = np.empty(_NPHI), np.empty(_NPHI)
+    low = eps <= 2.0
+    f[:-1][low], m[:-1][low] = _disc_closed_form(eps[low])
+    f[:-1][~low], m[:-1][~low] = _disc_quadrature(eps[~low])
+    f[-1], m[-1] = 1.0, 0.0  # pure translation
+    f[_NPHI // 2], m[_NPHI // 2] = 8 / (3 * np.pi), 8 / (9 * np.pi)  # eps = 1 exactly
+    return f, m
 
 
 def test_the_references_surface_agrees_where_its_two_methods_overlap():
@@ -237,7 +244,7 @@ def _moreau(t, master, nsub, p, tf, tm):
 
 def _reference(t, master, nsub):
     p = np.array([M, INERTIA, KR, KT, C, 2e-3, FK, FS, R])
-    return _moreau(t, master, nsub, p, _F, _M)
+    return _moreau(t, master, nsub, p, *_surface())
 
 
 def test_coupled_lissajous_with_rotation_within_2e4_of_an_independent_reference():
