@@ -74,6 +74,10 @@ def _dataclasses() -> set[str]:
 
 
 DOCUMENTED = (
+    "magclamp.results",
+    "magclamp.grid",
+    "magclamp.motions",
+    "magclamp.design",
     "magclamp.slave",
     "magclamp.parameters",
     "magclamp.paper",

@@ -82,7 +82,15 @@ MAX_SAMPLES = 50_000_000
 
 
 def sample_grid(duration: float, fs: float) -> NDArray[np.float64]:
-    """Sample times ``0, 1/fs, ...`` over ``duration`` s; refused past :data:`MAX_SAMPLES`."""
+    """Sample times ``0, 1/fs, ...`` over ``duration`` s; refused past :data:`MAX_SAMPLES`.
+
+    Parameters
+    ----------
+    duration : float
+        Length in s, > 0.
+    fs : float
+        Sample rate in Hz, > 0.
+    """
     d = check_scalar("duration", duration, "s", gt=0.0)
     f = check_scalar("fs", fs, "Hz", gt=0.0)
     n = round(d * f) + 1

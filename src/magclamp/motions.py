@@ -47,7 +47,17 @@ class MasterMotion:
 
 
 def sine(amplitude: float, frequency: float, duration: float, fs: float) -> MasterMotion:
-    """``r1 = Y sin(2 pi f t)``: amplitude in m, frequency in Hz, duration in s, fs in Hz."""
+    """``r1 = Y sin(2 pi f t)``.
+
+    Parameters
+    ----------
+    amplitude : float
+        ``Y`` in m, >= 0.
+    frequency : float
+        ``f`` in Hz, > 0.
+    duration, fs : float
+        Length in s and sample rate in Hz.
+    """
     y = check_scalar("amplitude", amplitude, "m", ge=0.0)
     f = check_scalar("frequency", frequency, "Hz", gt=0.0)
     t = sample_grid(duration, fs)
@@ -55,7 +65,17 @@ def sine(amplitude: float, frequency: float, duration: float, fs: float) -> Mast
 
 
 def chirp(amplitude: float, f0: float, f1: float, duration: float, fs: float) -> MasterMotion:
-    """Linear sweep from ``f0`` to ``f1`` Hz over the duration, amplitude in m."""
+    """Linear sweep from ``f0`` to ``f1`` over the duration.
+
+    Parameters
+    ----------
+    amplitude : float
+        In m, >= 0.
+    f0, f1 : float
+        Start and end frequencies in Hz, > 0.
+    duration, fs : float
+        Length in s and sample rate in Hz.
+    """
     y = check_scalar("amplitude", amplitude, "m", ge=0.0)
     a = check_scalar("f0", f0, "Hz", gt=0.0)
     b = check_scalar("f1", f1, "Hz", gt=0.0)
@@ -67,7 +87,15 @@ def chirp(amplitude: float, f0: float, f1: float, duration: float, fs: float) ->
 
 
 def ramp(rate: float, duration: float, fs: float) -> MasterMotion:
-    """Constant-velocity feed ``r1 = rate t`` (rate in m/s), starting from rest at t = 0."""
+    """Constant-velocity feed ``r1 = rate t``, starting from rest at t = 0.
+
+    Parameters
+    ----------
+    rate : float
+        Velocity in m/s.
+    duration, fs : float
+        Length in s and sample rate in Hz.
+    """
     v = check_scalar("rate", rate, "m/s")
     t = sample_grid(duration, fs)
     return MasterMotion(t, v * t, f"ramp at {v:g} m/s")
@@ -80,6 +108,17 @@ def hand_motion(
 
     White noise low-passed (4th-order Butterworth, zero phase) at ``bandwidth`` Hz and
     scaled to peak ``amplitude`` m; faded in and out over 0.1 s so it starts and ends at rest.
+
+    Parameters
+    ----------
+    amplitude : float
+        Peak displacement in m, >= 0.
+    bandwidth : float
+        Low-pass corner in Hz, below half the sample rate.
+    duration, fs : float
+        Length in s and sample rate in Hz.
+    seed : int
+        Seed of the noise.
     """
     y = check_scalar("amplitude", amplitude, "m", ge=0.0)
     bw = check_scalar("bandwidth", bandwidth, "Hz", gt=0.0)

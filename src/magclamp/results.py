@@ -37,7 +37,15 @@ RENAMED_KEYS = {
 
 
 def renamed(old: str, new: str, *, same: str = "the same number") -> None:
-    """Warn that the attribute ``old`` is deprecated for ``new`` (removed next release)."""
+    """Warn that the attribute ``old`` is deprecated for ``new`` (removed next release).
+
+    Parameters
+    ----------
+    old, new : str
+        The deprecated name and the one to use.
+    same : str
+        How the two relate (default: the same number).
+    """
     warnings.warn(
         f"`{old}` is deprecated and goes in the next release: use `{new}` ({same}).",
         DeprecationWarning,

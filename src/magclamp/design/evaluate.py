@@ -20,7 +20,13 @@ __all__ = ["evaluate", "layout_of", "slave_mass"]
 
 
 def layout_of(x: dict[str, Any]) -> MagnetLayout:
-    """The magnets of a design (master and slave alike)."""
+    """The magnets of a design (master and slave alike).
+
+    Parameters
+    ----------
+    x : dict
+        The design: ``diameter``, ``height``, ``grade``, ``set_radius``, ``per_set``.
+    """
     return MagnetLayout.clamp(
         x["diameter"],
         x["height"],
@@ -31,13 +37,31 @@ def layout_of(x: dict[str, Any]) -> MagnetLayout:
 
 
 def slave_mass(x: dict[str, Any], spec: DesignSpec) -> float:
-    """The slave's mass: its housing and its magnets by their density, kg."""
+    """The slave's mass: its housing and its magnets by their density, kg.
+
+    Parameters
+    ----------
+    x : dict
+        The design (its magnets' ``diameter``, ``height`` and ``per_set``).
+    spec : DesignSpec
+        The housing's mass and the magnets' density.
+    """
     one = math.pi / 4 * x["diameter"] ** 2 * x["height"] * spec.magnet_density
     return spec.housing_mass + 3 * int(x["per_set"]) * one
 
 
 def evaluate(x: dict[str, Any], spec: DesignSpec, panels: list[float], program: Any) -> dict:
     """The design ``x`` on ``program`` at each of ``panels`` (m): its worst case.
+
+    Parameters
+    ----------
+    x : dict
+        The design's variables (:attr:`DesignSpec.variables` by name).
+    spec : DesignSpec
+    panels : list of float
+        Panel thicknesses, m.
+    program : Toolpath
+        The program, as read from the spec.
 
     Returns
     -------

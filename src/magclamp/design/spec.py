@@ -113,7 +113,13 @@ class DesignSpec:
         return [v for v in self.variables.values() if v.kind != "fixed"]
 
     def panel_grid(self, refine: int = 1) -> list[float]:
-        """The panels searched (``refine`` = 1) or certified (4: a 4x finer grid), m."""
+        """The panels searched (``refine`` = 1) or certified (4: a 4x finer grid), m.
+
+        Parameters
+        ----------
+        refine : int
+            How much finer than the spec's grid.
+        """
         lo, hi, n = self.panels
         k = (n - 1) * refine + 1 if n > 1 else (refine if refine > 1 else 1)
         if lo == hi or k == 1:
