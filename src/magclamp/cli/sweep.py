@@ -95,9 +95,8 @@ def _run(a: argparse.Namespace) -> str:
     d.pop("done")
     if a.json:
         return to_json({"out": a.out, **d})
-    rows = str(res.summary()).splitlines()[1:]  # each metric's range, readable units
-    dims = ", ".join(f"{k} {n}" for k, n in d["dims"].items()) or "one case"
-    return "\n".join([f"{d['cases']} cases ({dims}) written to {a.out}", *rows])
+    head, *rows = str(res.summary()).splitlines()  # then each metric's range, readable
+    return "\n".join([f"{head} written to {a.out}", *rows])
 
 
 def _plot(a: argparse.Namespace) -> str:

@@ -87,7 +87,8 @@ class SweepResult(Result):
         """:meth:`as_dict`, printed as the cases and each metric's range in readable units."""
         d = self.as_dict()
         dims = ", ".join(f"{k} {n}" for k, n in d["dims"].items()) or "one case"
-        lines = [f"{d['cases']} cases ({dims}), {d['done']} done"]
+        pending = d["cases"] - d["done"]
+        lines = [f"{d['cases']} cases ({dims})" + (f", {pending} not run" if pending else "")]
         for m, r in d["metrics"].items():
             scale, unit = _SHOWN.get(r["units"], (1.0, r["units"]))
             lo, hi = r["min"] * scale, r["max"] * scale
