@@ -16,7 +16,7 @@ from magclamp import ClampParameters, simulate, steady_state  # noqa: E402
 from magclamp.cli import main  # noqa: E402
 from magclamp.errors import InputError  # noqa: E402
 from magclamp.motions import sine  # noqa: E402
-from magclamp.sweep import parse_spec, run  # noqa: E402
+from magclamp.sweep import load, parse_spec, run  # noqa: E402
 
 SPEC = """
 [clamp]
@@ -127,7 +127,7 @@ def test_a_killed_sweep_resumed_gives_the_same_dataset(tmp_path, serial):
     assert 0 < int(part["done"].sum()) < 12
     part.close()
     ds = run(parse_spec(SPEC), engine="processes", workers=2, out=out, resume=True, progress=False)
-    on_disk = xr.open_zarr(out).load()
+    on_disk = load(out).dataset
     assert same(ds, serial) and same(on_disk, serial)
     with pytest.raises(InputError, match="exists"):
         run(parse_spec(SPEC), engine="serial", out=out, progress=False)
@@ -146,7 +146,7 @@ def test_a_store_with_a_lost_chunk_resumes_to_the_full_result(tmp_path, serial):
     hole = xr.open_zarr(out).load()
     assert np.isnan(hole["max_error"].values).any() and bool(hole["done"].all())
     ds = run(parse_spec(SPEC), engine="serial", out=out, resume=True, progress=False)
-    assert same(ds, serial) and same(xr.open_zarr(out).load(), serial)
+    assert same(ds, serial) and same(load(out).dataset, serial)
 
 
 def test_the_sweep_commands_never_overwrite_their_inputs(tmp_path, capsys, serial):
@@ -333,3 +333,98 @@ def test_a_stored_sweep_loads_as_the_result_it_was(tmp_path, serial):
         serial.select("stops")
     da, x, y = serial.select()  # the first metric as a map over the first two dimensions
     assert (da.name, x, y) == ("max_error", "frequency", "friction_force")
+
+
+def _cut_short(chunk):
+    """A chunk file cut to half its size (a full disk, a killed copy)."""
+    chunk.write_bytes(chunk.read_bytes()[: chunk.stat().st_size // 2])
+
+
+def _chunk_files(store, var):
+    return sorted(p for p in (store / var).iterdir() if not p.name.startswith("."))
+
+
+@pytest.mark.parametrize("var", ["max_error", "crc32_stick_fraction", "done"])
+def test_a_store_with_a_chunk_cut_short_is_refused_by_load_and_recomputed_by_resume(
+    tmp_path, capsys, serial, var
+):
+    # issue 35: chunks cut in half loaded as data (max_error 6.9e-310, every case "done")
+
+    out = tmp_path / "r.zarr"
+    run(parse_spec(SPEC), engine="serial", out=out, progress=False)
+    _cut_short(_chunk_files(out, var)[1])
+    named = "stick_fraction" if var.startswith("crc32_") else var
+    with pytest.raises(InputError, match=rf"{named} does not read back in \d+ case"):
+        load(out)
+    plot = ["sweep", "plot", str(out), "--x", "frequency", "--metric", "max_error",
+            "--out", str(tmp_path / "p.png")]  # fmt: skip
+    assert main(plot) == 2 and not (tmp_path / "p.png").exists()
+    assert named in capsys.readouterr().err
+    ds = run(parse_spec(SPEC), engine="serial", out=out, resume=True, progress=False)
+    assert same(ds, serial) and same(load(out).dataset, serial)
+
+
+def test_a_chunk_that_decodes_to_other_numbers_fails_its_checksum(tmp_path, serial):
+    # a chunk that decodes (another block's bytes in its place) but is not what was written
+
+    out = tmp_path / "r.zarr"
+    run(parse_spec(SPEC), engine="serial", out=out, progress=False)
+    a, b = _chunk_files(out, "max_error")[:2]
+    a.write_bytes(b.read_bytes())
+    with pytest.raises(InputError, match=r"max_error does not read back in 3 case"):
+        load(out)
+    ds = run(parse_spec(SPEC), engine="serial", out=out, resume=True, progress=False)
+    assert same(ds, serial)
+
+
+def test_resume_onto_a_file_or_a_store_with_garbage_attributes_exits_2(tmp_path, capsys):
+    spec = tmp_path / "s.toml"
+    spec.write_text(SPEC)
+    onto_file = tmp_path / "f.zarr"
+    onto_file.write_text("not a store")
+    garbage = tmp_path / "g.zarr"
+    run(parse_spec(SPEC), engine="serial", out=garbage, progress=False)
+    (garbage / ".zattrs").write_text("{ not json")
+    (garbage / ".zmetadata").unlink()
+    for store in (onto_file, garbage):
+        argv = ["sweep", str(spec), "--out", str(store), "--engine", "serial", "--resume"]
+        assert main(argv) == 2, store
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and "not a sweep store" in err[0], err
+    assert onto_file.read_text() == "not a store"
+
+
+@pytest.mark.serial  # starts worker processes and interrupts them
+def test_an_interrupted_processes_sweep_with_a_chunk_cut_short_resumes_to_the_serial_result(
+    tmp_path,
+):
+    # issue 35: a real processes-engine sweep stopped by Ctrl-C mid-run, a chunk of what it
+    # wrote cut short, resumed on the processes engine: bitwise the serial engine's result
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    slow = SPEC.replace('duration = "0.5s"', 'duration = "40s"').replace("batch = 3", "batch = 1")
+    spec = tmp_path / "s.toml"
+    spec.write_text(slow)
+    out = tmp_path / "r.zarr"
+    argv = [sys.executable, "-m", "magclamp", "sweep", str(spec), "--out", str(out),
+            "--engine", "processes", "--workers", "2"]  # fmt: skip
+    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 240
+    while time.monotonic() < deadline and proc.poll() is None:
+        if (out / "done").is_dir() and len(_chunk_files(out, "done")) >= 3:
+            break
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    done = int(xr.open_zarr(out)["done"].sum())
+    assert 3 <= done < 12, done
+    written = [p.name for p in _chunk_files(out, "done")]
+    _cut_short(out / "max_error" / written[0])
+    truth = run(parse_spec(slow), engine="serial", progress=False)
+    ds = run(parse_spec(slow), engine="processes", workers=2, out=out, resume=True,
+             progress=False)  # fmt: skip
+    assert same(ds, truth) and same(load(out).dataset, truth)

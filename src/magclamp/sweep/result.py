@@ -196,12 +196,19 @@ def load(path: Path | str, *, metrics: Sequence[str] = ()) -> SweepResult:
     p = Path(path)
     if not p.exists():
         raise InputError(f"{p}: no such result.")
-    try:
-        ds = xr.open_zarr(p).load() if p.suffix == ".zarr" else xr.open_dataset(p).load()
-    except (OSError, ValueError, KeyError) as exc:
-        raise InputError(f"{p}: not a sweep result ({exc}).") from None
-    if "done" not in ds.data_vars:
-        raise InputError(f"{p}: not a sweep result (no `done` flag).")
+    if p.suffix == ".zarr":
+        from .store import read
+
+        back = read(p)
+        back.refuse_if_damaged(p)
+        ds = back.dataset
+    else:
+        try:
+            ds = xr.open_dataset(p).load()
+        except (OSError, ValueError, KeyError, RuntimeError) as exc:
+            raise InputError(f"{p}: not a sweep result ({exc}).") from None
+        if "done" not in ds.data_vars:
+            raise InputError(f"{p}: not a sweep result (no `done` flag).")
     res = SweepResult(ds)
     missing = [m for m in metrics if m not in res.metrics]
     if missing:

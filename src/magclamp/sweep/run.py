@@ -26,6 +26,7 @@ from ..errors import InputError
 from ..parallel import keep_dynamic_heap, progress_bar, start_method
 from ..results import RENAMED_KEYS
 from ..units import SI_UNITS
+from . import store
 from .cases import evaluate
 from .result import SweepResult
 from .spec import SweepSpec, _kind_of
@@ -303,11 +304,9 @@ def run(
             for m, vals in res.items():
                 ds[m].values[block] = vals.reshape(ds[m].values[block].shape)
             ds["done"].values[block] = True
-            if zarr_out:  # the data first, then the flag that marks them done
-                part = ds[list(spec.metrics)].isel(sel).drop_vars(list(ds.coords))
-                part.to_zarr(path, region=sel, zarr_format=2)
-                flag = ds[["done"]].isel(sel).drop_vars(list(ds.coords))
-                flag.to_zarr(path, region=sel, zarr_format=2)
+            if zarr_out:
+                assert path is not None
+                store.write_region(path, ds, sel, spec.metrics)
             count += 1
             bar.update(1)
             if on_batch is not None:
@@ -343,29 +342,22 @@ def _checked_output(out: Path | str | None, resume: bool) -> Path | None:
 
 def _open_store(spec: SweepSpec, path: Path, resume: bool, ds: Any) -> Any:
     """A new zarr store of ``ds``'s layout, or the one to resume (its cases to redo unset)."""
-    import xarray as xr
-
     if not path.exists():
-        chunks = _chunks(spec)
-        enc = {v: {"chunks": tuple(chunks[d] for d in ds[v].dims)} for v in ds.data_vars}
-        ds.to_zarr(path, mode="w", encoding=enc, compute=True, zarr_format=2)
+        store.create(path, ds, _chunks(spec), spec.metrics)
         return ds
     if not resume:
         raise InputError(f"{path}: exists; resume it (`resume`) or choose another name.")
-    old = xr.open_zarr(path)
-    if old.attrs.get("spec_values") != spec.as_json():
+    # a case is done only where its flag is set and its metrics read back as written: a
+    # chunk cut short, lost or damaged reads as not done, and that case is run again
+    back = store.read(path)
+    if back.dataset.attrs.get("spec_values") != spec.as_json():
         raise InputError(f"{path}: holds the results of another spec; cannot resume.")
-    ds = old.load()
-    old.close()
-    # trust "done" only where its data are there: an interrupted write or a lost chunk
-    # file reads back as the fill value (NaN), and that case is run again
-    lost = np.zeros(ds["done"].shape, dtype=bool)
-    for m in spec.metrics:
-        vals = ds[m].values
-        if vals.dtype.kind == "f":
-            lost |= np.isnan(vals)
-    ds["done"].values[lost] = False
-    return ds
+    if not back.checked:
+        raise InputError(
+            f"{path}: written before sweeps kept checksums; it cannot be resumed, only "
+            "loaded; run the sweep to a new store."
+        )
+    return back.dataset
 
 
 def _write_netcdf(ds: Any, path: Path) -> None:
