@@ -159,6 +159,28 @@ def test_cli_refuses_an_existing_output_and_a_bad_suffix(folder, tmp_path, capsy
     assert ".zarr folder or a .nc file" in capsys.readouterr().err
 
 
+def test_a_torn_last_line_is_evaluated_again_and_a_foreign_log_refused(searched, tmp_path):
+    # issue 35: --resume on a log whose last line was half written exited 1
+    spec, res, log = searched
+    lines = log.read_bytes().splitlines(keepends=True)
+    torn = tmp_path / "torn.jsonl"
+    torn.write_bytes(b"".join(lines[:-1]) + lines[-1][: len(lines[-1]) // 2])
+    again = search(spec, engine="serial", log=torn)
+    assert again.best == res.best and len(again.designs) == len(res.designs)
+    back = torn.read_bytes().splitlines(keepends=True)  # the torn line cut, then re-written
+    assert len(back) == len(lines) and all(json.loads(b) for b in back)
+    for text, match in (
+        (b"\x89PNG\r\n\x1a\n", "not a magclamp design log"),
+        (b'["_spec"]\n', "not a magclamp design log"),
+        (lines[0] + b"garbage\n" + b"".join(lines[1:]), "line 2 is not an evaluation"),
+    ):
+        bad = tmp_path / "bad.jsonl"
+        bad.write_bytes(text)
+        with pytest.raises(InputError, match=match):
+            search(spec, engine="serial", log=bad)
+        assert bad.read_bytes() == text  # a refused log is left as it was
+
+
 def test_a_log_answers_only_its_own_spec(folder, tmp_path):
     log = tmp_path / "log.jsonl"
     log.write_text('{"_spec": "another"}\n')

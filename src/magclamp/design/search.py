@@ -442,15 +442,43 @@ def _read_log(logp: Path | None, spec: DesignSpec) -> dict[str, dict[str, Any]]:
     if not logp.exists():
         logp.write_text(json.dumps({"_spec": stamp}) + "\n", encoding="utf-8")
         return cache
-    lines = logp.read_text(encoding="utf-8").splitlines()
-    if lines and json.loads(lines[0]).get("_spec") != stamp:
+    return _log_entries(logp, stamp)
+
+
+def _log_entries(logp: Path, stamp: str) -> dict[str, dict[str, Any]]:
+    """A log's evaluations; a torn last line (an interrupted write) is cut off the file."""
+    raw = logp.read_bytes()
+    foreign = InputError(f"{logp}: not a magclamp design log; remove it or choose another output.")
+    lines = raw.split(b"\n")
+    try:
+        head = json.loads(lines[0])
+    except ValueError:
+        raise foreign from None
+    if not isinstance(head, dict) or "_spec" not in head:
+        raise foreign
+    if head["_spec"] != stamp:
         raise InputError(
             f"{logp}: written for another spec or program; remove it or choose another output."
         )
-    for line in lines[1:]:
-        if line.strip():
+    cache: dict[str, dict[str, Any]] = {}
+    good = len(lines[0]) + 1
+    for n, line in enumerate(lines[1:], start=2):
+        if not line.strip():
+            good += len(line) + 1
+            continue
+        try:
             d = json.loads(line)
-            cache[d.pop("_key")] = d
+            key = d.pop("_key")
+        except (ValueError, KeyError, TypeError, AttributeError):
+            if n == len(lines) or (n == len(lines) - 1 and not lines[-1]):
+                break  # the last line, half written when the search was stopped
+            msg = f"{logp}: line {n} is not an evaluation; the log is damaged."
+            raise InputError(msg) from None
+        cache[key] = d
+        good += len(line) + 1
+    if good < len(raw):  # cut the torn line so that the next evaluation starts a line
+        with open(logp, "r+b") as fh:
+            fh.truncate(good)
     return cache
 
 
