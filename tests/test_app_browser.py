@@ -189,6 +189,16 @@ def _max_error(driver) -> float | None:
     return float(m.group(1)) if m else None
 
 
+def _settled(driver) -> bool:
+    """The verdict of the inputs on screen and its max feed are both there."""
+    text = _text(driver)
+    return (
+        "computing ..." not in text
+        and "max feed for the tolerance:" in text
+        and "searching" not in text
+    )
+
+
 def test_the_page_answers_changes_and_bad_input(server, browser, tmp_path):
     from magclamp.app.session import Inputs, Session
 
@@ -213,15 +223,13 @@ def test_the_page_answers_changes_and_bad_input(server, browser, tmp_path):
     browser.save_screenshot(str(ARTIFACTS / "app-verdict.png"))
 
     # the max feed arrives from its worker
-    _wait(lambda: "max feed for the tolerance:" in _text(browser)
-          and "searching" not in _text(browser), 300, "the max feed")  # fmt: skip
+    _wait(lambda: _settled(browser), 300, "the max feed")
 
     # the optimized program: a click, the whole-program verification's figures, a download
     # (the tolerance 0.35 mm above the 4 mm panel's static dead band)
     tol = browser.execute_script(DEEP_INPUT, "tolerance", "")
     browser.execute_script(TYPE, tol, f"{thick.static_dead_band * 1e3 + 0.35:.3f}")
-    _wait(lambda: "max feed for the tolerance:" in _text(browser)
-          and "searching" not in _text(browser), 300, "the new tolerance's max feed")  # fmt: skip
+    _wait(lambda: _settled(browser), 300, "the new tolerance's max feed")
     browser.execute_script("arguments[0].click()", browser.execute_script(
         DEEP_BUTTON, "Optimize the feeds"))  # fmt: skip
     m = _wait(lambda: re.search(r"optimized: cycle time ([0-9.]+) s against ([0-9.]+) s",
@@ -269,6 +277,52 @@ def test_the_page_answers_changes_and_bad_input(server, browser, tmp_path):
     assert fetched == [], f"the page fetched {fetched}"
     (ARTIFACTS / "app.json").write_text(json.dumps({"panel_change_to_verdict_s": latency}))
     print(f"panel change to its verdict in the page: {latency:.2f} s")
+
+
+#: A slow pocket: 20 passes of 80 mm at 600 mm/min, 160 s of motion (1.6 million samples).
+LONG = "G21 G90\n" + "".join(f"G1 X80 Y{2 * k} F600\nG1 X0 Y{2 * k + 1}\n" for k in range(10))
+
+
+def test_visitors_are_served_at_once_while_a_long_program_computes(server, browser, tmp_path):
+    # issue 35: every page ran a whole follow on the server's one thread before it was
+    # served (16 visitors one after another, the last after 186 s); after a long upload the
+    # page answered no GET within 20 s and showed the old program's error by the new name
+    import urllib.request
+    from concurrent.futures import ThreadPoolExecutor
+
+    url, proc = server
+    browser.get(url)
+    _wait(lambda: _verdict(browser), 120, "the first verdict")
+    prog = tmp_path / "long.nc"
+    prog.write_text(LONG)
+    browser.execute_script(DEEP_INPUT, "program", "file").send_keys(str(prog))
+    progress = r"computing \.\.\. \(\s*long\.nc\s*,\s*(\d+) %\)"
+    _wait(lambda: re.search(progress, _text(browser)), 60, "the long program's progress")
+    optimize = browser.execute_script(DEEP_BUTTON, "Optimize the feeds")
+    assert not optimize.is_enabled()  # nothing to optimise beside a verdict being computed
+
+    def visit(_i: int) -> tuple[float, str]:
+        t0 = time.monotonic()
+        with urllib.request.urlopen(url, timeout=60) as r:
+            body = r.read().decode()
+        return time.monotonic() - t0, body
+
+    with ThreadPoolExecutor(8) as ex:
+        visits = list(ex.map(visit, range(8)))
+    took = [t for t, _ in visits]
+    assert max(took) < 5.0, took
+    assert all("bokeh" in body.lower() for _, body in visits)
+    assert re.search(progress, _text(browser)), _text(browser)  # still at the long one
+    # an empty upload gets its message, and the buttons go with what is on screen
+    empty = tmp_path / "empty.nc"
+    empty.write_bytes(b"")
+    browser.execute_script(DEEP_INPUT, "program", "file").send_keys(str(empty))
+    _wait(lambda: "error: empty.nc: the file is empty." in _text(browser), 60,
+          "the empty upload's message")  # fmt: skip
+    assert not browser.execute_script(DEEP_BUTTON, "Optimize the feeds").is_enabled()
+    assert proc.poll() is None, "the server stopped"
+    (ARTIFACTS / "app-visitors.json").write_text(json.dumps({"served_s": took}))
+    print("eight visitors served in", ", ".join(f"{t:.2f}" for t in took), "s")
 
 
 def test_a_stopped_server_leaves_no_upload_folder(server, server_tmp):

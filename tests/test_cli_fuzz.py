@@ -53,6 +53,14 @@ CASES = [
     (["synth", "impact", *CLAMP, "--out", "x.csv", "--fs", "1GHz"], "more than"),
     (["parameters", "--panel", "3mm", "--source", "magnets", "--diameter", "1km"],
      "quadrature panels"),
+    # issue 35: each of these wrote a file, or was refused for another reason, or exited 1
+    (["synth", "impact", *CLAMP, "--out", "x.csv", "--duration", "0.1ms"], "holds no decay"),
+    (["synth", "impact", *CLAMP, "--out", "x.csv", "--peak-force", "0"], "--peak-force"),
+    (["synth", "impact", *CLAMP, "--out", "x.csv", "--fs", "1kHz"], "hammer pulse"),
+    (["synth", "hand", *CLAMP, "--out", "x.csv", "--duration", "0.1ms"], "too short"),
+    (["magnets", "--gaps", "5mm", "--offset", "1km"], "--offset: 1000 m is beyond"),
+    (["report", ".", "--gap=-5mm", "--out", "r.html"], "--gap"),
+    (["parameters", "--panel", "3mm", "--friction-coefficient", "abc"], "e.g. 1.5."),
 ]  # fmt: skip
 
 
@@ -64,6 +72,24 @@ def test_user_mistakes_exit_2_with_one_line(args, match, capsys, tmp_path, monke
     assert out == "" and err.count("\n") == 1 and err.startswith("error: ") and match in err, err
     assert not list(tmp_path.iterdir())  # nothing written
     assert took < 20
+
+
+def test_debug_shows_the_traceback_and_keeps_the_status_of_bad_input(capsys):
+    # issue 35: --debug on bad input re-raised, and the interpreter exited 1
+    code, out, err, _ = run(["parameters", "--panel", "2,54mm", "--debug"], capsys)
+    assert code == 2 and out == ""
+    assert "Traceback" in err and err.strip().splitlines()[-1].startswith("error: --panel")
+
+
+def test_bare_si_sensitivity_is_volts_per_metre_per_second_squared(tmp_path, capsys):
+    # the interface notes: a bare number is SI (10 mV/g = 1.0197e-3 V/(m/s^2))
+    outs = []
+    for sens in ("10mV/g", str(10e-3 / 9.80665)):
+        out = tmp_path / f"{len(outs)}.csv"
+        argv = ["synth", "impact", *CLAMP, "--out", str(out), "--sensitivity", sens]
+        assert run(argv, capsys)[0] == 0
+        outs.append(out.read_text())
+    assert outs[0] == outs[1]
 
 
 def test_an_output_that_is_a_folder_or_the_input_is_refused(tmp_path, capsys):

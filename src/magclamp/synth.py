@@ -147,8 +147,23 @@ def synth_impact(
     rate = check_scalar("fs", fs, "Hz", gt=0.0)
     w = check_scalar("pulse_width", pulse_width, "s", gt=0.0)
     check_scalar("noise", noise, "", ge=0.0)
+    check_scalar("peak_force", peak_force, "N", gt=0.0)
     if hits < 1:
         raise InputError(f"`hits` must be >= 1; got {hits}.")
+    # a record holds its hit and the free decay after it: five natural periods at least
+    fn = math.sqrt(params.stiffness / params.mass) / (2 * math.pi)
+    periods = 5.0 / fn
+    hit_end = hit_time + w + (double_hit or 0.0)
+    if d < hit_end + periods:
+        raise InputError(
+            f"`duration`: {d:g} s holds no decay to analyse; the hit ends at {hit_end:g} s and "
+            f"five periods of the clamp's {fn:.3g} Hz take {periods:.3g} s: give at least "
+            f"{hit_end + periods:.3g} s."
+        )
+    if w * rate < 4:
+        raise InputError(
+            f"`fs`: {rate:g} Hz samples the {w * 1e3:g} ms hammer pulse fewer than 4 times."
+        )
     n = _samples(hits * d, rate)
     t = np.arange(n) / rate
     force = np.zeros(n)
@@ -246,6 +261,13 @@ def synth_hand(
 
     from .motions import hand_motion
 
+    # a hand stroke at the high-pass corner lasts one of its periods, and fades in and out
+    shortest = max(1.0 / band[0] if band[0] > 0 else 0.0, 0.5)
+    if not duration >= shortest:
+        raise InputError(
+            f"`duration`: {duration:g} s is too short for a hand test with its {band[0]:g} Hz "
+            f"high-pass; give at least {shortest:.3g} s."
+        )
     mm = hand_motion(1.0, band[1], duration, fs, seed=seed)
     sos = signal.butter(2, band[0], btype="highpass", fs=fs, output="sos")
     r1 = signal.sosfiltfilt(sos, mm.r1)

@@ -145,12 +145,13 @@ def parse_quantity(
     if kind in GRAVITY_KINDS:
         s = as_gravity(s)
     what = kind.replace("_", " ")
+    eg = "1.5" if unit in ("", "dimensionless") else f"1.5 or 1.5{unit}"
     if "," in s:
         raise InputError(f"{name}: {s!r} has a comma; write a decimal point (2.54mm, not 2,54mm).")
     if not _NUMBER_FIRST.match(s):
-        raise InputError(f"{name}: {s!r} has no number; give one, e.g. 1.5 or 1.5{unit}.")
+        raise InputError(f"{name}: {s!r} has no number; give one, e.g. {eg}.")
     if _unreadable(s):
-        raise InputError(f"{name}: cannot read {s[:64]!r} as a {what} (e.g. 1.5 or 1.5{unit}).")
+        raise InputError(f"{name}: cannot read {s[:64]!r} as a {what} (e.g. {eg}).")
     try:
         value = float(s)
     except ValueError:
@@ -177,9 +178,7 @@ def parse_quantity(
                 f"{name} expects a {what} in {unit}; got {s!r} ({q.dimensionality})."
             ) from None
         except Exception:
-            raise InputError(
-                f"{name}: cannot read {s!r} as a {what} (e.g. 1.5 or 1.5{unit})."
-            ) from None
+            raise InputError(f"{name}: cannot read {s!r} as a {what} (e.g. {eg}).") from None
     if not math.isfinite(value):
         raise InputError(f"{name} must be finite; got {s!r}.")
     if gt is not None and not value > gt:

@@ -38,7 +38,10 @@ def serve(
         raise InputError(
             "the app needs Panel: pip install 'magclamp[app]' (make test installs it)."
         ) from None
+    from . import work
     from .page import build, limits
+
+    work.start()  # the workers load the kernels while the first page opens
 
     origins = [f"{host}:{port}", f"localhost:{port}", f"127.0.0.1:{port}"]
     return pn.serve(

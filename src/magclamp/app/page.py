@@ -6,20 +6,23 @@ the error, the error against time, the max feed, the optimized program.
 Built on Panel (HoloViz, on Bokeh's server): a page of widgets bound to Python callbacks
 with no JavaScript to write, plots with hover tools, uploads and downloads, served by
 Tornado on the loopback interface. Every answer comes from :class:`~.session.Session`;
-this module only lays out and updates. Long work (the max-feed search, the optimization)
-runs in a worker thread and posts its answer back to the page, so that the page stays
-live and the optimization can be cancelled.
+this module only lays out and updates. A page is served at once, showing
+"computing ..." with the program's name: its verdict and max-feed search run in worker
+processes (:mod:`.work`), shared by every visitor, and are posted back to the page if
+its inputs are still those they were asked for (older answers stay greyed until then;
+the buttons act only beside a verdict). The optimization runs in a thread and can be
+cancelled.
 """
 
 from __future__ import annotations
 
 import threading
-import time
 from typing import Any
 
 from ..errors import Cancelled, InputError, MagclampError
 from ..toolpath.formats import SUFFIXES as PROGRAM_SUFFIXES
 from ..toolpath.law import LawOption, TimeLaw
+from . import work
 from .session import MAX_UPLOAD, Inputs, Session, as_download
 
 __all__ = ["Page", "build"]
@@ -27,8 +30,11 @@ __all__ = ["Page", "build"]
 #: Points drawn of a run (the path and the error against time), at most.
 DRAWN = 4000
 DIALECTS = ("linuxcnc", "grbl", "fanuc", "mach3", "uccnc", "marlin")
-#: The max-feed search starts this long after the last change (s), and stops at the next.
-DEBOUNCE = 0.3
+#: How the answers on screen look while newer ones are computed, and once they are.
+STALE = {"opacity": "0.35"}
+FRESH = {"opacity": "1"}
+#: How often the page reads a long verdict's progress, ms.
+TICK = 500
 
 
 class Page:
@@ -41,6 +47,7 @@ class Page:
         self.session = Session()
         self.doc = pn.state.curdoc
         self.gen = 0
+        self.computing = False
         self.cancel = threading.Event()
         self.optimized: bytes = b""
         self.result: Any = None
@@ -77,7 +84,8 @@ class Page:
         for x in (self.panel, self.source, self.orientation, self.feed, *self.law.values(),
                   self.tolerance, self.dialect):  # fmt: skip
             x.param.watch(lambda _e: self.update(), "value")
-        self.program.param.watch(self._on_program, "value")
+        self._uploaded: tuple[str, int] | None = None
+        self.program.param.watch(self._on_program, ["value", "filename"])
         self.params.param.watch(self._on_params, "value")
         self.optimize.on_click(lambda _e: self._start_optimize())
         self.stop.on_click(lambda _e: self.cancel.set())
@@ -87,16 +95,29 @@ class Page:
             pn.Card(*self.law.values(), title="The machine (time law)", collapsed=False),
             width=300,
         )  # fmt: skip
+        # the answers greyed as one while newer ones are computed (a plot's own styles
+        # would be synced into its figure outside the document's lock)
+        self.answers = pn.Column(self.details, self.max_feed, self.path_plot, self.time_plot,
+                                 sizing_mode="stretch_width")  # fmt: skip
         outputs = pn.Column(
-            self.verdict, self.message, self.details, self.max_feed, self.path_plot,
-            self.time_plot,
+            self.verdict, self.message, self.answers,
             pn.Row(self.optimize, self.stop, self.progress), self.opt_status,
             pn.Row(self.opt_download, self.report), sizing_mode="stretch_width",
         )  # fmt: skip
         self.layout = pn.Row(inputs, outputs, sizing_mode="stretch_width")
         if self.doc is not None:  # the visitor's uploads go with their session
-            self.doc.on_session_destroyed(lambda _ctx: self.session.close())
-        self.update()
+            self.doc.on_session_destroyed(lambda _ctx: self._close())
+            self.doc.add_periodic_callback(self._tick, TICK)
+            # the page is served first; its verdict is asked for once the visitor's
+            # browser has it (a request that never opens the page costs no run)
+            self.verdict.object = f"**verdict:** computing ... (`{self.session.name}`)"
+            self.pn.state.onload(self.update)
+        else:
+            self.update()
+
+    def _close(self) -> None:
+        work.cancel(self.session.folder.name, self.gen)
+        self.session.close()
 
     # ---- inputs ----
 
@@ -132,9 +153,15 @@ class Page:
                 values[name] = float(v) * _scale(o)
         return TimeLaw(**values)
 
-    def _on_program(self, event: Any) -> None:
+    def _on_program(self, *_events: Any) -> None:
+        # an empty file arrives as no value under its name (the widget's decoding), and a
+        # new name with the same bytes, or the same name again, is a new upload too
+        name, data = self.program.filename, self.program.value
+        if name is None or (name, id(data)) == self._uploaded:
+            return
+        self._uploaded = (name, id(data))
         try:
-            self.session.upload(self.program.filename or "program.nc", event.new or b"")
+            self.session.upload(name, data or b"")
         except MagclampError as exc:
             self._fail(exc)
             return
@@ -154,22 +181,78 @@ class Page:
     def _fail(self, exc: BaseException) -> None:
         import html
 
-        self.gen += 1  # a max-feed search of the inputs before stops
+        work.cancel(self.session.folder.name, self.gen)  # what was asked before stops
+        self.gen += 1
+        self.computing = False
         self.message.object = html.escape(self.session.message(exc))
         self.verdict.object = "**verdict:** none (see the message)"
         self.details.object = self.max_feed.object = ""
         self.path_plot.object = self.time_plot.object = None  # nothing stale on the page
+        self.result = None
+        self._actions(False)
 
     def update(self) -> None:
-        """The verdict for the current inputs (the max feed follows from a worker)."""
+        """Show "computing ..." at once; the verdict comes from a worker process."""
+        work.cancel(self.session.folder.name, self.gen)  # the jobs of the inputs before
         self.gen += 1
-        self.opt_download.disabled = True
+        gen = self.gen
+        self._computing(f"computing ... (`{self.session.name}`)")
         try:
             inputs = self.inputs()
-            res = self.session.follow(inputs)
-        except (MagclampError, ValueError) as exc:
+            self.session.check(inputs)
+            job = self._job("verdict", inputs, gen)
+        except (MagclampError, ValueError, OSError) as exc:
             self._fail(exc)
             return
+        work.submit(job).add_done_callback(lambda f: self._post(lambda: self._answered(f, gen)))
+
+    def _job(self, kind: str, inputs: Inputs, gen: int) -> work.Job:
+        s = self.session
+        return work.Job(kind, s.folder.name, str(s._file()), s.params_json, inputs, gen)
+
+    def _answered(self, future: Any, gen: int) -> None:
+        """A worker's verdict, on screen if the inputs are still those it was asked for."""
+        if gen != self.gen or future.cancelled():
+            return
+        exc = future.exception()
+        if isinstance(exc, Cancelled):
+            return
+        if exc is not None:
+            self._fail(exc)
+            return
+        self._show(future.result())
+        job = self._job("max_feed", self.inputs(), gen)
+        work.submit(job).add_done_callback(lambda f: self._post(lambda: self._searched(f, gen)))
+
+    def _tick(self) -> None:
+        """A long verdict's progress, read from its worker's file."""
+        if not self.computing:
+            return
+        share = work.progress_of(self.session.folder.name, self.gen)
+        if share is not None:
+            self._say(f"computing ... (`{self.session.name}`, {100 * share:.0f} %)")
+
+    def _computing(self, text: str) -> None:
+        """The page while a verdict is computed: the old answers greyed, no action on them."""
+        self.computing = True
+        self.verdict.object = f"**verdict:** {text}"
+        self.message.object = ""
+        self.answers.styles = STALE
+        self._actions(False)
+
+    def _actions(self, on: bool) -> None:
+        """The buttons that act on the verdict on screen: enabled only beside one."""
+        self.optimize.disabled = not on or not self.stop.disabled
+        self.report.disabled = not on
+        if not on:
+            self.opt_download.disabled = True
+
+    def _say(self, text: str) -> None:
+        self.verdict.object = f"**verdict:** {text}"
+
+    def _show(self, res: Any) -> None:
+        """The verdict of the current inputs, on screen."""
+        self.computing = False
         self.result = res
         self.message.object = ""
         mm = 1e3
@@ -183,8 +266,8 @@ class Page:
         )
         self.max_feed.object = "max feed for the tolerance: searching ..."
         self._draw(res)
-        gen = self.gen
-        threading.Thread(target=self._max_feed_job, args=(inputs, gen), daemon=True).start()
+        self.answers.styles = FRESH
+        self._actions(True)
 
     def _post(self, fn: Any) -> None:
         if self.doc is not None:
@@ -192,27 +275,20 @@ class Page:
         else:  # outside a server (tests): at once
             fn()
 
-    def _max_feed_job(self, inputs: Inputs, gen: int) -> None:
-        time.sleep(DEBOUNCE)  # a slider dragged or a number typed digit by digit
-        if gen != self.gen:
+    def _searched(self, future: Any, gen: int) -> None:
+        """A worker's max feed for the tolerance, on screen beside its verdict."""
+        if gen != self.gen or future.cancelled() or isinstance(future.exception(), Cancelled):
             return
-        try:
-            f, note = self.session.max_feed(inputs, cancel=lambda: gen != self.gen)
-            text = (
-                f"max feed for the tolerance: **{f * 60e3:.0f} mm/min** ({note})"
-                if f is not None
-                else f"max feed for the tolerance: none ({note})"
-            )
-        except Cancelled:
-            return  # the inputs changed: a newer search runs
-        except MagclampError as exc:
-            text = f"max feed: {self.session.message(exc)}"
-
-        def show() -> None:
-            if gen == self.gen:
-                self.max_feed.object = text
-
-        self._post(show)
+        exc = future.exception()
+        if exc is not None:
+            self.max_feed.object = f"max feed: {self.session.message(exc)}"
+            return
+        f, note = future.result()
+        self.max_feed.object = (
+            f"max feed for the tolerance: **{f * 60e3:.0f} mm/min** ({note})"
+            if f is not None
+            else f"max feed for the tolerance: none ({note})"
+        )
 
     def _draw(self, res: Any) -> None:
         from bokeh.models import ColorBar, ColumnDataSource, HoverTool  # type: ignore[attr-defined]
@@ -296,7 +372,8 @@ class Page:
         def done() -> None:
             self.optimized = data
             self.opt_status.object = text
-            self.optimize.disabled, self.stop.disabled = False, True
+            self.stop.disabled = True
+            self.optimize.disabled = self.result is None  # only beside a verdict
             self.progress.active, self.progress.value = False, 100 if data else 0
             self.opt_download.disabled = not data
             stem = self.session.name.rsplit(".", 1)[0]

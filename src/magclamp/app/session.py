@@ -113,7 +113,9 @@ class Session:
         return resources.files(__package__).joinpath("example_pocket.nc").read_bytes()
 
     def upload(self, name: str, data: bytes) -> None:
-        """Take an uploaded program (refused: too large, an unknown suffix)."""
+        """Take an uploaded program (refused: empty, too large, an unknown suffix)."""
+        if not data:
+            raise InputError(f"{Path(name).name or 'the upload'}: the file is empty.")
         if len(data) > MAX_UPLOAD:
             raise InputError(
                 f"{name}: {len(data) / 2**20:.1f} MB is more than the {MAX_UPLOAD / 2**20:g} MB "
@@ -206,10 +208,12 @@ class Session:
         if inputs.feed is not None:
             check_scalar("feed", inputs.feed, "m/s", gt=0.0)
 
-    def follow(self, inputs: Inputs) -> Any:
+    def follow(self, inputs: Inputs, progress: Any = None, cancel: Any = None) -> Any:
         """The verdict: ``follow`` on the program, judged against the tolerance.
 
-        The max-feed search (ten runs more) is :meth:`max_feed`.
+        ``progress(done, total)`` hears of each stretch of samples; ``cancel()`` True stops
+        the run (:class:`~magclamp.errors.Cancelled`). The max-feed search (ten runs more)
+        is :meth:`max_feed`.
         """
         from dataclasses import replace
 
@@ -222,6 +226,8 @@ class Session:
             self.clamp(inputs),
             inputs.time_law,
             feed=inputs.feed if not hasattr(path, "pose") else None,
+            progress=progress,
+            cancel=cancel,
         )
         return replace(res, tolerance=inputs.tolerance, max_feed_note="not searched")
 

@@ -44,12 +44,16 @@ FLAGS = {
     "box": "--box",
     "channel": "--channel",
     "corner": "--corner",
+    "duration": "--duration",
     "fit": "--fit",
     "fs": "--fs",
+    "gap": "--gap",
     "hammer": "--hammer",
     "method": "--method",
     "mode": "--mode",
+    "offset": "--offset",
     "panel": "--panel",
+    "peak_force": "--peak-force",
     "resume": "--resume",
     "scheduler": "--scheduler",
     "time": "--time",
@@ -123,6 +127,7 @@ EXIT_TERMINATED = 143
 
 def _main(args_list: list[str], debug: bool) -> int:
     import signal
+    import traceback
 
     from ..errors import Cancelled
     from ._work import STOP, interruptible
@@ -138,13 +143,13 @@ def _main(args_list: list[str], debug: bool) -> int:
         if isinstance(exc, Cancelled) and not STOP():
             print(f"error: {exc}", file=sys.stderr)
             return EXIT_USAGE
-        if debug:
-            raise
+        if debug:  # the traceback, and still the status of an interruption
+            traceback.print_exc()
         print(f"interrupted; {_resume_hint(args_list)}", file=sys.stderr)
         return EXIT_TERMINATED if STOP.signal == signal.SIGTERM else EXIT_INTERRUPTED
     except (UsageError, MagclampError, InputError) as exc:
-        if debug:
-            raise
+        if debug:  # the traceback, and still the status of bad input
+            traceback.print_exc()
         msg = in_flags(str(exc).replace("\n", " "))
         print(f"error: {msg}", file=sys.stderr)
         return EXIT_USAGE

@@ -13,7 +13,7 @@ from ._util import Parser
 
 def cmd_app(a: argparse.Namespace) -> str:
     """Run ``magclamp app`` until Ctrl-C."""
-    from ..app import serve
+    from ..app import serve, work
     from ..app.session import remove_folders
 
     if not 0 <= a.port <= 65535:
@@ -31,6 +31,7 @@ def cmd_app(a: argparse.Namespace) -> str:
     try:
         serve(port=a.port, host=a.host, show=not a.no_browser)
     finally:
+        work.shutdown()  # the workers first: they write into the folders
         remove_folders()  # before the command leaves (at once, after SIGTERM)
     return ""
 

@@ -320,7 +320,7 @@ def cmd_report(a: argparse.Namespace) -> str:
     from ..report.build import build_report
 
     sens, hsens = sensitivities(a)
-    gap = parse_quantity(a.gap, "length", "--gap") if a.gap else None
+    gap = parse_quantity(a.gap, "length", "--gap", gt=0.0) if a.gap else None
     paths = [Path(p) for p in a.inputs]
     for p in paths:
         if not p.exists():

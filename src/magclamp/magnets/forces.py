@@ -25,7 +25,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import InputError
 from ..results import Result
-from ._pair import pair_integrals
+from ._pair import MAX_PANELS, pair_integrals
 from .layout import MU0, MagnetLayout
 
 __all__ = ["MagnetForces", "magnet_forces"]
@@ -112,6 +112,26 @@ class MagnetForces(Result):
         return d
 
 
+def _check_offset_reach(
+    layout: MagnetLayout, face: float, offset: float, reach: float, refine: float
+) -> None:
+    """Refuse an offset beyond what the pair integrals' quadrature resolves at this gap.
+
+    The integrands oscillate with period ``2 pi / (a + b + s)`` in ``k`` up to ``40 / face``;
+    past :data:`~magclamp.magnets._pair.MAX_PANELS` panels the offset, not the magnets, is
+    what is out of range (the force there is nil, but it is not computed as such).
+    """
+    size = max(m.diameter for m in [*layout.master, *layout.slave])
+    panels = 40.0 / face * (size + reach) / (2 * math.pi) * refine
+    if offset > 0 and panels > MAX_PANELS:
+        furthest = MAX_PANELS * 2 * math.pi * face / (40.0 * refine) - size - (reach - offset)
+        raise InputError(
+            f"`offset`: {offset:g} m is beyond the {max(furthest, 0.0):.3g} m that the force "
+            f"integrals reach at a {face * 1e3:g} mm face gap (the slave would be far outside "
+            "the master's field); check its unit."
+        )
+
+
 def magnet_forces(
     layout: MagnetLayout,
     gaps: ArrayLike,
@@ -166,6 +186,7 @@ def magnet_forces(
     ps = np.array([m.position for m in layout.slave]) + off
     d = ps[None, :, :] - pm[:, None, :]  # (master, slave, 2)
     s = np.hypot(d[..., 0], d[..., 1])
+    _check_offset_reach(layout, float(faces.min()), float(np.hypot(*off)), float(s.max()), refine)
     # distinct magnet geometries and distances share their integrals
     keys: dict[tuple[float, ...], int] = {}
     idx = np.empty(s.shape, dtype=int)

@@ -185,6 +185,8 @@ def parse_sensitivity(text: str, kind: str, name: str = "--sensitivity") -> floa
     0.00101972
     >>> parse_sensitivity("0.23mV/N", "force")
     0.00023
+    >>> parse_sensitivity("0.00102", "acceleration")  # a bare number is SI, V/(m/s^2)
+    0.00102
     """
     import pint
 
@@ -193,8 +195,12 @@ def parse_sensitivity(text: str, kind: str, name: str = "--sensitivity") -> floa
     ureg = registry()
     target = f"V/({SI_OF_KIND[kind].replace('^', '**')})"
     try:
-        q = ureg.Quantity(_pint_unit(text.strip()))
-        v = float(q.to(target).magnitude)
+        bare = float(text.strip())
+    except ValueError:
+        bare = None
+    try:
+        q = ureg.Quantity(_pint_unit(text.strip())) if bare is None else None
+        v = bare if q is None else float(q.to(target).magnitude)
     except pint.DimensionalityError:
         raise InputError(f"{name} expects volts per {SI_OF_KIND[kind]}; got {text!r}.") from None
     except Exception:

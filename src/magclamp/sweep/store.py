@@ -94,7 +94,7 @@ class StoreRead:
         more = f" (and {', '.join(also)})" if also else ""
         raise InputError(
             f"{path}: {name}{more} does not read back in {n} case(s) marked done (a chunk is "
-            "cut short or damaged); run the sweep again with --resume to compute them."
+            "cut short or damaged); resume the sweep (`resume`) to compute them."
         )
 
 
