@@ -534,6 +534,15 @@ def test_limit_surface_functions_answer_finitely_or_refuse(rows, contact, fn):
         (lambda: simulate(None, np.arange(10.0), np.zeros(10)), "ClampParameters"),
         (lambda: simulate(ClampParameters(0.67, 14967.0, 0.9, 11.3), np.arange(10) / 1e3,
                           np.zeros(10) + 1j), "real"),
+        # issue 35: times given as text were read as numbers; the batch dropped an
+        # imaginary part with only a warning; steady_state and transfer_function of None
+        (lambda: simulate(ClampParameters(0.67, 14967.0, 0.9, 11.3), ["0", "1e-4"],
+                          [0.0, 1e-5]), "`t` must be numbers"),
+        (lambda: __import__("magclamp.slave.simulation").slave.simulation.simulate_batch(
+            ClampParameters(0.67, 14967.0, 0.9, 11.3), np.arange(10) / 1e3,
+            np.zeros(10) + 1j), "`r1` must be real"),
+        (lambda: steady_state(None, 2e-3, 5.0), "ClampParameters"),
+        (lambda: __import__("magclamp").transfer_function(None), "ClampParameters"),
         (lambda: __import__("magclamp").den_hartog(-1.0, 0.01, 0.1), "`r`"),
         (lambda: __import__("magclamp").nonstop_boundary(float("nan")), "finite"),
         (lambda: __import__("magclamp").regime_map(

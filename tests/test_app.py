@@ -70,3 +70,17 @@ def test_the_report_is_one_page_with_its_figure():
 def test_cli_app_refuses_a_bad_port(capsys):
     assert main(["app", "--port", "70000", "--no-browser"]) == 2
     assert "--port must be 0-65535" in capsys.readouterr().err
+
+
+def test_cli_app_refuses_a_port_in_use_with_exit_2(capsys):
+    # issue 35: a port another program listens on was an internal error (exit 1)
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        s.listen()
+        port = s.getsockname()[1]
+        assert main(["app", "--port", str(port), "--no-browser"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f"error: --port {port}: in use by another program; choose another "
+                   "(--port 0 takes any free one)."]  # fmt: skip

@@ -63,14 +63,23 @@ def check_scalar(
     return x
 
 
-def check_signal(name: str, values: ArrayLike, *, min_length: int = 2) -> NDArray[np.float64]:
-    """Return a finite 1-D float64 copy of ``values`` or raise :class:`InputError`."""
+def real_samples(name: str, values: ArrayLike) -> NDArray[Any]:
+    """``values`` as an array of real numbers, refused if complex or text.
+
+    numpy would drop an imaginary part with only a warning, and read ``["0", "1e-4"]``
+    as numbers: both are refused with the array's name.
+    """
     raw = np.asarray(values)
-    if np.iscomplexobj(raw):  # numpy would drop the imaginary part with only a warning
+    if np.iscomplexobj(raw):
         raise InputError(f"`{name}` must be real; got complex samples.")
     if raw.dtype.kind not in "biuf":
         raise InputError(f"`{name}` must be numbers; got {raw.dtype} samples.")
-    a = np.array(raw, dtype=np.float64)
+    return raw
+
+
+def check_signal(name: str, values: ArrayLike, *, min_length: int = 2) -> NDArray[np.float64]:
+    """Return a finite 1-D float64 copy of ``values`` or raise :class:`InputError`."""
+    a = np.array(real_samples(name, values), dtype=np.float64)
     if a.ndim != 1:
         raise InputError(f"`{name}` must be one-dimensional; got shape {a.shape}.")
     if a.size < min_length:

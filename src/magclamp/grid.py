@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._validation import check_scalar
+from ._validation import check_scalar, real_samples
 from .errors import InputError
 
 __all__ = ["MAX_SAMPLES", "check_time", "sample_grid"]
@@ -39,9 +39,7 @@ def check_time(
         the rounding of the times themselves (64 ulp of the largest time), as for
         ``numpy.arange(n) / fs``.
     """
-    for nm, a in (("t", t), (name, r1)):
-        if np.iscomplexobj(a):  # numpy would drop the imaginary part with only a warning
-            raise InputError(f"`{nm}` must be real; got complex samples.")
+    t, r1 = real_samples("t", t), real_samples(name, r1)
     if copy:
         ta = np.array(t, dtype=np.float64)
         ra = np.array(r1, dtype=np.float64)

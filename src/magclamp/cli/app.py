@@ -18,6 +18,7 @@ def cmd_app(a: argparse.Namespace) -> str:
 
     if not 0 <= a.port <= 65535:
         raise InputError(f"--port must be 0-65535; got {a.port}.")
+    _check_free(a.host, a.port)
     if a.host not in ("127.0.0.1", "localhost", "::1"):
         print(
             f"warning: --host {a.host} serves the page beyond this machine; anyone who reaches "
@@ -34,6 +35,32 @@ def cmd_app(a: argparse.Namespace) -> str:
         work.shutdown()  # the workers first: they write into the folders
         remove_folders()  # before the command leaves (at once, after SIGTERM)
     return ""
+
+
+def _check_free(host: str, port: int) -> None:
+    """Refuse a port another program listens on, before anything is printed or begun."""
+    import errno
+    import socket
+
+    if port == 0:
+        return
+    try:
+        infos = socket.getaddrinfo(host, port, type=socket.SOCK_STREAM)
+    except socket.gaierror as exc:
+        raise InputError(f"--host {host}: not an interface of this machine ({exc}).") from None
+    family, _, _, _, address = infos[0]
+    with socket.socket(family, socket.SOCK_STREAM) as s:
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # as the server binds
+        try:
+            s.bind(address)
+        except OSError as exc:
+            if exc.errno == errno.EADDRINUSE:
+                raise InputError(
+                    f"--port {port}: in use by another program; choose another "
+                    "(--port 0 takes any free one)."
+                ) from None
+            msg = f"--host {host} --port {port}: cannot listen there ({exc})."
+            raise InputError(msg) from None
 
 
 def _terminated(signum: int, frame: object) -> None:

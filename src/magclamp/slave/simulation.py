@@ -9,7 +9,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import check_scalar
+from .._validation import check_scalar, real_samples
 from ..errors import InputError
 from ..grid import check_time
 from ..parameters import ClampParameters
@@ -537,7 +537,7 @@ def simulate_batch(
     """
     ta, _, dt = check_time(t, np.zeros(np.size(t)))
     plist = [params] if isinstance(params, ClampParameters) else list(params)
-    u = np.atleast_2d(np.asarray(r1, dtype=float))
+    u = np.atleast_2d(np.asarray(real_samples("r1", r1), dtype=float))
     if u.shape[1] != ta.size:
         raise InputError(f"`r1` rows must have {ta.size} samples like `t`; got {u.shape[1]}.")
     if not np.isfinite(u).all():
