@@ -118,7 +118,6 @@ def from_magnets(
     PlanarParameters
     """
     from ..magnets import gap_parameters, magnet_forces
-    from .wrench import MagnetWrench
 
     if wrench not in ("nonlinear", "linear"):
         raise ParameterError(f"`wrench` must be 'nonlinear' or 'linear'; got {wrench!r}.")
@@ -138,7 +137,7 @@ def from_magnets(
     gp = gap_parameters(
         g, 0.0, source="magnets", mass=mass, friction_coefficient=mu, layout=layout
     )
-    table = MagnetWrench.tabulate(layout, g)
+    table = _tabulated(layout, g)
     if damping is None:
         damping = gp.params.damping
     if rotational_damping is None:
@@ -234,7 +233,7 @@ def for_panel(
     PlanarParameters, dict
     """
     from ..magnets import calibrate_magnets, gap_parameters, magnet_forces
-    from .wrench import MagnetWrench, ScaledLayoutWrench, ScaledWrench
+    from .wrench import ScaledLayoutWrench, ScaledWrench
 
     _check_choices(wrench, orientation)
     gravity_given = "gravity" in kw
@@ -290,7 +289,7 @@ def for_panel(
     measured = gp.params if clamp is None else clamp
     mf = magnet_forces(lay, [gap])
     ratio = measured.stiffness / float(mf.lateral_stiffness[0])
-    table = MagnetWrench.tabulate(lay, gap)
+    table = _tabulated(lay, gap)
     k_theta = ratio * float(mf.rotational_stiffness[0])
     sources.update(gp.sources)
     if clamp is not None:
@@ -308,9 +307,31 @@ def for_panel(
     mu = friction_coefficient
     attraction = measured.friction_force / mu if mu > 0 and measured.friction_force > 0 else None
     law = ScaledLayoutWrench if wrench == "layout" else ScaledWrench
-    scaled = law.fit(table, measured.stiffness, k_theta, attraction=attraction)
+    key = (law.__name__, lay, gap, *(float(f"{x:.12g}") for x in (measured.stiffness, k_theta)),
+           None if attraction is None else float(f"{attraction:.12g}"))  # fmt: skip
+    scaled = _kept(key, lambda: law.fit(table, measured.stiffness, k_theta, attraction=attraction))
     p = _measured_scaled(measured, scaled, inert, k_theta, r, lay.name, sources, **kw)
     return oriented(p, orientation, sources, gravity_given=gravity_given), sources
+
+
+#: The magnet tables and scaled laws made, by what they depend on (a clamp for the same
+#: panel with another friction, mass or pad reuses them: sampling friction made one table
+#: per sample, 1.2 s each).
+_TABLES: dict[tuple[Any, ...], Any] = {}
+
+
+def _kept(key: tuple[Any, ...], make: Any) -> Any:
+    """``make()``, or what it gave before for ``key`` (at most 16 kept)."""
+    if key not in _TABLES:
+        if len(_TABLES) >= 16:
+            _TABLES.pop(next(iter(_TABLES)))
+        _TABLES[key] = make()
+    return _TABLES[key]
+
+
+def _tabulated(layout: MagnetLayout, gap: float) -> MagnetWrench:
+    """:meth:`MagnetWrench.tabulate` of the layout at the gap, made once."""
+    return _kept(("table", layout, gap), lambda: MagnetWrench.tabulate(layout, gap))  # type: ignore[no-any-return]
 
 
 def _check_choices(wrench: str, orientation: str) -> None:
