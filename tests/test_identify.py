@@ -382,3 +382,25 @@ def test_intervals_hold_the_truth_at_their_stated_rate(band, duration):
             hits50[q] += est - shrink * (est - lo) <= truth <= est + shrink * (hi - est)
     assert min(hits95.values()) >= 34, hits95
     assert all(12 <= h <= 28 for h in hits50.values()), hits50
+
+
+def test_the_joint_covariance_is_the_spread_of_repeated_identifications():
+    # issue 36: identify reports the joint covariance of stiffness, damping and friction.
+    # Oracle: 25 records of one clamp, each with its own noise, identified one by one;
+    # the sample covariance of their estimates against the covariance each reports. For
+    # 25 draws, s^2 / sigma^2 lies in [0.52, 1.64] with 95 % probability (chi-square, 24
+    # degrees of freedom); the bounds below hold that with room for the delta method.
+    p = ClampParameters(mass=MASS, stiffness=14967.0, damping=0.909)
+    ests, covs = [], []
+    for seed in range(25):
+        res = _identify(synth_impact(p, noise=0.02, seed=300 + seed, duration=1.5))
+        d = res.as_dict()["covariance"]
+        keys = ("stiffness", "damping", "friction_force")
+        covs.append(np.array([[d[a][b] for b in keys] for a in keys]))
+        ests.append([res.stiffness, res.damping])
+    reported = np.mean(covs, axis=0)
+    assert np.allclose(reported, reported.T) and np.all(np.linalg.eigvalsh(reported) >= -1e-12)
+    assert reported[2, 2] == 0.0  # a viscous decay: no friction estimated, none uncertain
+    spread = np.cov(np.array(ests).T)
+    for i in range(2):
+        assert 0.45 < spread[i, i] / reported[i, i] < 1.9, (spread, reported)

@@ -22,16 +22,21 @@ from ..parameters import ClampParameters
 from ..sampling import parabolic_peak, sample_rate
 from .signals import Integration, integrate
 
-__all__ = ["METHODS", "Estimate"]
+__all__ = ["COVARIANCE_KEYS", "METHODS", "Estimate"]
 
 Z95 = 1.959963984540054
+#: The quantities of an estimate's joint covariance, in its rows' order.
+COVARIANCE_KEYS = ("stiffness", "damping", "friction_force")
 
 
 @dataclass(frozen=True)
 class Estimate:
     """One method's estimate from one decay, SI.
 
-    ``intervals`` maps a quantity to its 95 % confidence interval ``(low, high)``.
+    ``intervals`` maps a quantity to its 95 % confidence interval ``(low, high)``;
+    ``covariance`` is the fit's joint covariance of :data:`COVARIANCE_KEYS` (3 x 3, SI;
+    a quantity the method does not estimate, such as the friction of a viscous fit, has
+    a zero row), or None where the method gives no covariance.
     """
 
     method: str
@@ -44,6 +49,7 @@ class Estimate:
     decay: str = "viscous"
     intervals: dict[str, tuple[float, float]] = field(default_factory=dict)
     info: dict[str, object] = field(default_factory=dict)
+    covariance: NDArray[np.float64] | None = field(default=None, repr=False, compare=False)
 
 
 def _from_modal(
@@ -81,6 +87,11 @@ def _from_modal(
             g = np.asarray(j)
             sd = math.sqrt(max(float(g @ cov @ g), 0.0))
             iv[k] = (vals[k] - q * sd, vals[k] + q * sd)
+    joint = kw.get("joint")
+    if joint is None and cov is not None and np.all(np.isfinite(cov)):
+        j2 = np.array([[2 * mass * omega_d, 2 * mass * sigma], [0.0, 2 * mass]])
+        joint = np.zeros((3, 3))
+        joint[:2, :2] = j2 @ cov @ j2.T  # no friction estimated: its row is zero
     extra = {k: v for k, v in kw.items() if k in ("friction_force", "decay")}
     ivx = kw.get("intervals")
     if isinstance(ivx, dict):
@@ -95,6 +106,7 @@ def _from_modal(
         vals["damping"],
         intervals=iv,
         info=info if isinstance(info, dict) else {},
+        covariance=None if joint is None else np.asarray(joint, dtype=float),
         **extra,  # type: ignore[arg-type]
     )
 
@@ -485,6 +497,10 @@ def decay_fit(
     q = float(stats.t.ppf(0.975, max(dof, 1)))
     fk = beta * mass
     sd_fk = math.sqrt(max(cov[2, 2], 0.0)) * mass
+    # K = m wn^2, c = 2 m zeta wn, F_k = m beta: the joint covariance by the delta method
+    jk = np.array([[2 * mass * wn, 0.0, 0.0], [2 * mass * zeta, 2 * mass * wn, 0.0],
+                   [0.0, 0.0, mass]])  # fmt: skip
+    joint = jk @ cov[:3, :3] @ jk.T
     return _from_modal(
         "decay-fit",
         mass,
@@ -494,6 +510,7 @@ def decay_fit(
         dof,
         friction_force=fk,
         decay=best,
+        joint=joint,
         intervals={"friction_force": (fk - q * sd_fk, fk + q * sd_fk)},
         info={
             "aic": {k: v[0] for k, v in fits.items()},

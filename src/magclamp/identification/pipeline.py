@@ -31,7 +31,7 @@ from .modes import (
     find_modes,
     isolate_mode,
 )
-from .result import HitResult, IdentificationResult, combine_estimates
+from .result import HitResult, IdentificationResult, combine_covariances, combine_estimates
 from .signals import Integration
 from .static import static_stiffness
 
@@ -234,6 +234,7 @@ def combine_hits(
         mass,
         integration,
         source,
+        covariance=combine_covariances(ests),
     )
 
 

@@ -18,7 +18,14 @@ from . import estimators
 from .estimators import Estimate
 from .signals import Impact, Integration
 
-__all__ = ["QUANTITIES", "HitResult", "IdentificationResult", "combine_estimates"]
+__all__ = [
+    "QUANTITIES",
+    "HitResult",
+    "IdentificationResult",
+    "combine_covariances",
+    "combine_estimates",
+    "covariance_by_name",
+]
 
 #: The quantities an identification estimates, each with its interval where it has one.
 QUANTITIES = ("omega_n", "omega_d", "zeta", "stiffness", "damping", "friction_force")
@@ -56,6 +63,12 @@ class IdentificationResult(Result):
     mass : float
     integration : Integration
     source : str
+    covariance : ndarray or None
+        Joint covariance of stiffness, damping and friction force (SI, rows in the order of
+        :data:`~magclamp.identification.estimators.COVARIANCE_KEYS`), the hits' fits
+        combined by their information (the inverse covariances summed); None where a hit's
+        method gives none. ``as_dict()["covariance"]`` is it by name
+        (``["stiffness"]["damping"]``).
     """
 
     omega_n: float
@@ -73,6 +86,7 @@ class IdentificationResult(Result):
     mass: float
     integration: Integration | None
     source: str = ""
+    covariance: NDArray[np.float64] | None = field(default=None, repr=False, compare=False)
 
     @property
     def r_squared(self) -> float:
@@ -140,8 +154,33 @@ class IdentificationResult(Result):
                 else {"method": "highpass", "cutoff": "decay frequency / 5", "order": 2}
             ),
             source=self.source,
+            covariance=covariance_by_name(self.covariance),
         )
         return out
+
+
+def covariance_by_name(cov: NDArray[np.float64] | None) -> dict[str, dict[str, float]] | None:
+    """A 3 x 3 covariance of :data:`~.estimators.COVARIANCE_KEYS` as a dict of dicts."""
+    if cov is None:
+        return None
+    keys = estimators.COVARIANCE_KEYS
+    return {a: {b: float(cov[i, j]) for j, b in enumerate(keys)} for i, a in enumerate(keys)}
+
+
+def combine_covariances(ests: list[Estimate]) -> NDArray[np.float64] | None:
+    """The hits' joint covariances combined by information, or None if one has none.
+
+    A quantity no hit estimates (a zero row in each) keeps a zero row.
+    """
+    covs = [e.covariance for e in ests]
+    if not covs or any(c is None or not np.all(np.isfinite(c)) for c in covs):
+        return None
+    if len(covs) == 1:
+        return np.array(covs[0])
+    info = np.zeros((3, 3))
+    for c in covs:
+        info += np.linalg.pinv(np.asarray(c), hermitian=True)
+    return np.asarray(np.linalg.pinv(info, hermitian=True))
 
 
 def combine_estimates(
