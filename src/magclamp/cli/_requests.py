@@ -460,3 +460,66 @@ def planar_master(a: argparse.Namespace) -> Any:
         fs,
         **kw,
     )
+
+
+# -- the uncertain clamp ---------------------------------------------------------------
+
+
+class ClampOfArgs:
+    """The clamp a command's options describe, with some of them given per sample.
+
+    ``ClampOfArgs(a, uncertainty)(values)`` is :func:`clamp` of ``a`` with each uncertain
+    option set to its sampled value (SI), and an identification's stiffness, damping and
+    friction force written into the parameter file ``follow --params`` reads: one path to
+    the clamp for the point verdict and for every sample. Picklable (the workers build
+    their own clamps).
+    """
+
+    def __init__(self, a: argparse.Namespace, uncertainty: Any) -> None:
+        import copy
+
+        self.args = copy.copy(a)
+        self.identification = uncertainty.identification
+        if self.identification is not None:
+            self.args.params = "(the identification, sampled)"
+
+    def __call__(self, values: dict[str, float]) -> Any:
+        import copy
+        import json
+        import os
+        import tempfile
+
+        from ..uncertainty.spec import IDENTIFIED
+
+        a = copy.copy(self.args)
+        for name, v in values.items():
+            if name not in IDENTIFIED:
+                setattr(a, name, repr(float(v)))
+        if self.identification is not None:
+            d = {**self.identification, **{k: float(values[k]) for k in IDENTIFIED}}
+            d.pop("covariance", None)
+            d.pop("confidence_intervals", None)
+            p = Path(tempfile.gettempdir()) / f"magclamp-sample-{os.getpid()}.json"
+            p.write_text(json.dumps(d, default=str), encoding="utf-8")
+            a.params = str(p)
+            try:
+                return clamp(a)[0]
+            finally:
+                p.unlink(missing_ok=True)
+        return clamp(a)[0]
+
+
+def check_influence(make: ClampOfArgs, uncertainty: Any) -> None:
+    """Refuse an uncertain option this clamp does not read (it would change nothing)."""
+    base = {d.name: d.centre for d in uncertainty.inputs}
+    if uncertainty.identification is not None:
+        base.update(zip(("stiffness", "damping", "friction_force"), uncertainty.mean, strict=True))
+    ref = repr(make(base))
+    for d in uncertainty.inputs:
+        moved = repr(make({**base, d.name: d.centre + d.spread}))
+        if moved == ref:
+            flag = "--" + d.name.replace("_", "-")
+            raise InputError(
+                f"{uncertainty.source}: [{d.name}] changes nothing in this clamp ({flag} is "
+                "not read with the options given); drop it or give the clamp by --panel."
+            )

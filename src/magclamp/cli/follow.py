@@ -64,6 +64,10 @@ def cmd_follow(a: argparse.Namespace) -> str:
     d = res.summary()
     d["sources"] = sources
     d["warnings"] = rq.warnings_of(sources)
+    prob = None
+    if a.uncertainty is not None:
+        prob = _probability(a, path, law, tol, feed)
+        d.update(prob.as_dict())
     check = None
     if cert is not None:
         from ..toolpath.certificate import reproduce
@@ -75,7 +79,33 @@ def cmd_follow(a: argparse.Namespace) -> str:
         d["certificate"] = check.as_dict()
     if a.json:
         return to_json(d)
-    return _text(d, tol, check)
+    text = _text(d, tol, check)
+    return text if prob is None else f"{text}\n{prob.summary().text}"
+
+
+def _probability(a: argparse.Namespace, path: Any, law: Any, tol: float | None,
+                 feed: float | None) -> Any:  # fmt: skip
+    """``--uncertainty``: the probability of following, sampled on the engine asked for."""
+    from ..uncertainty import probability_of_following, read_uncertainty
+    from ..units import parse_quantity
+
+    if tol is None:
+        raise InputError("--uncertainty needs --tolerance: the probability of what?")
+    unc = read_uncertainty(a.uncertainty)
+    make = rq.ClampOfArgs(a, unc)
+    rq.check_influence(make, unc)
+    conf = parse_quantity(a.confidence, "ratio", "--confidence", gt=0.0) if a.confidence else None
+    if conf is not None and conf >= 1.0:
+        raise InputError(f"--confidence: {a.confidence} is not a probability below 1 (e.g. 95%).")
+    bar = Progress("follow --uncertainty", unit="samples", quiet=a.quiet)
+    try:
+        return probability_of_following(
+            path, make, unc, law, tol, feed=feed if not hasattr(path, "pose") else None,
+            tolerance_on=a.tolerance_on, samples=a.samples, confidence=conf,
+            engine=a.engine, workers=a.workers, seed=a.seed, progress=bar,
+        )  # fmt: skip
+    finally:
+        bar.close()
 
 
 def _text(d: dict[str, Any], tol: float | None, check: Any) -> str:
@@ -159,5 +189,21 @@ def register(sub: Any) -> None:
     )
     s.add_argument("--out", default=None, help="CSV: time, master and slave, error, stuck, line")
     s.add_argument("--plot", default=None, help="PNG: path, error along it, error against time")
+    g = s.add_argument_group("the probability of following (--uncertainty)")
+    g.add_argument("--uncertainty", default=None,
+                   help="identify --json's file (its covariance) or a TOML of distributions "
+                   "named by these options: the probability of following, sampled")  # fmt: skip
+    g.add_argument("--samples", type=int, default=None,
+                   help="exactly this many samples (default: until the 95 %% interval is "
+                   "narrower than 0.02 or clear of --confidence, at most 2000)")  # fmt: skip
+    g.add_argument(
+        "--confidence", default=None, help="the probability a decision needs, e.g. 95%%"
+    )
+    g.add_argument("--engine", default="processes", choices=["serial", "processes", "dask"],
+                   help="where the samples run (default: local processes)")  # fmt: skip
+    g.add_argument("--workers", type=int, default=2, help="processes for the samples")
+    g.add_argument(
+        "--seed", type=int, default=0, help="the draws' seed (the same seed, the same answer)"
+    )
     common(s)
     s.set_defaults(func=cmd_follow)

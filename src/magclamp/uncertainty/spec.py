@@ -1,0 +1,227 @@
+"""What is uncertain: distributions read from an identification or a TOML file.
+
+Two sources, one object (:class:`Uncertainty`):
+
+- the JSON ``magclamp identify --json`` writes: its stiffness, damping and friction force
+  with their joint ``covariance`` (a multivariate normal; the clamp is then built from the
+  identification as ``follow --params`` builds it);
+- a TOML file whose tables are named by ``follow``'s options, one distribution each::
+
+      [friction_coefficient]
+      normal = {mean = 0.17, sd = 0.01}
+      [panel]
+      uniform = ["2.4mm", "2.7mm"]
+      [mass]
+      triangular = ["0.65kg", "0.67kg", "0.70kg"]
+      [pad]
+      lognormal = {median = "2.5mm", sd_log = 0.05}
+
+Values are bare SI numbers or quantities with units, as on the command line.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .._validation import read_text
+from ..errors import InputError
+from ..units import parse_quantity
+
+__all__ = ["IDENTIFIED", "OPTIONS", "Distribution", "Uncertainty", "read_uncertainty"]
+
+#: The options of ``follow`` a TOML file may make uncertain, and the kind of each.
+OPTIONS = {
+    "friction_coefficient": "ratio",
+    "panel": "length",
+    "pad": "length",
+    "mass": "mass",
+    "contact_radius": "length",
+    "inertia": "inertia",
+    "rotational_stiffness": "rotational_stiffness",
+    "rotational_damping": "rotational_damping",
+}
+#: The quantities an identification's covariance describes, in its rows' order.
+IDENTIFIED = ("stiffness", "damping", "friction_force")
+KINDS = ("normal", "uniform", "triangular", "lognormal")
+
+
+@dataclass(frozen=True)
+class Distribution:
+    """One uncertain input: its name (a ``follow`` option) and its law, SI."""
+
+    name: str
+    law: str
+    values: tuple[float, ...]
+
+    def draw(self, u: NDArray[np.float64]) -> NDArray[np.float64]:
+        """The input at uniform variates ``u`` in (0, 1) (the inverse of its CDF)."""
+        from scipy import stats
+
+        a = self.values
+        if self.law == "normal":
+            return np.asarray(stats.norm.ppf(u, a[0], a[1]))
+        if self.law == "uniform":
+            return a[0] + u * (a[1] - a[0])
+        if self.law == "triangular":
+            c = (a[1] - a[0]) / (a[2] - a[0]) if a[2] > a[0] else 0.5
+            return np.asarray(stats.triang.ppf(u, c, loc=a[0], scale=a[2] - a[0]))
+        return np.asarray(a[0] * np.exp(a[1] * stats.norm.ppf(u)))  # lognormal
+
+    @property
+    def centre(self) -> float:
+        """The median, where the influence check starts."""
+        return float(self.draw(np.array([0.5]))[0])
+
+    @property
+    def spread(self) -> float:
+        """A typical distance from the centre (one sd, or a sixth of the range)."""
+        a = self.values
+        if self.law == "normal":
+            return a[1]
+        if self.law == "lognormal":
+            return a[0] * a[1]
+        return (a[-1] - a[0]) / 6.0
+
+
+@dataclass(frozen=True)
+class Uncertainty:
+    """The uncertain inputs of a verdict.
+
+    Attributes
+    ----------
+    inputs : tuple of Distribution
+        Independent inputs, each a ``follow`` option.
+    identification : dict or None
+        The identify JSON the clamp is built from, with ``mean`` and ``covariance`` of
+        :data:`IDENTIFIED` sampled jointly.
+    mean, covariance : ndarray or None
+        The identification's estimates and their joint covariance, SI.
+    source : str
+        The file it came from.
+    """
+
+    inputs: tuple[Distribution, ...] = ()
+    identification: dict[str, Any] | None = field(default=None, repr=False)
+    mean: NDArray[np.float64] | None = field(default=None, repr=False)
+    covariance: NDArray[np.float64] | None = field(default=None, repr=False)
+    source: str = ""
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """Every uncertain input's name, joint ones first."""
+        joint = IDENTIFIED if self.identification is not None else ()
+        return (*joint, *(d.name for d in self.inputs))
+
+    def sample(self, n: int, seed: int = 0) -> dict[str, NDArray[np.float64]]:
+        """``n`` joint draws of every input (a seeded, reproducible stream).
+
+        An identification's normal is drawn as it is (its damping and friction clipped at
+        zero: a negative one has no meaning), its stiffness refused where a draw is not
+        positive (the interval then reaches zero: identify again).
+        """
+        rng = np.random.default_rng(seed)
+        out: dict[str, NDArray[np.float64]] = {}
+        if self.identification is not None:
+            assert self.mean is not None and self.covariance is not None
+            draws = rng.multivariate_normal(self.mean, self.covariance, size=n, method="eigh")
+            for i, name in enumerate(IDENTIFIED):
+                out[name] = draws[:, i] if name == "stiffness" else np.maximum(draws[:, i], 0.0)
+            if (out["stiffness"] <= 0).any():
+                raise InputError(
+                    f"{self.source}: the stiffness's uncertainty reaches zero; identify it "
+                    "again from a cleaner or longer record."
+                )
+        for d in self.inputs:
+            out[d.name] = d.draw(rng.uniform(1e-12, 1 - 1e-12, size=n))
+        return out
+
+
+def read_uncertainty(path: Path | str) -> Uncertainty:
+    """Read an uncertainty file: identify's JSON, or a TOML of distributions.
+
+    Parameters
+    ----------
+    path : path-like
+        ``.json`` (``magclamp identify --json``) or ``.toml``.
+    """
+    p = Path(path)
+    text = read_text(p, "an uncertainty file")
+    if p.suffix.lower() == ".json":
+        return _from_identification(p, text)
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"{p}: not TOML ({exc}).") from None
+    if not doc:
+        raise InputError(f"{p}: names no uncertain input; give a table such as "
+                         "[friction_coefficient] normal = {mean = 0.17, sd = 0.01}.")  # fmt: skip
+    return Uncertainty(tuple(_distribution(p, k, v) for k, v in doc.items()), source=str(p))
+
+
+def _from_identification(p: Path, text: str) -> Uncertainty:
+    try:
+        d = json.loads(text)
+    except ValueError as exc:
+        raise InputError(f"{p}: not JSON ({exc}).") from None
+    cov = d.get("covariance") if isinstance(d, dict) else None
+    if not isinstance(cov, dict):
+        raise InputError(
+            f"{p}: no `covariance`; give the JSON of `magclamp identify --json` (which "
+            "writes it) or a TOML of distributions."
+        )
+    try:
+        mean = np.array([float(d[k]) for k in IDENTIFIED])
+        c = np.array([[float(cov[a][b]) for b in IDENTIFIED] for a in IDENTIFIED])
+    except (KeyError, TypeError, ValueError):
+        raise InputError(f"{p}: `covariance` must give {', '.join(IDENTIFIED)} by name.") from None
+    if not (np.isfinite(mean).all() and np.isfinite(c).all()) or not np.allclose(c, c.T):
+        raise InputError(f"{p}: the covariance must be finite and symmetric.")
+    if np.linalg.eigvalsh(c).min() < -1e-9 * max(np.abs(c).max(), 1e-300):
+        raise InputError(f"{p}: the covariance is not positive semi-definite.")
+    return Uncertainty((), identification=d, mean=mean, covariance=c, source=str(p))
+
+
+def _distribution(p: Path, name: str, table: Any) -> Distribution:
+    where = f"{p}: [{name}]"
+    if name not in OPTIONS:
+        raise InputError(
+            f"{where}: not an option an uncertainty may take; one of {', '.join(OPTIONS)}."
+        )
+    if not isinstance(table, dict) or len(table) != 1 or next(iter(table)) not in KINDS:
+        raise InputError(f"{where}: give one distribution: {', '.join(KINDS)}.")
+    law, spec = next(iter(table.items()))
+    kind = OPTIONS[name]
+
+    def q(v: Any, what: str) -> float:
+        if isinstance(v, bool) or not isinstance(v, int | float | str):
+            raise InputError(f"{where} {law}: {what} must be a number or a quantity.")
+        return parse_quantity(str(v), kind, f"{where} {law} {what}")
+
+    if law in ("normal", "lognormal"):
+        keys = ("mean", "sd") if law == "normal" else ("median", "sd_log")
+        if not isinstance(spec, dict) or set(spec) != set(keys):
+            raise InputError(f"{where}: {law} = {{{keys[0]} = ..., {keys[1]} = ...}}.")
+        centre = q(spec[keys[0]], keys[0])
+        width = q(spec[keys[1]], keys[1]) if law == "normal" else float(spec[keys[1]])
+        if not (math.isfinite(width) and width > 0):
+            raise InputError(f"{where}: {keys[1]} must be > 0.")
+        if law == "lognormal" and not centre > 0:
+            raise InputError(f"{where}: the median must be > 0.")
+        return Distribution(name, law, (centre, width))
+    n = 2 if law == "uniform" else 3
+    if not isinstance(spec, list) or len(spec) != n:
+        shape = "[low, high]" if n == 2 else "[low, mode, high]"
+        raise InputError(f"{where}: {law} = {shape}.")
+    vals = tuple(q(v, f"value {i + 1}") for i, v in enumerate(spec))
+    if not all(a <= b for a, b in itertools.pairwise(vals)) or vals[0] == vals[-1]:
+        raise InputError(f"{where}: {law} needs rising values (low < high).")
+    return Distribution(name, law, vals)

@@ -1,0 +1,143 @@
+"""The probability of following (issue 36): distributions in, a probability out.
+
+The oracle of the probability: with only the friction coefficient uncertain and the max
+error rising with it, the program is followed exactly when mu < mu*, the coefficient at
+which the point verdict flips, so P = Phi((mu* - mean) / sd); mu* is found here by
+bisection on the point verdict (``follow`` at a fixed coefficient), independently of the
+sampler.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from magclamp.cli import main
+from magclamp.errors import InputError
+from magclamp.planar import PlanarParameters
+from magclamp.toolpath import TimeLaw, follow, read_gcode
+from magclamp.uncertainty import jeffreys, probability_of_following, read_uncertainty
+
+ROOT = Path(__file__).resolve().parents[1]
+POCKET = ROOT / "examples" / "pocket.nc"
+PANEL = 2.54e-3
+#: Near the boundary: the pocket's max error at mu = 0.17 is 1.153 mm at this panel.
+TOL = 1.13e-3
+
+
+class PanelClamp:
+    """The clamp of the panel at a sampled friction coefficient (picklable)."""
+
+    def __call__(self, values):
+        return PlanarParameters.for_panel(
+            PANEL, friction_coefficient=values["friction_coefficient"]
+        )[0]
+
+
+def _follows(mu: float, path) -> bool:
+    res = follow(path, PanelClamp()({"friction_coefficient": mu}), TimeLaw(), tolerance=None)
+    return res.max_error <= TOL and not res.lost_coupling
+
+
+@pytest.mark.serial  # starts worker processes
+def test_the_probability_is_phi_of_the_flip_point(tmp_path):
+    path = read_gcode(POCKET)
+    lo, hi = 0.12, 0.22
+    assert _follows(lo, path) and not _follows(hi, path)
+    for _ in range(12):  # the flip point to 2.4e-5
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if _follows(mid, path) else (lo, mid)
+    mu_star = 0.5 * (lo + hi)
+    truth = float(stats.norm.cdf((mu_star - 0.17) / 0.01))
+    spec = tmp_path / "mu.toml"
+    spec.write_text("[friction_coefficient]\nnormal = {mean = 0.17, sd = 0.01}\n")
+    res = probability_of_following(path, PanelClamp(), read_uncertainty(spec), TimeLaw(), TOL,
+                                   samples=160, engine="processes", workers=2)  # fmt: skip
+    lo_p, hi_p = res.probability_interval
+    assert lo_p <= truth <= hi_p, (truth, res.probability, res.probability_interval)
+    assert 0.05 < truth < 0.95  # the tolerance is near the boundary: a real test
+    # the draws that followed are those below the flip point, up to the bisection's width
+    mu = res.values["friction_coefficient"]
+    clear = np.abs(mu - mu_star) > 1e-4
+    assert np.array_equal(res.outcomes[clear], (mu < mu_star)[clear])
+    top = res.influence[0]
+    assert top["input"] == "friction_coefficient" and top["rank_correlation"] > 0.99
+    q = res.max_error_quantiles
+    assert q["5"] < q["50"] < q["95"]
+
+
+def test_jeffreys_is_never_0_or_1_and_covers():
+    # the estimate of 0 of n is not 0; the interval's coverage of a true p is near 95 %
+    assert 0 < jeffreys(0, 50)[0] < 0.02 and 0.98 < jeffreys(50, 50)[0] < 1
+    rng = np.random.default_rng(4)
+    p, n = 0.3, 200
+    ks = rng.binomial(n, p, size=2000)
+    cover = np.mean([jeffreys(int(k), n)[1][0] <= p <= jeffreys(int(k), n)[1][1] for k in ks])
+    assert 0.93 < cover < 0.97  # 2000 draws: the binomial error of 95 % is 0.005
+
+
+@pytest.mark.parametrize(
+    ("text", "match"),
+    [
+        ("[stiffnes]\nnormal = {mean = 1, sd = 1}\n", r"\[stiffnes\]: not an option"),
+        ('[panel]\nnormal = {mean = "2.5mm"}\n', r"normal = \{mean = ..., sd = ...\}"),
+        ('[panel]\nuniform = ["2.7mm", "2.4mm"]\n', "rising values"),
+        ('[panel]\nuniform = ["2.4mm", "2.7kg"]\n', "panel"),
+        ('[panel]\nnormal = {mean = "2.5mm", sd = "-1mm"}\n', "sd must be > 0"),
+        ("", "names no uncertain input"),
+    ],
+)
+def test_bad_uncertainty_files_are_refused_naming_the_table(tmp_path, text, match):
+    p = tmp_path / "u.toml"
+    p.write_text(text)
+    with pytest.raises(InputError, match=match):
+        read_uncertainty(p)
+
+
+def test_the_cli_refuses_what_would_change_nothing_and_a_missing_tolerance(tmp_path, capsys):
+    u = tmp_path / "u.toml"
+    u.write_text("[friction_coefficient]\nnormal = {mean = 0.17, sd = 0.01}\n")
+    assert main(["follow", str(POCKET), "--panel", "2.54mm", "--uncertainty", str(u)]) == 2
+    assert "needs --tolerance" in capsys.readouterr().err
+    params = tmp_path / "p.json"
+    params.write_text(json.dumps({"mass": 0.67, "stiffness": 14967.0, "damping": 0.909,
+                                  "friction_force": 11.3}))  # fmt: skip
+    argv = ["follow", str(POCKET), "--params", str(params), "--panel", "2.54mm",
+            "--tolerance", "1.1mm",
+            "--uncertainty", str(u), "--engine", "serial", "--samples", "4"]  # fmt: skip
+    assert main(argv) == 2
+    assert "[friction_coefficient] changes nothing" in capsys.readouterr().err
+
+
+def test_an_identification_s_covariance_is_sampled_jointly(tmp_path, capsys):
+    # identify's JSON as the uncertainty: its three estimates drawn from their joint
+    # normal; the sample covariance of 4000 draws against the file's (a round trip)
+    from magclamp.uncertainty.spec import IDENTIFIED
+
+    cov = np.array([[4e4, -10.0, 5.0], [-10.0, 0.01, 0.0], [5.0, 0.0, 0.04]])
+    ident = {"stiffness": 14967.0, "damping": 0.909, "friction_force": 11.3, "mass": 0.67,
+             "covariance": {a: {b: cov[i, j] for j, b in enumerate(IDENTIFIED)}
+                            for i, a in enumerate(IDENTIFIED)}}  # fmt: skip
+    u = tmp_path / "ident.json"
+    u.write_text(json.dumps(ident))
+    unc = read_uncertainty(u)
+    draws = unc.sample(4000, seed=3)
+    got = np.cov(np.array([draws[k] for k in IDENTIFIED]))
+    scale = np.sqrt(np.outer(np.diag(cov), np.diag(cov)))
+    assert np.all(np.abs(got - cov) <= 0.1 * scale)  # 4000 draws: correlations to ~0.03
+    slot = tmp_path / "slot.nc"
+    slot.write_text("G21 G90\nG1 X40 F3000\nG1 Y5\nG1 X0\n")
+    argv = ["follow", str(slot), "--params", str(u), "--panel", "2.54mm", "--tolerance", "2mm",
+            "--uncertainty",
+            str(u), "--engine", "serial", "--samples", "6", "--json"]  # fmt: skip
+    assert main(argv) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["samples"] == 6 and 0 < d["probability"] < 1
+    assert {x["input"] for x in d["influence"]} == set(IDENTIFIED)
+    lo, hi = d["probability_interval"]
+    assert lo <= d["probability"] <= hi and math.isfinite(d["max_error_quantiles"]["50"])
