@@ -7,6 +7,8 @@ import pytest
 
 pytest.importorskip("panel", reason="the app extra (magclamp[app]) is not installed")
 
+import numpy as np
+
 from magclamp.app.session import MAX_UPLOAD, Inputs, Session
 from magclamp.cli import main
 from magclamp.errors import InputError
@@ -84,3 +86,33 @@ def test_cli_app_refuses_a_port_in_use_with_exit_2(capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert err == [f"error: --port {port}: in use by another program; choose another "
                    "(--port 0 takes any free one)."]  # fmt: skip
+
+
+def test_the_page_s_probability_is_follow_uncertainty_s(tmp_path, capsys):
+    # issue 36: a probability beside the verdict when the parameters come from an
+    # identification; the page's number is the command line's on the same draws
+    import json
+
+    from magclamp.uncertainty.spec import IDENTIFIED
+
+    cov = np.diag([200.0**2, 0.05**2, 0.4**2])
+    ident = {"stiffness": 14967.0, "damping": 0.909, "friction_force": 11.3, "mass": 0.67,
+             "covariance": {a: {b: float(cov[i, j]) for j, b in enumerate(IDENTIFIED)}
+                            for i, a in enumerate(IDENTIFIED)}}  # fmt: skip
+    u = tmp_path / "ident.json"
+    u.write_text(json.dumps(ident))
+    slot = b"G21 G90\nG1 X40 F3000\nG1 Y5\nG1 X0\n"
+    (tmp_path / "slot.nc").write_bytes(slot)
+    with Session() as s:
+        s.upload("slot.nc", slot)
+        assert s.probability(Inputs(panel=3e-3, tolerance=1.2e-3)) is None  # no file yet
+        s.upload_params("ident.json", u.read_bytes())
+        page = s.probability(Inputs(panel=3e-3, tolerance=1.2e-3), samples=12)
+    argv = ["follow", str(tmp_path / "slot.nc"), "--params", str(u), "--panel", "3mm",
+            "--tolerance", "1.2mm", "--uncertainty", str(u), "--samples", "12",
+            "--engine", "serial", "--json"]  # fmt: skip
+    assert main(argv) == 0
+    cli = json.loads(capsys.readouterr().out)
+    assert page.samples == cli["samples"] == 12
+    assert page.probability == cli["probability"]
+    assert page.max_error_quantiles == pytest.approx(cli["max_error_quantiles"], rel=1e-12)

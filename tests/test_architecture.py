@@ -48,6 +48,7 @@ FLOORS: dict[str, int] = {
     "clampfile": 4,
     "sweep": 5,
     "design": 5,
+    "uncertainty": 5,
     "report": 6,
     "app": 7,
     "cli": 8,

@@ -265,6 +265,7 @@ NOT_QUANTITIES = {
     "verdict_reason": "the verdict in a sentence",
     "max_feed_note": "how max_feed was found (text)",
     "source": "a file name",
+    "stopped": "why the sampling stopped (text)",
     "dialect": "the G-code dialect's name",
     "intervals": "a quantity's 95 % interval, by quantity",
     "metrics": "a sweep's metric names",

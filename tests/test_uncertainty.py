@@ -141,3 +141,38 @@ def test_an_identification_s_covariance_is_sampled_jointly(tmp_path, capsys):
     assert {x["input"] for x in d["influence"]} == set(IDENTIFIED)
     lo, hi = d["probability_interval"]
     assert lo <= d["probability"] <= hi and math.isfinite(d["max_error_quantiles"]["50"])
+
+
+@pytest.mark.serial  # minutes of optimisation and sampling: alone on the machine
+def test_optimize_with_confidence_holds_it_on_a_fresh_sample(tmp_path, capsys):
+    # issue 36: optimize --confidence --uncertainty: the program written follows with at
+    # least the confidence; checked here by follow --uncertainty on the written file with
+    # another seed (samples neither run chose), against the point-optimised program
+    slot = tmp_path / "slot.nc"
+    slot.write_text("G21 G90\nG0 X0 Y0\nG1 X40 F3000\nG1 Y5\nG1 X0\nG1 Y10\nG1 X40\n")
+    u = tmp_path / "mu.toml"
+    u.write_text("[friction_coefficient]\nnormal = {mean = 0.17, sd = 0.01}\n")
+    base = [str(slot), "--panel", "2.54mm", "--tolerance", "1.3mm", "--above-program",
+            "--max-feed", "12m/min"]  # fmt: skip
+    sure, point = tmp_path / "sure.nc", tmp_path / "point.nc"
+    assert main(["optimize", *base, "--uncertainty", str(u), "--confidence", "90%",
+                 "--samples", "60", "--out", str(sure), "--json"]) == 0  # fmt: skip
+    d = json.loads(capsys.readouterr().out)
+    assert d["meets_confidence"] and d["probability_interval"][0] >= 0.9
+    assert d["optimized_to"] < 1.3e-3 and d["tolerance"] == pytest.approx(1.3e-3)
+    cert = json.loads((tmp_path / "sure.nc.certificate.json").read_text())
+    assert cert["probability"]["confidence"] == pytest.approx(0.9)
+    assert main(["optimize", *base, "--out", str(point), "--json"]) == 0
+    fast = json.loads(capsys.readouterr().out)
+    assert fast["cycle_time"] < d["cycle_time"]  # the confidence costs time
+
+    def check(program: Path) -> dict:
+        argv = ["follow", str(program), "--panel", "2.54mm", "--tolerance", "1.3mm",
+                "--uncertainty", str(u), "--samples", "60", "--seed", "77", "--json"]  # fmt: skip
+        assert main(argv) == 0
+        return json.loads(capsys.readouterr().out)
+
+    fresh, loose = check(sure), check(point)
+    assert fresh["probability_interval"][1] >= 0.9  # consistent with at least 90 %
+    assert fresh["probability"] > 0.85 and loose["probability"] < fresh["probability"]
+    assert loose["probability_interval"][0] < 0.9  # the point optimum does not show it

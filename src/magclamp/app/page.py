@@ -70,6 +70,7 @@ class Page:
         self.message = pn.pane.HTML("", css_classes=["magclamp-message"], styles=red)
         self.details = pn.pane.Markdown("")
         self.max_feed = pn.pane.Markdown("", css_classes=["magclamp-max-feed"])
+        self.probability = pn.pane.Markdown("", css_classes=["magclamp-probability"])
         self.path_plot = pn.pane.Bokeh(sizing_mode="stretch_width", height=420)
         self.time_plot = pn.pane.Bokeh(sizing_mode="stretch_width", height=240)
         self.optimize = w.Button(name="Optimize the feeds", button_type="primary")
@@ -97,7 +98,8 @@ class Page:
         )  # fmt: skip
         # the answers greyed as one while newer ones are computed (a plot's own styles
         # would be synced into its figure outside the document's lock)
-        self.answers = pn.Column(self.details, self.max_feed, self.path_plot, self.time_plot,
+        self.answers = pn.Column(self.details, self.max_feed, self.probability,
+                                 self.path_plot, self.time_plot,
                                  sizing_mode="stretch_width")  # fmt: skip
         outputs = pn.Column(
             self.verdict, self.message, self.answers,
@@ -186,7 +188,7 @@ class Page:
         self.computing = False
         self.message.object = html.escape(self.session.message(exc))
         self.verdict.object = "**verdict:** none (see the message)"
-        self.details.object = self.max_feed.object = ""
+        self.details.object = self.max_feed.object = self.probability.object = ""
         self.path_plot.object = self.time_plot.object = None  # nothing stale on the page
         self.result = None
         self._actions(False)
@@ -223,6 +225,12 @@ class Page:
         self._show(future.result())
         job = self._job("max_feed", self.inputs(), gen)
         work.submit(job).add_done_callback(lambda f: self._post(lambda: self._searched(f, gen)))
+        if self.session.params_json and b'"covariance"' in self.session.params_json:
+            self.probability.object = "probability of following: sampling the identification ..."
+            job = self._job("probability", self.inputs(), gen)
+            work.submit(job).add_done_callback(lambda f: self._post(lambda: self._sampled(f, gen)))
+        else:
+            self.probability.object = ""
 
     def _tick(self) -> None:
         """A long verdict's progress, read from its worker's file."""
@@ -274,6 +282,24 @@ class Page:
             self.doc.add_next_tick_callback(fn)
         else:  # outside a server (tests): at once
             fn()
+
+    def _sampled(self, future: Any, gen: int) -> None:
+        """The probability of following, beside a verdict of an identified clamp."""
+        if gen != self.gen or future.cancelled() or isinstance(future.exception(), Cancelled):
+            return
+        exc = future.exception()
+        if exc is not None:
+            self.probability.object = f"probability: {self.session.message(exc)}"
+            return
+        res = future.result()
+        if res is None:
+            self.probability.object = ""
+            return
+        lo, hi = res.probability_interval
+        self.probability.object = (
+            f"probability of following: **{res.probability:.2f}** (95 % interval {lo:.2f} .. "
+            f"{hi:.2f}, {res.samples} samples of the identification's covariance)"
+        )
 
     def _searched(self, future: Any, gen: int) -> None:
         """A worker's max feed for the tolerance, on screen beside its verdict."""

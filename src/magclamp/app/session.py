@@ -15,7 +15,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from ..errors import InputError
+from ..errors import Cancelled, InputError
 from ..toolpath.law import TimeLaw
 
 __all__ = ["MAX_UPLOAD", "Inputs", "Session", "as_download", "error_line", "remove_folders"]
@@ -244,6 +244,33 @@ class Session:
                    feed=inputs.feed if not hasattr(path, "pose") else None,
                    tolerance=inputs.tolerance, cancel=cancel)  # fmt: skip
         return r.max_feed, r.max_feed_note
+
+    def probability(self, inputs: Inputs, samples: int = 64, cancel: Any = None) -> Any:
+        """The probability of following when the parameters come from an identification.
+
+        The identification's stiffness, damping and friction force sampled from their
+        joint covariance (``follow --uncertainty`` on the uploaded file); None when no
+        identification with a covariance was uploaded.
+        """
+        import json
+
+        from ..uncertainty import IdentifiedClamp, Uncertainty, probability_of_following
+
+        try:
+            d = json.loads(self.params_json) if self.params_json else None
+        except ValueError:
+            return None
+        if not isinstance(d, dict) or "covariance" not in d:
+            return None
+        self.check(inputs)
+        unc = Uncertainty.of_identification(d, "the parameter file")
+        path = self.program(inputs)
+        if cancel is not None and cancel():
+            raise Cancelled("the inputs changed.")
+        return probability_of_following(
+            path, IdentifiedClamp(d, inputs.panel), unc, inputs.time_law, inputs.tolerance,
+            feed=inputs.feed if not hasattr(path, "pose") else None, samples=samples,
+        )  # fmt: skip
 
     def optimize(self, inputs: Inputs, progress: Any = None) -> tuple[Any, bytes]:
         """``optimize`` on the program: the result and the optimized program's bytes.

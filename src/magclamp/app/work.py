@@ -38,7 +38,7 @@ _CLAMPS: dict[tuple[Any, ...], Any] = {}
 class Job:
     """One visitor's question, as a worker process receives it."""
 
-    kind: str  # "verdict" or "max_feed"
+    kind: str  # "verdict", "max_feed" or "probability"
     folder: str
     program: str
     params_json: bytes | None
@@ -66,6 +66,7 @@ def _warm() -> None:
 
 
 def _pool(kind: str) -> ProcessPoolExecutor:
+    kind = "verdict" if kind == "verdict" else "max_feed"  # a probability: a search's pool
     if kind not in _POOLS:
         n = VERDICT_WORKERS if kind == "verdict" else SEARCH_WORKERS
         ctx = multiprocessing.get_context("spawn")  # the server has threads: never fork it
@@ -149,6 +150,8 @@ def run(job: Job) -> Any:
     try:
         if job.kind == "verdict":
             return session.follow(job.inputs, progress=progress, cancel=stopped)
+        if job.kind == "probability":
+            return session.probability(job.inputs, cancel=stopped)
         return session.max_feed(job.inputs, cancel=stopped)
     except Cancelled:
         raise

@@ -102,14 +102,23 @@ def optimize_one(a: argparse.Namespace, out: str | None, bar: Any = None) -> dic
         if bar is not None:
             bar.message(f"{Path(a.path).name}: run {i}, {msg}")
 
-    res = optimize_feeds(
-        path, params, tol, law, max_feed=cap, above_program=a.above_program,
-        entry_steps=_entry_lines(a), box=box, tolerance_on=a.tolerance_on,
-        best_effort=a.best_effort, progress=progress, cancel=STOP,
-    )  # fmt: skip
+    def run(target: float) -> Any:
+        return optimize_feeds(
+            path, params, target, law, max_feed=cap, above_program=a.above_program,
+            entry_steps=_entry_lines(a), box=box, tolerance_on=a.tolerance_on,
+            best_effort=a.best_effort, progress=progress, cancel=STOP,
+        )  # fmt: skip
+
+    prob, held = None, tol
+    if a.uncertainty is not None:
+        res, prob, held = _with_confidence(a, run, params, law, tol, bar)
+    else:
+        res = run(tol)
     payloads: list[tuple[Path, bytes]] = []
     cert = None
     writable = res.optimized is not None and (res.verdict == "follows" or a.best_effort)
+    if prob is not None and not prob.meets and not a.best_effort:
+        writable = False  # the confidence asked for is not shown: nothing to certify
     if out is not None and writable:
         from ..toolpath.formats import format_of, read_program_text
         from ..toolpath.rewrite import rewrite_feeds
@@ -120,6 +129,8 @@ def optimize_one(a: argparse.Namespace, out: str | None, bar: Any = None) -> dic
         rw = rewrite_feeds(text, fmt.name, res, dialect=a.dialect, source=str(a.path))
         settings = {k: getattr(a, k) for k in CLAMP_SETTINGS if hasattr(a, k)}
         cert = certificate(Path(out), rw.data, rw.verification, res, settings, a.dialect)
+        if prob is not None:  # under which assumptions, and how sure
+            cert["probability"] = prob.as_dict()
         payloads.append((Path(out), rw.data))
         cert_path = Path(out + CERTIFICATE_SUFFIX)
         payloads.append((cert_path, (json.dumps(cert, indent=1) + "\n").encode()))
@@ -135,7 +146,56 @@ def optimize_one(a: argparse.Namespace, out: str | None, bar: Any = None) -> dic
     d["warnings"] = rq.warnings_of(sources)
     d["written"] = [str(p) for p, _ in payloads]
     d["certificate"] = cert
+    if prob is not None:
+        d.update(prob.as_dict())
+        d["tolerance"] = tol
+        d["optimized_to"] = held  # the tighter tolerance the point clamp was held to
     return d
+
+
+#: Attempts of ``--confidence``: each optimises to a tighter tolerance, then a fresh sample.
+CONFIDENCE_ATTEMPTS = 5
+
+
+def _with_confidence(
+    a: argparse.Namespace, run: Any, params: Any, law: Any, tol: float, bar: Any
+) -> tuple[Any, Any, float]:
+    """Feeds that follow with at least ``--confidence``, each try verified by a fresh sample.
+
+    The feeds are optimised for the point clamp to a tolerance that is tightened, try by
+    try, by the ratio of the tolerance to the samples' ``confidence`` quantile of the max
+    error; a try stands when the probability's 95 % interval lies wholly above the
+    confidence, from samples (a new seed each try) that did not choose its tolerance.
+    """
+    import numpy as np
+
+    from ..uncertainty import probability_of_following, read_uncertainty
+
+    if not a.confidence:
+        raise InputError("--uncertainty in optimize needs --confidence (e.g. 95%).")
+    conf = parse_quantity(a.confidence, "ratio", "--confidence", gt=0.0)
+    if conf >= 1.0:
+        raise InputError(f"--confidence: {a.confidence} is not a probability below 1 (e.g. 95%).")
+    unc = read_uncertainty(a.uncertainty)
+    make = rq.ClampOfArgs(a, unc)
+    rq.check_influence(make, unc)
+    target, res, prob, held = tol, None, None, tol
+    for attempt in range(CONFIDENCE_ATTEMPTS):
+        res, held = run(target), target
+        if res.optimized is None:
+            break
+        if bar is not None:
+            bar.message(f"{Path(a.path).name}: sampling the optimised program (try {attempt + 1})")
+        prob = probability_of_following(
+            res.optimized, make, unc, law, tol, tolerance_on=a.tolerance_on,
+            samples=a.samples, confidence=conf, engine=a.sample_engine, workers=a.workers,
+            seed=a.seed + 1000 * (attempt + 1),
+        )  # fmt: skip
+        if prob.meets:
+            break
+        q = float(np.quantile(prob.max_errors, conf))
+        target *= min(0.98, tol / q) if q > 0 else 0.98
+    return res, prob, held
 
 
 def cmd_optimize(a: argparse.Namespace) -> str:
@@ -262,11 +322,18 @@ def _text(d: dict[str, Any], a: argparse.Namespace) -> str:
         what = f"{opt['checked']} feeds raised by {step:g} % alone, {opt['held']} held (taken)"
         rows.append(("optimality", what, ""))
     rows.append(("converged", d["converged"], ""))
+    if "probability" in d:
+        lo, hi = d["probability_interval"]
+        rows.append(("probability of following", f"{d['probability']:.3f} (95 % interval "
+                     f"{lo:.3f} .. {hi:.3f}, {d['samples']} fresh samples)", ""))  # fmt: skip
+        said = "shown" if d["meets_confidence"] else "NOT shown"
+        rows.append((f"confidence {d['confidence']:.0%}", f"{said}; {d['stopped']}", ""))
     for n in d["notes"]:
         rows.append(("note", n, ""))
     written = d["written"]
     if a.out is not None and str(a.out) not in written:
-        rows.append(("not written", f"{a.out}: no program meets the tolerance", ""))
+        why = "the tolerance" if "probability" not in d else "the tolerance at the confidence"
+        rows.append(("not written", f"{a.out}: no program meets {why}", ""))
     elif written:
         rows.append(("written", ", ".join(written), ""))
     out = table(rows)
@@ -329,5 +396,17 @@ def register(sub: Any) -> None:
     s.add_argument("--workers", type=int, default=2, help="processes (--engine processes)")
     s.add_argument("--scheduler", default=None, help="a Dask scheduler, tcp://HOST:PORT")
     s.add_argument("--plot", default=None, help="PNG: path by new feed, error before and after")
+    g = s.add_argument_group("with a probability (--uncertainty)")
+    g.add_argument("--uncertainty", default=None,
+                   help="identify --json's file or a TOML of distributions (as follow's): "
+                   "feeds that follow with at least --confidence, verified by a fresh "
+                   "sample")  # fmt: skip
+    g.add_argument("--confidence", default=None, help="e.g. 95%%: the probability to show")
+    g.add_argument("--samples", type=int, default=None,
+                   help="samples per check (default adaptive, at most 2000)")  # fmt: skip
+    g.add_argument("--sample-engine", default="processes",
+                   choices=["serial", "processes", "dask"],
+                   help="where the samples run")  # fmt: skip
+    g.add_argument("--seed", type=int, default=0, help="the draws' seed")
     common(s)
     s.set_defaults(func=cmd_optimize)

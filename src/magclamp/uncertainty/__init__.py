@@ -9,12 +9,14 @@ from the sampling error, the max error's quantiles and which input moves it most
 
 from __future__ import annotations
 
+from .clamps import IdentifiedClamp
 from .probability import FollowingProbability, jeffreys, probability_of_following
 from .spec import Distribution, Uncertainty, read_uncertainty
 
 __all__ = [
     "Distribution",
     "FollowingProbability",
+    "IdentifiedClamp",
     "Uncertainty",
     "jeffreys",
     "probability_of_following",

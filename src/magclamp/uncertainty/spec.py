@@ -115,6 +115,36 @@ class Uncertainty:
     covariance: NDArray[np.float64] | None = field(default=None, repr=False)
     source: str = ""
 
+    @classmethod
+    def of_identification(cls, d: Any, source: str = "the identification") -> Uncertainty:
+        """The joint normal of an identification's estimates (identify's JSON as a dict).
+
+        Parameters
+        ----------
+        d : dict
+            The JSON of ``magclamp identify --json``, with its ``covariance``.
+        source : str
+            Its name in messages.
+        """
+        cov = d.get("covariance") if isinstance(d, dict) else None
+        if not isinstance(cov, dict):
+            raise InputError(
+                f"{source}: no `covariance`; give the JSON of `magclamp identify --json` "
+                "(which writes it) or a TOML of distributions."
+            )
+        try:
+            mean = np.array([float(d[k]) for k in IDENTIFIED])
+            c = np.array([[float(cov[a][b]) for b in IDENTIFIED] for a in IDENTIFIED])
+        except (KeyError, TypeError, ValueError):
+            raise InputError(
+                f"{source}: `covariance` must give {', '.join(IDENTIFIED)} by name."
+            ) from None
+        if not (np.isfinite(mean).all() and np.isfinite(c).all()) or not np.allclose(c, c.T):
+            raise InputError(f"{source}: the covariance must be finite and symmetric.")
+        if np.linalg.eigvalsh(c).min() < -1e-9 * max(np.abs(c).max(), 1e-300):
+            raise InputError(f"{source}: the covariance is not positive semi-definite.")
+        return cls((), identification=d, mean=mean, covariance=c, source=source)
+
     @property
     def names(self) -> tuple[str, ...]:
         """Every uncertain input's name, joint ones first."""
@@ -172,22 +202,7 @@ def _from_identification(p: Path, text: str) -> Uncertainty:
         d = json.loads(text)
     except ValueError as exc:
         raise InputError(f"{p}: not JSON ({exc}).") from None
-    cov = d.get("covariance") if isinstance(d, dict) else None
-    if not isinstance(cov, dict):
-        raise InputError(
-            f"{p}: no `covariance`; give the JSON of `magclamp identify --json` (which "
-            "writes it) or a TOML of distributions."
-        )
-    try:
-        mean = np.array([float(d[k]) for k in IDENTIFIED])
-        c = np.array([[float(cov[a][b]) for b in IDENTIFIED] for a in IDENTIFIED])
-    except (KeyError, TypeError, ValueError):
-        raise InputError(f"{p}: `covariance` must give {', '.join(IDENTIFIED)} by name.") from None
-    if not (np.isfinite(mean).all() and np.isfinite(c).all()) or not np.allclose(c, c.T):
-        raise InputError(f"{p}: the covariance must be finite and symmetric.")
-    if np.linalg.eigvalsh(c).min() < -1e-9 * max(np.abs(c).max(), 1e-300):
-        raise InputError(f"{p}: the covariance is not positive semi-definite.")
-    return Uncertainty((), identification=d, mean=mean, covariance=c, source=str(p))
+    return Uncertainty.of_identification(d, str(p))
 
 
 def _distribution(p: Path, name: str, table: Any) -> Distribution:
