@@ -129,8 +129,8 @@ class Uncertainty:
         cov = d.get("covariance") if isinstance(d, dict) else None
         if not isinstance(cov, dict):
             raise InputError(
-                f"{source}: no `covariance`; give the JSON of `magclamp identify --json` "
-                "(which writes it) or a TOML of distributions."
+                f"{source}: no `covariance`; give an identification's JSON (magclamp "
+                "identify writes it) or a TOML of distributions."
             )
         try:
             mean = np.array([float(d[k]) for k in IDENTIFIED])
