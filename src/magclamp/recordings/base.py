@@ -194,13 +194,13 @@ def parse_sensitivity(text: str, kind: str, name: str = "--sensitivity") -> floa
 
     ureg = registry()
     target = f"V/({SI_OF_KIND[kind].replace('^', '**')})"
-    try:
-        bare = float(text.strip())
+    try:  # a bare number is SI already (V per SI unit)
+        v = float(text.strip())
     except ValueError:
-        bare = None
+        v = math.nan
     try:
-        q = ureg.Quantity(_pint_unit(text.strip())) if bare is None else None
-        v = bare if q is None else float(q.to(target).magnitude)
+        if math.isnan(v):
+            v = float(ureg.Quantity(_pint_unit(text.strip())).to(target).magnitude)
     except pint.DimensionalityError:
         raise InputError(f"{name} expects volts per {SI_OF_KIND[kind]}; got {text!r}.") from None
     except Exception:
