@@ -49,7 +49,7 @@ def jeffreys(k: int, n: int, level: float = 0.95) -> tuple[float, tuple[float, f
     --------
     >>> p, (lo, hi) = jeffreys(0, 200)
     >>> round(p, 5), lo, round(hi, 4)
-    (0.00249, 0.0, 0.0124)
+    (0.00249, 0.0, 0.0125)
     """
     from scipy import stats
 
