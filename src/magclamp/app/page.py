@@ -206,31 +206,46 @@ class Page:
         except (MagclampError, ValueError, OSError) as exc:
             self._fail(exc)
             return
-        work.submit(job).add_done_callback(lambda f: self._post(lambda: self._answered(f, gen)))
+        self._ask(job, gen, lambda res: self._answered(res, gen), self._fail)
 
     def _job(self, kind: str, inputs: Inputs, gen: int) -> work.Job:
         s = self.session
         return work.Job(kind, s.folder.name, str(s._file()), s.params_json, inputs, gen)
 
-    def _answered(self, future: Any, gen: int) -> None:
-        """A worker's verdict, on screen if the inputs are still those it was asked for."""
-        if gen != self.gen or future.cancelled():
-            return
-        exc = future.exception()
-        if isinstance(exc, Cancelled):
-            return
-        if exc is not None:
-            self._fail(exc)
-            return
-        self._show(future.result())
-        job = self._job("max_feed", self.inputs(), gen)
-        work.submit(job).add_done_callback(lambda f: self._post(lambda: self._searched(f, gen)))
+    def _ask(self, job: work.Job, gen: int, answer: Any, failed: Any) -> None:
+        """Run ``job`` in a worker; ``answer(result)`` or ``failed(exc)`` on the page after.
+
+        Neither when newer inputs were given since ``gen`` (or the job stopped for them).
+        """
+
+        def back(future: Any) -> None:
+            if gen != self.gen or future.cancelled():
+                return
+            exc = future.exception()
+            if isinstance(exc, Cancelled):
+                return
+            if exc is None:
+                answer(future.result())
+            else:
+                failed(exc)
+
+        work.submit(job).add_done_callback(lambda f: self._post(lambda: back(f)))
+
+    def _answered(self, res: Any, gen: int) -> None:
+        """A worker's verdict on screen; then its max feed, and an identified clamp's odds."""
+        self._show(res)
+        self._ask(self._job("max_feed", self.inputs(), gen), gen, self._searched,
+                  lambda e: self._said(self.max_feed, "max feed", e))  # fmt: skip
         if self.session.params_json and b'"covariance"' in self.session.params_json:
             self.probability.object = "probability of following: sampling the identification ..."
-            job = self._job("probability", self.inputs(), gen)
-            work.submit(job).add_done_callback(lambda f: self._post(lambda: self._sampled(f, gen)))
+            self._ask(self._job("probability", self.inputs(), gen), gen, self._sampled,
+                      lambda e: self._said(self.probability, "probability", e))  # fmt: skip
         else:
             self.probability.object = ""
+
+    def _said(self, pane: Any, what: str, exc: BaseException) -> None:
+        """A worker's refusal, as the command line's line, in its pane."""
+        pane.object = f"{what}: {self.session.message(exc)}"
 
     def _tick(self) -> None:
         """A long verdict's progress, read from its worker's file."""
@@ -283,15 +298,8 @@ class Page:
         else:  # outside a server (tests): at once
             fn()
 
-    def _sampled(self, future: Any, gen: int) -> None:
+    def _sampled(self, res: Any) -> None:
         """The probability of following, beside a verdict of an identified clamp."""
-        if gen != self.gen or future.cancelled() or isinstance(future.exception(), Cancelled):
-            return
-        exc = future.exception()
-        if exc is not None:
-            self.probability.object = f"probability: {self.session.message(exc)}"
-            return
-        res = future.result()
         if res is None:
             self.probability.object = ""
             return
@@ -301,15 +309,9 @@ class Page:
             f"{hi:.2f}, {res.samples} samples of the identification's covariance)"
         )
 
-    def _searched(self, future: Any, gen: int) -> None:
+    def _searched(self, answer: Any) -> None:
         """A worker's max feed for the tolerance, on screen beside its verdict."""
-        if gen != self.gen or future.cancelled() or isinstance(future.exception(), Cancelled):
-            return
-        exc = future.exception()
-        if exc is not None:
-            self.max_feed.object = f"max feed: {self.session.message(exc)}"
-            return
-        f, note = future.result()
+        f, note = answer
         self.max_feed.object = (
             f"max feed for the tolerance: **{f * 60e3:.0f} mm/min** ({note})"
             if f is not None
