@@ -485,28 +485,19 @@ class ClampOfArgs:
 
     def __call__(self, values: dict[str, float]) -> Any:
         import copy
-        import json
-        import os
-        import tempfile
 
+        from ..uncertainty.clamps import sampled_file
         from ..uncertainty.spec import IDENTIFIED
 
         a = copy.copy(self.args)
         for name, v in values.items():
             if name not in IDENTIFIED:
                 setattr(a, name, repr(float(v)))
-        if self.identification is not None:
-            d = {**self.identification, **{k: float(values[k]) for k in IDENTIFIED}}
-            d.pop("covariance", None)
-            d.pop("confidence_intervals", None)
-            p = Path(tempfile.gettempdir()) / f"magclamp-sample-{os.getpid()}.json"
-            p.write_text(json.dumps(d, default=str), encoding="utf-8")
+        if self.identification is None:
+            return clamp(a)[0]
+        with sampled_file(self.identification, values) as p:
             a.params = str(p)
-            try:
-                return clamp(a)[0]
-            finally:
-                p.unlink(missing_ok=True)
-        return clamp(a)[0]
+            return clamp(a)[0]
 
 
 def check_influence(make: ClampOfArgs, uncertainty: Any) -> None:

@@ -8,16 +8,18 @@ every option (``cli._requests.ClampOfArgs``).
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import tempfile
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from .spec import IDENTIFIED
 
-__all__ = ["IdentifiedClamp"]
+__all__ = ["IdentifiedClamp", "sampled_file"]
 
 
 @dataclass(frozen=True)
@@ -42,13 +44,28 @@ class IdentifiedClamp:
         """The planar clamp with the sample's stiffness, damping and friction force."""
         from ..planar.build import from_file
 
-        d = {k: v for k, v in self.identification.items()
-             if k not in ("covariance", "confidence_intervals")}  # fmt: skip
-        d.update({k: float(values[k]) for k in IDENTIFIED if k in values})
-        fd, name = tempfile.mkstemp(prefix=f"magclamp-sample-{os.getpid()}-", suffix=".json")
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8") as fh:
-                json.dump(d, fh, default=str)
+        with sampled_file(self.identification, values) as name:
             return from_file(name, panel=self.panel, **self.options)[0]
-        finally:
-            Path(name).unlink(missing_ok=True)
+
+
+@contextlib.contextmanager
+def sampled_file(identification: dict[str, Any], values: dict[str, float]) -> Iterator[Path]:
+    """The identification with a sample's estimates, as a parameter file for the while.
+
+    Parameters
+    ----------
+    identification : dict
+        The JSON of ``magclamp identify --json``.
+    values : dict
+        The sample: stiffness, damping and friction force, SI (others are ignored).
+    """
+    d = {k: v for k, v in identification.items()
+         if k not in ("covariance", "confidence_intervals")}  # fmt: skip
+    d.update({k: float(values[k]) for k in IDENTIFIED if k in values})
+    fd, name = tempfile.mkstemp(prefix=f"magclamp-sample-{os.getpid()}-", suffix=".json")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            json.dump(d, fh, default=str)
+        yield Path(name)
+    finally:
+        Path(name).unlink(missing_ok=True)
