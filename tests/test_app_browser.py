@@ -312,7 +312,10 @@ def test_visitors_are_served_at_once_while_a_long_program_computes(server, brows
     took = [t for t, _ in visits]
     assert max(took) < 5.0, took
     assert all("bokeh" in body.lower() for _, body in visits)
-    assert re.search(progress, _text(browser)), _text(browser)  # still at the long one
+    # still at the long one, or done with it on an idle machine (its 160 s of motion can be
+    # simulated within the visits): either way its own answer, never another program's
+    now = _text(browser)
+    assert re.search(progress, now) or "160.08 s of motion" in now, now
     # an empty upload gets its message, and the buttons go with what is on screen
     empty = tmp_path / "empty.nc"
     empty.write_bytes(b"")
