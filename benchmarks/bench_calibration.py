@@ -8,7 +8,8 @@ transitions, not the kernel that ``follow`` runs), with 1 % noise and 16-bit qua
 - an impact test of the slave hung free of the panel (no friction): ``identify`` gives
   the stiffness and damping with their joint covariance;
 - a hand test on the panel (master pushed and pulled): ``validate --fit friction`` gives
-  the friction force with its interval.
+  the friction force with its interval (from the residuals' serial correlation: see
+  ``validation.serial_covariance``).
 
 The lab's uncertainty is then the joint normal of the three (identify's covariance, and
 the friction's interval as its standard deviation), and ``probability_of_following``
@@ -34,6 +35,10 @@ import numpy as np
 
 PANEL = 5.04e-3  # the paper's gap whose hand test the paper shows
 MASS = 0.67
+#: The labs' seeds, apart from those of the 30 labs (noise seeds 0-29, clamps 1000-1029)
+#: on which the hand fit's interval rule (``validation.serial_covariance``) was chosen:
+#: these labs are held out.
+FIRST_LAB = 10_000
 SLOT = "G21 G90\nG0 X0 Y0\nG1 X40 F3000\nG1 Y5\nG1 X0\nG1 Y10\nG1 X40\n"
 
 
@@ -62,7 +67,8 @@ def _lab(args: tuple[int, int, float]) -> dict[str, float] | str:
     from magclamp.validation import validate
 
     seed, samples, tol = args
-    rng = np.random.default_rng(1000 + seed)
+    seed += FIRST_LAB
+    rng = np.random.default_rng(seed)
     k = 14967.0 * math.exp(rng.normal(0, 0.08))
     c = 0.909 * math.exp(rng.normal(0, 0.25))
     fk = max(rng.normal(11.3, 1.0), 1.0)
@@ -82,7 +88,9 @@ def _lab(args: tuple[int, int, float]) -> dict[str, float] | str:
         lo, hi = val.fit.intervals["friction"]
     except Exception as exc:  # a lab whose recordings do not identify: counted, shown
         return f"{type(exc).__name__}: {exc}"
-    sd_f = (hi - lo) / (2 * 1.959963984540054)
+    from scipy import stats
+
+    sd_f = (hi - lo) / (2 * float(stats.t.ppf(0.975, max(val.fit.effective_samples - 1, 1))))
     cov = np.array(ident.covariance, dtype=float)
     cov[2, :] = cov[:, 2] = 0.0
     cov[2, 2] = sd_f**2

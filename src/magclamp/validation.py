@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 from scipy import optimize, stats
 
 from ._validation import check_fit
@@ -26,7 +26,7 @@ from .recordings import Recording, channel_si
 from .results import Result
 from .slave import MODELS, SimulationResult, simulate
 
-__all__ = ["ModelScore", "ValidationResult", "fit_parameters", "validate"]
+__all__ = ["ModelScore", "ValidationResult", "fit_parameters", "serial_covariance", "validate"]
 
 #: Integration for hand-driven motion of a few hertz: frequency-domain, cut at 0.2 Hz. The
 #: time-domain high-pass chain lets 1 % noise drift by mm at so low a corner (measured).
@@ -53,12 +53,18 @@ class ModelScore:
 
 @dataclass(frozen=True)
 class FitResult:
-    """Parameters fitted to a recording, with 95 % confidence intervals."""
+    """Parameters fitted to a recording, with 95 % confidence intervals.
+
+    ``effective_samples`` is how many independent samples the recording's residuals are
+    worth (a smooth residual of many samples is worth few): the intervals' t quantile is
+    taken at it.
+    """
 
     params: ClampParameters
     fitted: dict[str, float]
     intervals: dict[str, tuple[float, float]]
     r_squared: float
+    effective_samples: float = float("nan")
 
 
 @dataclass(frozen=True)
@@ -151,6 +157,7 @@ class ValidationResult(Result):
                 "fitted": self.fit.fitted,
                 "confidence_intervals": {k: list(v) for k, v in self.fit.intervals.items()},
                 "r_squared": self.fit.r_squared,
+                "effective_samples": self.fit.effective_samples,
             }
         return d
 
@@ -174,6 +181,77 @@ def _score(
     return ModelScore(
         model, r_squared(x2, x_sim), nrmse(x2, x_sim), r_squared(a2, acc), res, acc, x_sim
     )
+
+
+def serial_covariance(jac: ArrayLike, residuals: ArrayLike) -> tuple[NDArray[np.float64], float]:
+    """The covariance of least-squares parameters when the residuals are correlated.
+
+    Parameters
+    ----------
+    jac : array_like, shape (n, p)
+        Jacobian of the residuals with respect to the parameters at the optimum.
+    residuals : array_like, shape (n,)
+        Residuals at the optimum, in time order.
+
+    Returns
+    -------
+    covariance : ndarray, shape (p, p)
+        ``B S B`` with ``B = pinv(J'J)`` and ``S`` the long-run covariance of the scores
+        ``g_t = J_t e_t``: their autocovariances summed with Bartlett weights
+        (Newey & West 1987) out to the first lag at which a score's autocovariance is no
+        longer positive (the score's own correlation length, so no bandwidth to choose).
+    effective_samples : float
+        ``n`` divided by the largest ratio of a parameter's variance to the one that
+        independent residuals would give (at least 1, at most ``n``).
+
+    Notes
+    -----
+    For independent residuals the bandwidth is one lag and the result is White's
+    heteroscedasticity-consistent covariance, close to ``s^2 pinv(J'J)``.
+
+    Examples
+    --------
+    The mean of an AR(1) series: its variance is about ``(1 + rho) / (1 - rho)`` times
+    the independent one (19 for ``rho = 0.9``).
+
+    >>> import numpy as np
+    >>> from magclamp.validation import serial_covariance
+    >>> rng = np.random.default_rng(0)
+    >>> e = np.zeros(200_000)
+    >>> w = rng.normal(size=e.size)
+    >>> for i in range(1, e.size):
+    ...     e[i] = 0.9 * e[i - 1] + w[i]
+    >>> cov, n_eff = serial_covariance(np.ones((e.size, 1)), e - e.mean())
+    >>> bool(14 < e.size / n_eff < 24)
+    True
+    """
+    j = np.asarray(jac, dtype=float)
+    e = np.asarray(residuals, dtype=float)
+    if j.ndim != 2 or e.ndim != 1 or j.shape[0] != e.size or e.size < 2:
+        raise InputError(
+            f"`jac` must be (n, p) and `residuals` (n,), n >= 2; got {j.shape} and {e.shape}."
+        )
+    n, npar = j.shape
+    g = j * e[:, None]
+    spec = np.fft.rfft(g, 2 * n, axis=0)
+
+    def lagged(i: int, k: int, upto: int) -> NDArray[np.float64]:
+        """sum_t g_i[t + l] g_k[t] for l < upto (one pair at a time: memory of n)."""
+        return np.fft.irfft(spec[:, i] * np.conj(spec[:, k]), 2 * n)[:upto]
+
+    first = [int(np.argmax(lagged(i, i, n) <= 0)) or n for i in range(npar)]
+    lags = max(max(first), 1)
+    w = 1.0 - np.arange(lags) / lags
+    omega = np.empty((npar, npar))
+    for i in range(npar):
+        for k in range(npar):
+            c_ik, c_ki = lagged(i, k, lags), lagged(k, i, lags)
+            omega[i, k] = c_ik[0] + float(w[1:] @ (c_ik[1:] + c_ki[1:]))
+    bread = np.linalg.pinv(j.T @ j)
+    cov = bread @ omega @ bread
+    naive = float(e @ e) / max(n - npar, 1) * np.diag(bread)
+    ratio = np.divide(np.diag(cov), naive, out=np.ones(npar), where=naive > 0)
+    return cov, float(np.clip(n / max(float(np.max(ratio)), 1.0), 1.0, n))
 
 
 def fit_parameters(
@@ -207,10 +285,13 @@ def fit_parameters(
     Notes
     -----
     Least squares on the slave displacement (simulated, then high-passed as the
-    integration high-passed the measurement) with the exact simulator inside; the
-    intervals come from the Jacobian at the optimum (t quantiles), treating the
-    residuals as independent, which they are not quite (they are smooth), so the
-    intervals are optimiztic.
+    integration high-passed the measurement) with the exact simulator inside. The
+    residuals are smooth (integrated noise, and what the integration does differently
+    from the filter), so the intervals do not treat them as independent: their
+    covariance is the sandwich of :func:`serial_covariance` (Newey-West), t quantiles at
+    the effective sample size. Treating them as independent made intervals about ten
+    times too narrow on hand tests synthesised by the reference integrator
+    (``benchmarks/bench_calibration.py``).
     """
     bad = [w for w in which if w not in FITTABLE]
     if bad or not which:
@@ -256,9 +337,8 @@ def fit_parameters(
     )
     check_fit(sol, "validation")
     p = make(sol.x)
-    dof = max(t.size - x0.size, 1)
-    cov = float(sol.fun @ sol.fun) / dof * np.linalg.pinv(sol.jac.T @ sol.jac)
-    q = float(stats.t.ppf(0.975, dof))
+    cov, n_eff = serial_covariance(sol.jac, sol.fun)
+    q = float(stats.t.ppf(0.975, max(n_eff - x0.size, 1.0)))
     sd = np.sqrt(np.maximum(np.diag(cov), 0.0))
     iv = {
         w: (float(v - q * s), float(v + q * s)) for w, v, s in zip(which, sol.x, sd, strict=True)
@@ -268,6 +348,7 @@ def fit_parameters(
         {w: float(v) for w, v in zip(which, sol.x, strict=True)},
         iv,
         r_squared(r2, r2 + sol.fun),
+        n_eff,
     )
 
 
