@@ -68,6 +68,50 @@ def test_fit_recovers_friction_and_stiffness(hand):
     assert res.fit.fitted["friction"] == pytest.approx(p.friction_force, rel=0.06)
     assert res.fit.fitted["stiffness"] == pytest.approx(p.stiffness, rel=0.03)
     assert res.scores["coulomb-fitted"].r_squared > res.scores["coulomb"].r_squared
+    # the 95 % intervals hold the truth: the errors above (measured 1.1 % and 1.2 % of the
+    # friction) are ten times what intervals treating the smooth residuals as independent
+    # gave (+-0.1 to 0.3 %); the residuals are worth a few hundred samples of 150 000
+    # (measured 595 and 444)
+    for name, true in (("friction", p.friction_force), ("stiffness", p.stiffness)):
+        lo, hi = res.fit.intervals[name]
+        assert lo < true < hi, (name, lo, true, hi)
+    assert 10 < res.fit.effective_samples < test.recording.t.size / 20
+
+
+def test_serial_covariance_of_an_ar1_regression():
+    # oracle: a line fitted to AR(1) noise, whose estimates' covariance is exact,
+    # B X' Sigma X B with Sigma_ij = rho^|i-j| / (1 - rho^2). Treated as independent the
+    # variance is (1 + rho)/(1 - rho) = 19 times too small. Newey-West truncated at the
+    # first lag of no correlation is known to understate a strong correlation a little
+    # (measured: 0.81 of the exact variance on these draws); the bounds say "about right",
+    # the naive variance is at 0.05
+    from scipy import signal, stats
+
+    from magclamp.validation import serial_covariance
+
+    rng = np.random.default_rng(1)
+    n, rho, reps = 4000, 0.9, 200
+    x = np.column_stack([np.ones(n), np.linspace(0.0, 1.0, n)])
+    b = np.linalg.inv(x.T @ x)
+    lag = np.abs(np.subtract.outer(np.arange(n), np.arange(n)))
+    exact = b @ x.T @ (rho**lag / (1 - rho**2)) @ x @ b
+    ratio, held, worth = [], 0, []
+    for _ in range(reps):
+        e = signal.lfilter([1.0], [1.0, -rho], rng.normal(size=n))
+        beta = np.linalg.lstsq(x, e, rcond=None)[0]
+        cov, n_eff = serial_covariance(-x, e - x @ beta)  # residual y - X beta
+        ratio.append(np.diag(cov) / np.diag(exact))
+        worth.append(n / n_eff)
+        q = stats.t.ppf(0.975, n_eff - 2)
+        held += int(np.all(np.abs(beta) <= q * np.sqrt(np.diag(cov))))
+    assert 0.65 < np.mean(ratio) < 1.1
+    # both parameters' intervals together: at least 0.95^2 = 0.90 if exact; measured 87 %
+    # (binomial sd of 200 draws: 2.4 %); the naive intervals held in 17.5 %
+    assert held / reps > 0.8
+    # one sample in (1 + rho)/(1 - rho) = 19 counts (measured median 15)
+    assert np.median(worth) == pytest.approx((1 + rho) / (1 - rho), rel=0.3)
+    with pytest.raises(InputError, match="jac"):
+        serial_covariance(np.ones((3, 1)), np.ones(4))
 
 
 def test_displacement_filter_matches_integration():
