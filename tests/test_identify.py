@@ -384,6 +384,18 @@ def test_intervals_hold_the_truth_at_their_stated_rate(band, duration):
     assert all(12 <= h <= 28 for h in hits50.values()), hits50
 
 
+def test_a_band_around_the_only_mode_names_no_other():
+    # a clamp of one mode (Table 1, 5 mm: 23.8 Hz) identified in a band around it: the band
+    # keeps every peak above the noise floor (it may be asked for a weak mode), and the
+    # note had listed 21 of them as "modes"; it names the mode alone
+    row = paper.TABLE1[0]
+    p = ClampParameters(mass=MASS, stiffness=row.stiffness, damping=row.damping)
+    res = _identify(synth_impact(p, noise=0.01, seed=1000, duration=3.0), band=(20.0, 30.0))
+    assert res.stiffness == pytest.approx(p.stiffness, rel=3e-3)
+    assert not any("modes" in w for w in res.warnings), res.warnings
+    assert any("identified the mode at 24 Hz" in w for w in res.warnings), res.warnings
+
+
 def test_the_joint_covariance_is_the_spread_of_repeated_identifications():
     # issue 36: identify reports the joint covariance of stiffness, damping and friction.
     # Oracle: 25 records of one clamp, each with its own noise, identified one by one;

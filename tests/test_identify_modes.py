@@ -64,6 +64,9 @@ def test_asked_mode_and_band():
     for kw in ({"mode": 2}, {"band": (2500.0, 2800.0)}):
         res = _identify(DATA / "hit_1.csv", **kw)
         assert res.omega_n / (2 * math.pi) == pytest.approx(f_ref, rel=2e-3)
+        # the note names the structure's clear peaks, the asked one second (900, 2640 Hz)
+        note = next(w for w in res.warnings if "modes, at" in w)
+        assert "identified mode 2 at" in note and "900" in note, note
     with pytest.raises(InputError, match="mode 40 does not exist"):
         _identify(DATA / "hit_1.csv", mode=40)
     with pytest.raises(RecordingError, match="no mode between"):

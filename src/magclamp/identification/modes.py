@@ -239,12 +239,21 @@ def choose_mode(
         lo, hi = band
     asked = mode is not None or band is not None
     how = "asked for" if asked else "the lowest; `mode` or `band` chooses another"
-    note = (
-        f"{len(modes)} modes, at "
-        + ", ".join(f"{f:.0f}" for f in freqs)
-        + f" Hz: identified mode {k + 1} at {freqs[k]:.0f} Hz ({how}), isolated by a "
-        f"band-pass {lo:.0f}-{hi:.0f} Hz."
-    )
+    # a band keeps every peak (it may be asked for a weak mode): the note names the clear
+    # ones only, and the chosen one, not the noise peaks the band's low floor let in
+    shown = [i for i, m in enumerate(modes) if m.height >= RELATIVE_HEIGHT or i == k]
+    if len(shown) == 1:
+        note = (
+            f"identified the mode at {freqs[k]:.0f} Hz ({how}), isolated by a band-pass "
+            f"{lo:.0f}-{hi:.0f} Hz."
+        )
+    else:
+        note = (
+            f"{len(shown)} modes, at "
+            + ", ".join(f"{freqs[i]:.0f}" for i in shown)
+            + f" Hz: identified mode {shown.index(k) + 1} at {freqs[k]:.0f} Hz ({how}), "
+            f"isolated by a band-pass {lo:.0f}-{hi:.0f} Hz."
+        )
     return ModeChoice(modes, k, (lo, hi), note)
 
 
