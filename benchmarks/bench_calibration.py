@@ -111,6 +111,7 @@ def _lab(args: tuple[int, int, float]) -> dict[str, float] | str:
         "point": float(point.verdict == "follows"),
         "truth": float(true_run.verdict == "follows"),
         "covered": float(q["5"] <= true_run.max_error <= q["95"]),
+        "f_covered": float(abs(f_hat - fk) <= 1.6448536269514722 * sd_f),
         "k_err": (ident.stiffness - k) / k,
         "f_err": (f_hat - fk) / fk,
     }
@@ -152,6 +153,8 @@ def main() -> None:
     print(f"Brier score: {brier:.4f} (the point verdict's: {brier_point:.4f})")
     print(f"coverage of the 90 % interval of max error: {cov.mean():.1%} of {len(ok)} labs "
           "(calibrated: 86-94 % for 200)")  # fmt: skip
+    fc = np.array([r["f_covered"] for r in ok])
+    print(f"the hand fit's 90 % interval of the friction held the truth in {fc.mean():.1%}")
     ke = np.array([r["k_err"] for r in ok])
     fe = np.array([r["f_err"] for r in ok])
     print(

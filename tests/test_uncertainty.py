@@ -81,6 +81,21 @@ def test_jeffreys_is_never_0_or_1_and_covers():
     assert 0.93 < cover < 0.97  # 2000 draws: the binomial error of 95 % is 0.005
 
 
+def test_the_max_error_interval_holds_the_next_run_at_its_rate():
+    # oracle: for samples of U(0, 1) the chance that a new draw falls inside an interval
+    # is its length, so the mean of q95 - q5 over many samples is the interval's coverage:
+    # 0.90 exactly for ranks p (n + 1) (uniform ranks of n + 1 exchangeable draws); numpy's
+    # default ranks give 27.9 / 33 = 0.845 for 32 samples. 20 000 samples of 32: standard
+    # error of the mean length 0.0004
+    from magclamp.uncertainty import predictive_quantiles
+
+    u = np.random.default_rng(3).uniform(size=(20_000, 32))
+    q = np.array([predictive_quantiles(row, (0.05, 0.95)) for row in u])
+    assert np.mean(q[:, 1] - q[:, 0]) == pytest.approx(0.90, abs=0.002)
+    lin = np.quantile(u, [0.05, 0.95], axis=1)
+    assert np.mean(lin[1] - lin[0]) == pytest.approx(27.9 / 33, abs=0.002)
+
+
 @pytest.mark.parametrize(
     ("text", "match"),
     [

@@ -10,7 +10,12 @@ from the sampling error, the max error's quantiles and which input moves it most
 from __future__ import annotations
 
 from .clamps import IdentifiedClamp
-from .probability import FollowingProbability, jeffreys, probability_of_following
+from .probability import (
+    FollowingProbability,
+    jeffreys,
+    predictive_quantiles,
+    probability_of_following,
+)
 from .spec import Distribution, Uncertainty, read_uncertainty
 
 __all__ = [
@@ -19,6 +24,7 @@ __all__ = [
     "IdentifiedClamp",
     "Uncertainty",
     "jeffreys",
+    "predictive_quantiles",
     "probability_of_following",
     "read_uncertainty",
 ]

@@ -21,13 +21,19 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from ..errors import InputError
 from ..results import Result, Summary
 from .spec import Uncertainty
 
-__all__ = ["WIDTH", "FollowingProbability", "jeffreys", "probability_of_following"]
+__all__ = [
+    "WIDTH",
+    "FollowingProbability",
+    "jeffreys",
+    "predictive_quantiles",
+    "probability_of_following",
+]
 
 #: The adaptive default stops once the 95 % interval of the probability is this narrow.
 WIDTH = 0.02
@@ -73,7 +79,9 @@ class FollowingProbability(Result):
     samples, follows : int
         Samples run, and how many followed.
     max_error_quantiles : dict
-        The max error's 5, 50 and 95 % quantiles over the samples, m (keys "5", "50", "95").
+        The max error's 5, 50 and 95 % quantiles over the samples, m (keys "5", "50", "95"),
+        as :func:`predictive_quantiles`: the next run's max error lies between "5" and
+        "95" with probability 0.9.
     influence : list of dict
         Each uncertain input with the Spearman rank correlation of its draws with the max
         error and its share of the squared correlations, largest first.
@@ -204,6 +212,34 @@ def _run_block(task: _Task) -> list[tuple[float, bool]]:
     return out
 
 
+def predictive_quantiles(values: ArrayLike, levels: tuple[float, ...]) -> NDArray[np.float64]:
+    """Quantiles of a sample read as the law of the next draw (Hyndman & Fan's type 6).
+
+    Parameters
+    ----------
+    values : array_like
+        The sample (e.g. the max errors of the sampled clamps).
+    levels : tuple of float
+        Levels in (0, 1).
+
+    Returns
+    -------
+    ndarray
+        The order statistic at rank ``level * (n + 1)``, interpolated: a new draw of the
+        same law falls below it with probability ``level`` whatever ``n`` (the ranks of
+        ``n + 1`` exchangeable draws are uniform). numpy's default (rank
+        ``level * (n - 1) + 1``) makes a 5-95 % interval of 32 samples hold the next draw
+        with probability 0.845, not 0.90.
+
+    Examples
+    --------
+    >>> from magclamp.uncertainty.probability import predictive_quantiles
+    >>> predictive_quantiles(range(1, 20), (0.05, 0.95)).tolist()
+    [1.0, 19.0]
+    """
+    return np.asarray(np.quantile(np.asarray(values, dtype=float), levels, method="weibull"))
+
+
 def probability_of_following(
     path: Any,
     make_clamp: Callable[[dict[str, float]], Any],
@@ -298,7 +334,7 @@ def probability_of_following(
     ok_arr = np.array(oks, dtype=bool)
     values = {k: draws[k][:n] for k in names}
     p, iv = jeffreys(int(ok_arr.sum()), n)
-    qs = np.quantile(err, [0.05, 0.5, 0.95])
+    qs = predictive_quantiles(err, (0.05, 0.5, 0.95))
     return FollowingProbability(
         probability=p,
         probability_interval=iv,
