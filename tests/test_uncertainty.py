@@ -158,6 +158,70 @@ def test_an_identification_s_covariance_is_sampled_jointly(tmp_path, capsys):
     assert lo <= d["probability"] <= hi and math.isfinite(d["max_error_quantiles"]["50"])
 
 
+def test_a_hand_test_s_fit_replaces_the_identification_s_friction(tmp_path, capsys):
+    # the paper's procedure: stiffness and damping from an impact (identify), the friction
+    # from a hand test (validate --fit friction). The fit's JSON after the identification's:
+    # its friction and covariance replace the identification's row and column, the others
+    # stay (round trip of both files), and 20 000 draws have the fit's spread (sd of an sd
+    # estimate from 20 000 normal draws: 0.5 %)
+    from magclamp import ClampParameters
+    from magclamp.synth import synth_hand
+    from magclamp.uncertainty.spec import IDENTIFIED
+    from magclamp.validation import validate
+
+    cov = np.array([[4e4, -10.0, 5.0], [-10.0, 0.01, 0.0], [5.0, 0.0, 0.04]])
+    ident = {"stiffness": 14967.0, "damping": 0.909, "friction_force": 7.0, "mass": 0.67,
+             "covariance": {a: {b: cov[i, j] for j, b in enumerate(IDENTIFIED)}
+                            for i, a in enumerate(IDENTIFIED)}}  # fmt: skip
+    u = tmp_path / "ident.json"
+    u.write_text(json.dumps(ident))
+    truth = ClampParameters(0.67, 14967.0, 0.909, 11.3)
+    hand = synth_hand(truth, duration=3.0, fs=5000.0, seed=2)
+    fit = validate(hand.recording, truth.with_(friction_force=8.0),
+                   sensitivity=hand.sensitivity, fit=("friction",))  # fmt: skip
+    h = tmp_path / "hand.json"
+    h.write_text(json.dumps(fit.as_dict(), default=float))
+    assert fit.fit is not None
+    f_hat, var = fit.fit.fitted["friction"], fit.fit.covariance["friction_force"]["friction_force"]
+    lo, hi = fit.fit.intervals["friction"]  # the interval is the covariance's: t quantile
+    q = stats.t.ppf(0.975, fit.fit.effective_samples - 1)
+    assert (hi - lo) / 2 == pytest.approx(q * math.sqrt(var), rel=1e-9)
+    unc = read_uncertainty(u, h)
+    assert unc.mean is not None and unc.covariance is not None
+    assert unc.mean.tolist() == [14967.0, 0.909, pytest.approx(f_hat, rel=1e-12)]
+    want = cov.copy()
+    want[2, :] = want[:, 2] = 0.0
+    want[2, 2] = var
+    assert np.allclose(unc.covariance, want, rtol=1e-12, atol=0)
+    draws = unc.sample(20_000, seed=5)["friction_force"]
+    assert np.std(draws) == pytest.approx(math.sqrt(var), rel=0.02)
+    # refused: a fit with nothing to lay it on, two identifications, a fit of nothing
+    for files, match in (((h,), "give identify's JSON first"),
+                         ((u, u), "a second identification")):  # fmt: skip
+        with pytest.raises(InputError, match=match):
+            read_uncertainty(*files)
+    bare = tmp_path / "bare.json"
+    bare.write_text(json.dumps({"fit": {"fitted": {"friction": 1.0}}}))
+    with pytest.raises(InputError, match="no fit with a `covariance`"):
+        read_uncertainty(u, bare)
+    mu = tmp_path / "mu.toml"
+    mu.write_text("[panel]\nuniform = ['2.4mm', '2.7mm']\n")
+    with pytest.raises(InputError, match=r"\[panel\] is given twice"):
+        read_uncertainty(u, mu, mu)
+    assert [d.name for d in read_uncertainty(u, h, mu).inputs] == ["panel"]
+    # the command line takes them repeated
+    slot = tmp_path / "slot.nc"
+    slot.write_text("G21 G90\nG1 X40 F3000\nG1 Y5\nG1 X0\n")
+    argv = ["follow", str(slot), "--params", str(u), "--panel", "2.54mm", "--tolerance", "2mm",
+            "--uncertainty", str(u), "--uncertainty", str(h), "--engine", "serial",
+            "--samples", "4", "--json"]  # fmt: skip
+    assert main(argv) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["samples"] == 4 and {x["input"] for x in d["influence"]} == set(IDENTIFIED)
+    assert main([*argv[:8], "--uncertainty", str(h), "--json"]) == 2
+    assert "give identify's JSON first" in capsys.readouterr().err
+
+
 @pytest.mark.serial  # minutes of optimisation and sampling: alone on the machine
 def test_optimize_with_confidence_holds_it_on_a_fresh_sample(tmp_path, capsys):
     # issue 36: optimize --confidence --uncertainty: the program written follows with at

@@ -32,6 +32,8 @@ __all__ = ["ModelScore", "ValidationResult", "fit_parameters", "serial_covarianc
 #: time-domain high-pass chain lets 1 % noise drift by mm at so low a corner (measured).
 HAND_INTEGRATION = Integration("fft", 0.2)
 FITTABLE = ("stiffness", "damping", "friction")
+#: The fitted parameters by the names of ``identify``'s estimates (its covariance's).
+FIT_NAMES = {"stiffness": "stiffness", "damping": "damping", "friction": "friction_force"}
 
 
 @dataclass(frozen=True)
@@ -57,7 +59,9 @@ class FitResult:
 
     ``effective_samples`` is how many independent samples the recording's residuals are
     worth (a smooth residual of many samples is worth few): the intervals' t quantile is
-    taken at it.
+    taken at it. ``covariance`` is the fitted parameters' joint covariance by name
+    (``"stiffness"``, ``"damping"``, ``"friction_force"``), SI, as ``identify`` names
+    them: ``follow --uncertainty`` reads it beside an identification.
     """
 
     params: ClampParameters
@@ -65,6 +69,7 @@ class FitResult:
     intervals: dict[str, tuple[float, float]]
     r_squared: float
     effective_samples: float = float("nan")
+    covariance: dict[str, dict[str, float]] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -158,6 +163,7 @@ class ValidationResult(Result):
                 "confidence_intervals": {k: list(v) for k, v in self.fit.intervals.items()},
                 "r_squared": self.fit.r_squared,
                 "effective_samples": self.fit.effective_samples,
+                "covariance": self.fit.covariance,
             }
         return d
 
@@ -349,6 +355,10 @@ def fit_parameters(
         iv,
         r_squared(r2, r2 + sol.fun),
         n_eff,
+        {
+            FIT_NAMES[a]: {FIT_NAMES[b]: float(cov[i, j]) for j, b in enumerate(which)}
+            for i, a in enumerate(which)
+        },
     )
 
 

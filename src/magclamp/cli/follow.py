@@ -91,7 +91,7 @@ def _probability(a: argparse.Namespace, path: Any, law: Any, tol: float | None,
 
     if tol is None:
         raise InputError("--uncertainty needs --tolerance: the probability of what?")
-    unc = read_uncertainty(a.uncertainty)
+    unc = read_uncertainty(*a.uncertainty)
     make = rq.ClampOfArgs(a, unc)
     rq.check_influence(make, unc)
     conf = parse_quantity(a.confidence, "ratio", "--confidence", gt=0.0) if a.confidence else None
@@ -190,9 +190,10 @@ def register(sub: Any) -> None:
     s.add_argument("--out", default=None, help="CSV: time, master and slave, error, stuck, line")
     s.add_argument("--plot", default=None, help="PNG: path, error along it, error against time")
     g = s.add_argument_group("the probability of following (--uncertainty)")
-    g.add_argument("--uncertainty", default=None,
-                   help="identify --json's file (its covariance) or a TOML of distributions "
-                   "named by these options: the probability of following, sampled")  # fmt: skip
+    g.add_argument("--uncertainty", default=None, action="append",
+                   help="identify --json's file (its covariance), then validate --fit's "
+                   "JSON (a hand test's friction), or a TOML of distributions named by these "
+                   "options; repeat to combine: the probability of following")  # fmt: skip
     g.add_argument("--samples", type=int, default=None,
                    help="exactly this many samples (default: until the 95 %% interval is "
                    "narrower than 0.02 or clear of --confidence, at most 2000)")  # fmt: skip

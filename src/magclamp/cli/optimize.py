@@ -176,7 +176,7 @@ def _with_confidence(
     conf = parse_quantity(a.confidence, "ratio", "--confidence", gt=0.0)
     if conf >= 1.0:
         raise InputError(f"--confidence: {a.confidence} is not a probability below 1 (e.g. 95%).")
-    unc = read_uncertainty(a.uncertainty)
+    unc = read_uncertainty(*a.uncertainty)
     make = rq.ClampOfArgs(a, unc)
     rq.check_influence(make, unc)
     target, res, prob, held = tol, None, None, tol
@@ -397,8 +397,9 @@ def register(sub: Any) -> None:
     s.add_argument("--scheduler", default=None, help="a Dask scheduler, tcp://HOST:PORT")
     s.add_argument("--plot", default=None, help="PNG: path by new feed, error before and after")
     g = s.add_argument_group("with a probability (--uncertainty)")
-    g.add_argument("--uncertainty", default=None,
-                   help="identify --json's file or a TOML of distributions (as follow's): "
+    g.add_argument("--uncertainty", default=None, action="append",
+                   help="identify --json's file, validate --fit's, or a TOML of "
+                   "distributions, repeatable (as follow's): "
                    "feeds that follow with at least --confidence, verified by a fresh "
                    "sample")  # fmt: skip
     g.add_argument("--confidence", default=None, help="e.g. 95%%: the probability to show")

@@ -17,6 +17,11 @@ Two sources, one object (:class:`Uncertainty`):
       lognormal = {median = "2.5mm", sd_log = 0.05}
 
 Values are bare SI numbers or quantities with units, as on the command line.
+
+Several files make one uncertainty (``follow --uncertainty A --uncertainty B``): an
+identification, then the JSON of ``validate --fit`` (a hand test's fit replaces the
+identification's rows of what it fitted, with its own covariance: the paper's procedure,
+stiffness and damping from an impact, friction from a hand test), and TOML tables.
 """
 
 from __future__ import annotations
@@ -25,7 +30,7 @@ import itertools
 import json
 import math
 import tomllib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -145,6 +150,59 @@ class Uncertainty:
             raise InputError(f"{source}: the covariance is not positive semi-definite.")
         return cls((), identification=d, mean=mean, covariance=c, source=source)
 
+    def with_fit(self, d: Any, source: str = "the fit") -> Uncertainty:
+        """The identification with a fit's estimates and covariance in place of its own.
+
+        Parameters
+        ----------
+        d : dict
+            The JSON of ``magclamp validate --fit ... --json``: its ``fit`` gives the
+            fitted parameters and their ``covariance`` by name.
+        source : str
+            Its name in messages.
+
+        Returns
+        -------
+        Uncertainty
+            The fitted quantities' rows and columns replaced (no correlation with the
+            identification's others: two recordings, two noises).
+        """
+        fit = d.get("fit") if isinstance(d, dict) else None
+        cov = fit.get("covariance") if isinstance(fit, dict) else None
+        if not isinstance(fit, dict) or not isinstance(cov, dict) or not cov:
+            raise InputError(
+                f"{source}: no fit with a `covariance`; give the JSON magclamp validate "
+                "writes when it fits the friction."
+            )
+        if self.identification is None or self.mean is None or self.covariance is None:
+            raise InputError(
+                f"{source}: a fit replaces an identification's estimates; give identify's "
+                "JSON first (the clamp is built from it)."
+            )
+        names = [k for k in IDENTIFIED if k in cov]
+        params = fit.get("parameters")
+        try:
+            if not names or set(cov) != set(names) or not isinstance(params, dict):
+                raise KeyError
+            block = np.array([[float(cov[a][b]) for b in names] for a in names])
+            value = np.array([float(params[k]) for k in names])
+        except (KeyError, TypeError, ValueError):
+            raise InputError(
+                f"{source}: the fit's `covariance` must give some of {', '.join(IDENTIFIED)} "
+                "by name, and its `parameters` their values."
+            ) from None
+        if not (np.isfinite(block).all() and np.isfinite(value).all()) or not np.allclose(
+            block, block.T
+        ):
+            raise InputError(f"{source}: the fit's covariance must be finite and symmetric.")
+        idx = [IDENTIFIED.index(k) for k in names]
+        mean, c = self.mean.copy(), self.covariance.copy()
+        mean[idx] = value
+        c[idx, :] = 0.0
+        c[:, idx] = 0.0
+        c[np.ix_(idx, idx)] = block
+        return replace(self, mean=mean, covariance=c, source=f"{self.source} + {source}")
+
     @property
     def names(self) -> tuple[str, ...]:
         """Every uncertain input's name, joint ones first."""
@@ -175,18 +233,56 @@ class Uncertainty:
         return out
 
 
-def read_uncertainty(path: Path | str) -> Uncertainty:
-    """Read an uncertainty file: identify's JSON, or a TOML of distributions.
+def read_uncertainty(path: Path | str, *more: Path | str) -> Uncertainty:
+    """Read uncertainty files: identify's JSON, validate's fit, TOML of distributions.
 
     Parameters
     ----------
-    path : path-like
-        ``.json`` (``magclamp identify --json``) or ``.toml``.
+    path, *more : path-like
+        ``.json`` (``magclamp identify --json``, or ``magclamp validate --fit ... --json``
+        after an identification) or ``.toml``; several make one uncertainty.
     """
-    p = Path(path)
+    out: Uncertainty | None = None
+    for p in (Path(path), *map(Path, more)):
+        one = _read_one(p)
+        if isinstance(one, dict):  # a fit: onto the identification read before it
+            out = (out or Uncertainty(source=str(p))).with_fit(one, str(p))
+        elif out is None:
+            out = one
+        else:
+            out = _merged(out, one, p)
+    assert out is not None
+    return out
+
+
+def _merged(a: Uncertainty, b: Uncertainty, p: Path) -> Uncertainty:
+    """Two uncertainties as one: at most one identification, each input named once."""
+    if a.identification is not None and b.identification is not None:
+        raise InputError(f"{p}: a second identification; give one (then a fit or TOML).")
+    twice = {d.name for d in a.inputs} & {d.name for d in b.inputs}
+    if twice:
+        raise InputError(f"{p}: [{sorted(twice)[0]}] is given twice; give each input once.")
+    ident = a if a.identification is not None else b
+    return Uncertainty(
+        (*a.inputs, *b.inputs),
+        identification=ident.identification,
+        mean=ident.mean,
+        covariance=ident.covariance,
+        source=f"{a.source} + {b.source}",
+    )
+
+
+def _read_one(p: Path) -> Uncertainty | dict[str, Any]:
+    """One file: an uncertainty, or a fit's JSON (a dict) to lay onto one."""
     text = read_text(p, "an uncertainty file")
     if p.suffix.lower() == ".json":
-        return _from_identification(p, text)
+        try:
+            d = json.loads(text)
+        except ValueError as exc:
+            raise InputError(f"{p}: not JSON ({exc}).") from None
+        if isinstance(d, dict) and "fit" in d and "covariance" not in d:
+            return d
+        return Uncertainty.of_identification(d, str(p))
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -195,14 +291,6 @@ def read_uncertainty(path: Path | str) -> Uncertainty:
         raise InputError(f"{p}: names no uncertain input; give a table such as "
                          "[friction_coefficient] normal = {mean = 0.17, sd = 0.01}.")  # fmt: skip
     return Uncertainty(tuple(_distribution(p, k, v) for k, v in doc.items()), source=str(p))
-
-
-def _from_identification(p: Path, text: str) -> Uncertainty:
-    try:
-        d = json.loads(text)
-    except ValueError as exc:
-        raise InputError(f"{p}: not JSON ({exc}).") from None
-    return Uncertainty.of_identification(d, str(p))
 
 
 def _distribution(p: Path, name: str, table: Any) -> Distribution:
