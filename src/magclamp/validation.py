@@ -204,8 +204,8 @@ def serial_covariance(jac: ArrayLike, residuals: ArrayLike) -> tuple[NDArray[np.
     covariance : ndarray, shape (p, p)
         ``B S B`` with ``B = pinv(J'J)`` and ``S`` the long-run covariance of the scores
         ``g_t = J_t e_t``: their autocovariances summed with Bartlett weights
-        (Newey & West 1987) out to the first lag at which a score's autocovariance is no
-        longer positive (the score's own correlation length, so no bandwidth to choose).
+        (Newey & West 1987) out to the first lag at which the residuals' autocovariance
+        is no longer positive (the noise's memory, so no bandwidth to choose).
     effective_samples : float
         ``n`` divided by the largest ratio of a parameter's variance to the one that
         independent residuals would give (at least 1, at most ``n``).
@@ -213,7 +213,11 @@ def serial_covariance(jac: ArrayLike, residuals: ArrayLike) -> tuple[NDArray[np.
     Notes
     -----
     For independent residuals the bandwidth is one lag and the result is White's
-    heteroscedasticity-consistent covariance, close to ``s^2 pinv(J'J)``.
+    heteroscedasticity-consistent covariance, close to ``s^2 pinv(J'J)``. Cut at the
+    scores' own first zero instead (their autocovariance changes sign as soon as the
+    Jacobian swings), the 90 % intervals of the friction of 200 hand tests by the
+    reference integrator held the truth in 98 %: the negative lobes a high-pass leaves in
+    the noise were missed.
 
     Examples
     --------
@@ -245,8 +249,12 @@ def serial_covariance(jac: ArrayLike, residuals: ArrayLike) -> tuple[NDArray[np.
         """sum_t g_i[t + l] g_k[t] for l < upto (one pair at a time: memory of n)."""
         return np.fft.irfft(spec[:, i] * np.conj(spec[:, k]), 2 * n)[:upto]
 
-    first = [int(np.argmax(lagged(i, i, n) <= 0)) or n for i in range(npar)]
-    lags = max(max(first), 1)
+    # the window spans the residuals' memory, not the scores': a score's autocovariance
+    # changes sign as soon as the Jacobian swings (a hand's strokes) while the noise is
+    # still correlated, and cut there it misses the negative lobes a high-pass leaves
+    spec_e = np.fft.rfft(e, 2 * n)
+    memory = np.fft.irfft(spec_e * np.conj(spec_e), 2 * n)[:n]
+    lags = max(int(np.argmax(memory <= 0)) or n, 1)
     w = 1.0 - np.arange(lags) / lags
     omega = np.empty((npar, npar))
     for i in range(npar):
