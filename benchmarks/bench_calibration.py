@@ -35,10 +35,11 @@ import numpy as np
 
 PANEL = 5.04e-3  # the paper's gap whose hand test the paper shows
 MASS = 0.67
-#: The labs' seeds, apart from those of the 30 labs (noise seeds 0-29, clamps 1000-1029)
-#: on which the hand fit's interval rule (``validation.serial_covariance``) was chosen:
-#: these labs are held out.
-FIRST_LAB = 10_000
+#: The labs' seeds, apart from those of the 90 labs (noise seeds 0-89, clamps 1000-1089)
+#: on which the hand fit's interval rule (``validation.serial_covariance``) was chosen,
+#: and from the 200 (10 000-10 199) that showed the first rule's intervals too wide
+#: (98 % coverage): these labs are held out from both choices.
+FIRST_LAB = 20_000
 SLOT = "G21 G90\nG0 X0 Y0\nG1 X40 F3000\nG1 Y5\nG1 X0\nG1 Y10\nG1 X40\n"
 
 
