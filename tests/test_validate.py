@@ -71,7 +71,7 @@ def test_fit_recovers_friction_and_stiffness(hand):
     # the 95 % intervals hold the truth: the errors above (measured 1.1 % and 1.2 % of the
     # friction) are ten times what intervals treating the smooth residuals as independent
     # gave (+-0.1 to 0.3 %); the residuals are worth a few hundred samples of 150 000
-    # (measured 595 and 444)
+    # (measured 186 and 372)
     for name, true in (("friction", p.friction_force), ("stiffness", p.stiffness)):
         lo, hi = res.fit.intervals[name]
         assert lo < true < hi, (name, lo, true, hi)
@@ -82,9 +82,9 @@ def test_serial_covariance_of_an_ar1_regression():
     # oracle: a line fitted to AR(1) noise, whose estimates' covariance is exact,
     # B X' Sigma X B with Sigma_ij = rho^|i-j| / (1 - rho^2). Treated as independent the
     # variance is (1 + rho)/(1 - rho) = 19 times too small. Newey-West truncated at the
-    # first lag of no correlation is known to understate a strong correlation a little
-    # (measured: 0.81 of the exact variance on these draws); the bounds say "about right",
-    # the naive variance is at 0.05
+    # residuals' first lag of no correlation is known to understate a strong correlation a
+    # little (measured: 0.79-0.80 of the exact variance on these draws); the bounds say
+    # "about right", the naive variance is at 0.05
     from scipy import signal, stats
 
     from magclamp.validation import serial_covariance
@@ -105,7 +105,7 @@ def test_serial_covariance_of_an_ar1_regression():
         q = stats.t.ppf(0.975, n_eff - 2)
         held += int(np.all(np.abs(beta) <= q * np.sqrt(np.diag(cov))))
     assert 0.65 < np.mean(ratio) < 1.1
-    # both parameters' intervals together: at least 0.95^2 = 0.90 if exact; measured 87 %
+    # both parameters' intervals together: at least 0.95^2 = 0.90 if exact; measured 86.5 %
     # (binomial sd of 200 draws: 2.4 %); the naive intervals held in 17.5 %
     assert held / reps > 0.8
     # one sample in (1 + rho)/(1 - rho) = 19 counts (measured median 15)
