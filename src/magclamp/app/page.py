@@ -219,7 +219,10 @@ class Page:
         """
 
         def back(future: Any) -> None:
-            if gen != self.gen or future.cancelled():
+            # an answer for other inputs, or for another program than the one on the page
+            # now (a race between an upload and a verdict once showed the old program's
+            # answer under the new name), is dropped
+            if gen != self.gen or future.cancelled() or job.program != str(self.session._written):
                 return
             exc = future.exception()
             if isinstance(exc, Cancelled):
