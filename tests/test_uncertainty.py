@@ -129,17 +129,25 @@ def test_the_cli_refuses_what_would_change_nothing_and_a_missing_tolerance(tmp_p
     assert "[friction_coefficient] changes nothing" in capsys.readouterr().err
 
 
+def _identification(tmp_path: Path, friction: float) -> tuple[Path, np.ndarray]:
+    """An identification's JSON with a known covariance (the paper's clamp), and it."""
+    from magclamp.uncertainty.spec import IDENTIFIED
+
+    cov = np.array([[4e4, -10.0, 5.0], [-10.0, 0.01, 0.0], [5.0, 0.0, 0.04]])
+    ident = {"stiffness": 14967.0, "damping": 0.909, "friction_force": friction, "mass": 0.67,
+             "covariance": {a: {b: cov[i, j] for j, b in enumerate(IDENTIFIED)}
+                            for i, a in enumerate(IDENTIFIED)}}  # fmt: skip
+    u = tmp_path / "ident.json"
+    u.write_text(json.dumps(ident))
+    return u, cov
+
+
 def test_an_identification_s_covariance_is_sampled_jointly(tmp_path, capsys):
     # identify's JSON as the uncertainty: its three estimates drawn from their joint
     # normal; the sample covariance of 4000 draws against the file's (a round trip)
     from magclamp.uncertainty.spec import IDENTIFIED
 
-    cov = np.array([[4e4, -10.0, 5.0], [-10.0, 0.01, 0.0], [5.0, 0.0, 0.04]])
-    ident = {"stiffness": 14967.0, "damping": 0.909, "friction_force": 11.3, "mass": 0.67,
-             "covariance": {a: {b: cov[i, j] for j, b in enumerate(IDENTIFIED)}
-                            for i, a in enumerate(IDENTIFIED)}}  # fmt: skip
-    u = tmp_path / "ident.json"
-    u.write_text(json.dumps(ident))
+    u, cov = _identification(tmp_path, 11.3)
     unc = read_uncertainty(u)
     draws = unc.sample(4000, seed=3)
     got = np.cov(np.array([draws[k] for k in IDENTIFIED]))
@@ -169,12 +177,7 @@ def test_a_hand_test_s_fit_replaces_the_identification_s_friction(tmp_path, caps
     from magclamp.uncertainty.spec import IDENTIFIED
     from magclamp.validation import validate
 
-    cov = np.array([[4e4, -10.0, 5.0], [-10.0, 0.01, 0.0], [5.0, 0.0, 0.04]])
-    ident = {"stiffness": 14967.0, "damping": 0.909, "friction_force": 7.0, "mass": 0.67,
-             "covariance": {a: {b: cov[i, j] for j, b in enumerate(IDENTIFIED)}
-                            for i, a in enumerate(IDENTIFIED)}}  # fmt: skip
-    u = tmp_path / "ident.json"
-    u.write_text(json.dumps(ident))
+    u, cov = _identification(tmp_path, 7.0)
     truth = ClampParameters(0.67, 14967.0, 0.909, 11.3)
     hand = synth_hand(truth, duration=3.0, fs=5000.0, seed=2)
     fit = validate(hand.recording, truth.with_(friction_force=8.0),
