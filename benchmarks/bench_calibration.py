@@ -20,7 +20,8 @@ Printed: the reliability diagram (predicted against observed frequency in bins),
 Brier score against that of the point verdict (the identified clamp's own verdict, 0 or
 1), and the coverage of the predicted 90 % interval of the max error (5-95 %).
 
-Run: ``python benchmarks/bench_calibration.py [labs] [samples]`` (default 200 and 48).
+Run: ``python benchmarks/bench_calibration.py [labs] [samples] [first]`` (default 200, 48
+and :data:`FIRST_LAB`; ``first`` is the first lab's seed, for a further set of labs).
 """
 
 from __future__ import annotations
@@ -38,7 +39,9 @@ MASS = 0.67
 #: The labs' seeds, apart from those of the 90 labs (noise seeds 0-89, clamps 1000-1089)
 #: on which the hand fit's interval rule (``validation.serial_covariance``) was chosen,
 #: and from the 200 (10 000-10 199) that showed the first rule's intervals too wide
-#: (98 % coverage): these labs are held out from both choices.
+#: (98 % coverage): these labs are held out from both choices. A second held-out set,
+#: 30 000-30 199, was run on 21 Dec with the rule unchanged, to be reported pooled with
+#: the first (decided before it ran: the 400 labs' coverage judged against 87-93 %).
 FIRST_LAB = 20_000
 SLOT = "G21 G90\nG0 X0 Y0\nG1 X40 F3000\nG1 Y5\nG1 X0\nG1 Y10\nG1 X40\n"
 
@@ -68,7 +71,6 @@ def _lab(args: tuple[int, int, float]) -> dict[str, float] | str:
     from magclamp.validation import validate
 
     seed, samples, tol = args
-    seed += FIRST_LAB
     rng = np.random.default_rng(seed)
     k = 14967.0 * math.exp(rng.normal(0, 0.08))
     c = 0.909 * math.exp(rng.normal(0, 0.25))
@@ -125,17 +127,19 @@ def main() -> None:
 
     labs = int(sys.argv[1]) if len(sys.argv) > 1 else 200
     samples = int(sys.argv[2]) if len(sys.argv) > 2 else 48
+    first = int(sys.argv[3]) if len(sys.argv) > 3 else FIRST_LAB
     nominal = Clamp()({"stiffness": 14967.0, "damping": 0.909, "friction_force": 11.3})
     tol = follow(parse_gcode(SLOT), nominal, TimeLaw()).max_error  # the boundary
     del ClampParameters
     t0 = time.perf_counter()
-    out = run_tasks(_lab, [(s, samples, tol) for s in range(labs)], engine="processes",
-                    workers=2)  # fmt: skip
+    out = run_tasks(_lab, [(first + s, samples, tol) for s in range(labs)],
+                    engine="processes", workers=2)  # fmt: skip
     took = time.perf_counter() - t0
     ok = [r for r in out if isinstance(r, dict)]
     failed = [r for r in out if isinstance(r, str)]
     print(f"{labs} virtual labs, {samples} samples each, tolerance {tol * 1e3:.4f} mm (the "
-          f"nominal clamp's max error on the slot): {took:.0f} s on 2 processes")  # fmt: skip
+          f"nominal clamp's max error on the slot), seeds {first}-{first + labs - 1}: "
+          f"{took:.0f} s on 2 processes")  # fmt: skip
     if failed:
         print(f"{len(failed)} labs did not identify: e.g. {failed[0][:120]}")
     p = np.array([r["p"] for r in ok])

@@ -159,23 +159,37 @@ def part1b():
         )
 
 
+#: Rounds of part 2, each one call of both contenders back to back: this VM's vCPUs share
+#: their cores, and one call of the same code took 19-67 ms within a minute (21 Dec), so
+#: the best of many rounds is the machine's own speed and the median ratio its spread.
+ROUNDS = 30
+
+
 def part2():
     t = np.arange(600_000) / 10_000.0
     u = master(t)
-    simulate(P, t, u)
-    t_ours = min(timed(lambda: simulate(P, t, u))[0] for _ in range(5))
-    res = simulate(P, t, u)
     b, a = scipy.signal.butter(2, 0.01)
+    simulate(P, t, u)
     scipy.signal.lfilter(b, a, u)
-    t_lf = min(timed(lambda: scipy.signal.lfilter(b, a, u))[0] for _ in range(5))
+    ours, lf = [], []
+    for _ in range(ROUNDS):
+        ours.append(timed(lambda: simulate(P, t, u), repeat=1)[0])
+        lf.append(timed(lambda: scipy.signal.lfilter(b, a, u), repeat=1)[0])
+    t_ours, t_lf = min(ours), min(lf)
+    ratios = np.array(ours) / np.array(lf)
+    res = simulate(P, t, u)
     print(
         f"2. 60 s at 10 kHz ({t.size} samples), {res.events.n_stops} stops, "
-        f"stick fraction {res.stick_fraction:.2f}"
+        f"stick fraction {res.stick_fraction:.2f}; best of {ROUNDS} rounds"
     )
     print(f"   magclamp.simulate(model='coulomb')  {t_ours * 1e3:8.2f} ms")
     print(
         f"   scipy.signal.lfilter (2nd order)    {t_lf * 1e3:8.2f} ms   magclamp / lfilter "
         f"{t_ours / t_lf:5.2f}x (goal <= 4x, issue 12)"
+    )
+    print(
+        f"   round by round: median {np.median(ratios):5.2f}x, "
+        f"{np.min(ratios):5.2f}x to {np.max(ratios):5.2f}x (the machine's spread)"
     )
 
 
