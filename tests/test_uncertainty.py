@@ -162,6 +162,7 @@ def test_an_identification_s_covariance_is_sampled_jointly(tmp_path, capsys):
     d = json.loads(capsys.readouterr().out)
     assert d["samples"] == 6 and 0 < d["probability"] < 1
     assert {x["input"] for x in d["influence"]} == set(IDENTIFIED)
+    assert d["warnings"] == []  # the point clamp is the identification's centre itself
     lo, hi = d["probability_interval"]
     assert lo <= d["probability"] <= hi and math.isfinite(d["max_error_quantiles"]["50"])
 
@@ -219,8 +220,25 @@ def test_a_hand_test_s_fit_replaces_the_identification_s_friction(tmp_path, caps
             "--uncertainty", str(u), "--uncertainty", str(h), "--engine", "serial",
             "--samples", "4", "--json"]  # fmt: skip
     assert main(argv) == 0
-    d = json.loads(capsys.readouterr().out)
+    out = capsys.readouterr()
+    d = json.loads(out.out)
     assert d["samples"] == 4 and {x["input"] for x in d["influence"]} == set(IDENTIFIED)
+    # --params is the identification the fit replaced the friction of: the point verdict
+    # is of the fit's friction too (one clamp; the sources say so), and nothing is doubted
+    assert d["sources"]["parameters"] == f"{u} (friction force of {u} + {h})"
+    assert d["warnings"] == [] and "warning" not in out.err
+    (tmp_path / "at_fit").mkdir()
+    u_fit, _ = _identification(tmp_path / "at_fit", f_hat)  # the same clamp, written out
+    assert main(["follow", str(slot), "--params", str(u_fit), *argv[4:8], "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["max_error"] == d["max_error"]
+    # the clamp of the panel's tables is not the identification's (7 N): the verdict and
+    # the probability are of different clamps, said in the JSON and on stderr, both values
+    assert main([*argv[:2], *argv[4:]]) == 0  # argv without --params
+    out = capsys.readouterr()
+    d = json.loads(out.out)
+    said = f"against {f_hat:.5g} N"
+    assert len(d["warnings"]) == 1 and said in d["warnings"][0], d["warnings"]
+    assert f"warning: the point verdict's clamp is not the centre of {u} + {h}" in out.err
     assert main([*argv[:8], "--uncertainty", str(h), "--json"]) == 2
     assert "give identify's JSON first" in capsys.readouterr().err
 
@@ -242,6 +260,7 @@ def test_optimize_with_confidence_holds_it_on_a_fresh_sample(tmp_path, capsys):
     d = json.loads(capsys.readouterr().out)
     assert d["meets_confidence"] and d["probability_interval"][0] >= 0.9
     assert d["optimized_to"] < 1.3e-3 and d["tolerance"] == pytest.approx(1.3e-3)
+    assert d["warnings"] == []  # the point clamp (mu 0.17 by default) is the centre
     cert = json.loads((tmp_path / "sure.nc.certificate.json").read_text())
     assert cert["probability"]["confidence"] == pytest.approx(0.9)
     assert main(["optimize", *base, "--out", str(point), "--json"]) == 0

@@ -9,6 +9,7 @@ planar master. Command modules import this module and the library, never each ot
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 from typing import Any
@@ -500,11 +501,77 @@ class ClampOfArgs:
             return clamp(a)[0]
 
 
-def check_influence(make: ClampOfArgs, uncertainty: Any) -> None:
-    """Refuse an uncertain option this clamp does not read (it would change nothing)."""
+def centre_of(uncertainty: Any) -> dict[str, float]:
+    """The uncertain inputs at their centres (an identification's at its mean), SI."""
     base = {d.name: d.centre for d in uncertainty.inputs}
     if uncertainty.identification is not None:
         base.update(zip(("stiffness", "damping", "friction_force"), uncertainty.mean, strict=True))
+    return base
+
+
+#: The clamp's parameters compared by :func:`centre_warning`, with their units.
+_COMPARED = (("mass", "kg"), ("stiffness", "N/m"), ("damping", "N s/m"),
+             ("friction_force", "N"))  # fmt: skip
+
+
+def centre_warning(point: Any, make: ClampOfArgs, uncertainty: Any) -> str | None:
+    """What differs between the point verdict's clamp and the uncertainty's centre.
+
+    The point verdict is of the clamp the options give (``--params``, ``--panel``), the
+    probability of clamps drawn around the uncertainty's centre: a hand test's friction
+    that replaced an identification's, say, moves the second and not the first. None when
+    the two agree to 1e-6.
+    """
+    centre = make(centre_of(uncertainty))
+    diffs = []
+    for name, unit in _COMPARED:
+        p, c = getattr(point, name, None), getattr(centre, name, None)
+        if p is None or c is None or math.isclose(p, c, rel_tol=1e-6, abs_tol=1e-12):
+            continue
+        diffs.append(f"{name.replace('_', ' ')} {p:.5g} {unit} against {c:.5g} {unit}")
+    if not diffs:
+        return None
+    return (
+        f"the point verdict's clamp is not the centre of {uncertainty.source} ("
+        + "; ".join(diffs)
+        + "): the verdict and the probability are of different clamps"
+    )
+
+
+def point_of(
+    a: argparse.Namespace, uncertainty: Any, params: Any, sources: dict[str, str]
+) -> tuple[Any, dict[str, str]]:
+    """The point verdict's clamp: ``--params``'s, or the uncertainty's centre for it.
+
+    When ``--params`` is the identification the uncertainty starts from and a hand test's
+    fit replaced some of its estimates (``--uncertainty ident.json --uncertainty
+    hand.json``), the point clamp takes the fit's values too: one clamp, its stiffness
+    and damping from the impact and its friction from the hand test (the paper's
+    procedure). Otherwise ``params`` as it is.
+    """
+    import json
+
+    from ..uncertainty.spec import IDENTIFIED
+
+    ident = uncertainty.identification
+    if ident is None or uncertainty.mean is None or getattr(a, "params", None) is None:
+        return params, sources
+    try:
+        same = json.loads(Path(a.params).read_text(encoding="utf-8")) == ident
+    except (OSError, ValueError):
+        return params, sources
+    moved = [k for k, v in zip(IDENTIFIED, uncertainty.mean, strict=True)
+             if not math.isclose(float(ident[k]), float(v), rel_tol=1e-12)]  # fmt: skip
+    if not same or not moved:
+        return params, sources
+    point = ClampOfArgs(a, uncertainty)(centre_of(uncertainty))
+    said = ", ".join(k.replace("_", " ") for k in moved)
+    return point, {**sources, "parameters": f"{a.params} ({said} of {uncertainty.source})"}
+
+
+def check_influence(make: ClampOfArgs, uncertainty: Any) -> None:
+    """Refuse an uncertain option this clamp does not read (it would change nothing)."""
+    base = centre_of(uncertainty)
     ref = repr(make(base))
     for d in uncertainty.inputs:
         moved = repr(make({**base, d.name: d.centre + d.spread}))

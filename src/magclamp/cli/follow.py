@@ -29,6 +29,10 @@ def cmd_follow(a: argparse.Namespace) -> str:
     cert = _certified(a) if a.certificate else None
     path = rq.program(a)
     params, sources = rq.clamp(a)
+    if a.uncertainty is not None:  # a hand test's friction is the point clamp's too
+        from ..uncertainty import read_uncertainty
+
+        params, sources = rq.point_of(a, read_uncertainty(*a.uncertainty), params, sources)
     tol = rq.tolerance(a, params)
     law = rq.time_law(a)
     rq.plausible_law(law, params)
@@ -66,8 +70,9 @@ def cmd_follow(a: argparse.Namespace) -> str:
     d["warnings"] = rq.warnings_of(sources)
     prob = None
     if a.uncertainty is not None:
-        prob = _probability(a, path, law, tol, feed)
+        prob, doubt = _probability(a, path, params, law, tol, feed)
         d.update(prob.as_dict())
+        d["warnings"] += rq.warnings_of({"warning": doubt} if doubt else {})
     check = None
     if cert is not None:
         from ..toolpath.certificate import reproduce
@@ -83,9 +88,13 @@ def cmd_follow(a: argparse.Namespace) -> str:
     return text if prob is None else f"{text}\n{prob.summary().text}"
 
 
-def _probability(a: argparse.Namespace, path: Any, law: Any, tol: float | None,
-                 feed: float | None) -> Any:  # fmt: skip
-    """``--uncertainty``: the probability of following, sampled on the engine asked for."""
+def _probability(a: argparse.Namespace, path: Any, params: Any, law: Any, tol: float | None,
+                 feed: float | None) -> tuple[Any, str | None]:  # fmt: skip
+    """``--uncertainty``: the probability of following, sampled on the engine asked for.
+
+    With it, what differs between the point verdict's clamp ``params`` and the
+    uncertainty's centre (None when nothing does): :func:`_requests.centre_warning`.
+    """
     from ..uncertainty import probability_of_following, read_uncertainty
     from ..units import parse_quantity
 
@@ -94,18 +103,20 @@ def _probability(a: argparse.Namespace, path: Any, law: Any, tol: float | None,
     unc = read_uncertainty(*a.uncertainty)
     make = rq.ClampOfArgs(a, unc)
     rq.check_influence(make, unc)
+    doubt = rq.centre_warning(params, make, unc)
     conf = parse_quantity(a.confidence, "ratio", "--confidence", gt=0.0) if a.confidence else None
     if conf is not None and conf >= 1.0:
         raise InputError(f"--confidence: {a.confidence} is not a probability below 1 (e.g. 95%).")
     bar = Progress("follow --uncertainty", unit="samples", quiet=a.quiet)
     try:
-        return probability_of_following(
+        prob = probability_of_following(
             path, make, unc, law, tol, feed=feed if not hasattr(path, "pose") else None,
             tolerance_on=a.tolerance_on, samples=a.samples, confidence=conf,
             engine=a.engine, workers=a.workers, seed=a.seed, progress=bar,
         )  # fmt: skip
     finally:
         bar.close()
+    return prob, doubt
 
 
 def _text(d: dict[str, Any], tol: float | None, check: Any) -> str:

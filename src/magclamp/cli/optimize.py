@@ -109,9 +109,9 @@ def optimize_one(a: argparse.Namespace, out: str | None, bar: Any = None) -> dic
             best_effort=a.best_effort, progress=progress, cancel=STOP,
         )  # fmt: skip
 
-    prob, held = None, tol
+    prob, held, doubt = None, tol, None
     if a.uncertainty is not None:
-        res, prob, held = _with_confidence(a, run, params, law, tol, bar)
+        res, prob, held, doubt = _with_confidence(a, run, params, law, tol, bar)
     else:
         res = run(tol)
     payloads: list[tuple[Path, bytes]] = []
@@ -143,7 +143,7 @@ def optimize_one(a: argparse.Namespace, out: str | None, bar: Any = None) -> dic
     d = res.as_dict()
     d["program"] = str(a.path)
     d["sources"] = sources
-    d["warnings"] = rq.warnings_of(sources)
+    d["warnings"] = rq.warnings_of(sources) + rq.warnings_of({"warning": doubt} if doubt else {})
     d["written"] = [str(p) for p, _ in payloads]
     d["certificate"] = cert
     if prob is not None:
@@ -159,8 +159,11 @@ CONFIDENCE_ATTEMPTS = 5
 
 def _with_confidence(
     a: argparse.Namespace, run: Any, params: Any, law: Any, tol: float, bar: Any
-) -> tuple[Any, Any, float]:
+) -> tuple[Any, Any, float, str | None]:
     """Feeds that follow with at least ``--confidence``, each try verified by a fresh sample.
+
+    Returns the result, the last probability, the tolerance the feeds were optimised to,
+    and what differs between the point clamp and the uncertainty's centre (or None).
 
     The feeds are optimised for the point clamp to a tolerance that is tightened, try by
     try, by the ratio of the tolerance to the samples' ``confidence`` quantile of the max
@@ -179,6 +182,7 @@ def _with_confidence(
     unc = read_uncertainty(*a.uncertainty)
     make = rq.ClampOfArgs(a, unc)
     rq.check_influence(make, unc)
+    doubt = rq.centre_warning(params, make, unc)
     target, res, prob, held = tol, None, None, tol
     for attempt in range(CONFIDENCE_ATTEMPTS):
         res, held = run(target), target
@@ -195,7 +199,7 @@ def _with_confidence(
             break
         q = float(np.quantile(prob.max_errors, conf))
         target *= min(0.98, tol / q) if q > 0 else 0.98
-    return res, prob, held
+    return res, prob, held, doubt
 
 
 def cmd_optimize(a: argparse.Namespace) -> str:
