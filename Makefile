@@ -30,8 +30,8 @@ test: $(STAMP)
 	@# run after it in the main process (a worker of pytest-xdist is multi-threaded)
 	@# worksteal: an idle worker takes tests queued on the other (the compile-heavy
 	@# first planar runs made one worker finish long after the other: 4:32 against 5:04)
-	$(BIN)/python -m pytest -n 2 --dist worksteal -m "not serial" src tests
-	$(BIN)/python -m pytest -m serial tests
+	$(BIN)/python -m pytest -n 2 --dist worksteal --durations=15 -m "not serial" src tests
+	$(BIN)/python -m pytest --durations=10 -m serial tests
 
 docs: $(STAMP)
 	$(BIN)/sphinx-build -W --keep-going -q -b html docs docs/_build/html
