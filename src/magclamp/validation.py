@@ -219,6 +219,14 @@ def serial_covariance(jac: ArrayLike, residuals: ArrayLike) -> tuple[NDArray[np.
     reference integrator held the truth in 98 %: the negative lobes a high-pass leaves in
     the noise were missed.
 
+    Cut at the residuals' first zero, the rule is still not calibrated where the noise's
+    memory is a good part of the record (a hand test's twice-integrated accelerometer
+    noise: positive for ~0.6 s, negative to ~2 s of 3 s): repeating one lab's recording
+    with fresh noise (``benchmarks/bench_fit_interval.py``, 8 labs x 30 draws) its
+    standard deviation was 1.46 times the true spread (0.75-1.97 by lab), and 95 % of the
+    90 % intervals held the truth. Read the intervals as conservative on average, not
+    exact for one recording.
+
     Examples
     --------
     The mean of an AR(1) series: its variance is about ``(1 + rho) / (1 - rho)`` times
