@@ -18,6 +18,8 @@ __all__ = ["PAIR_INTEGRALS", "pair_integrals", "pair_profiles"]
 #: Most Gauss-Legendre panels of one pair integral (each of 16 nodes): a 12.7 mm magnet at
 #: a 1 mm gap needs about 200.
 MAX_PANELS = 20_000
+#: Distances per block of :func:`pair_profiles` (each block on the grid it needs).
+_BLOCK = 128
 #: Names of the integrals :func:`pair_integrals` returns, in order.
 PAIR_INTEGRALS = ("axial", "lateral", "lateral_over_s", "lateral_slope", "axial_slope")
 
@@ -39,10 +41,10 @@ def _k_grid(kmax: float, width: float, nodes: int = 16) -> tuple[np.ndarray, np.
     return k, wk
 
 
-def _j1_over_x(x: np.ndarray) -> np.ndarray:
+def _j1_over_x(j1: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """``J1(x) / x`` from ``j1 = J1(x)`` already computed (its limit 1/2 at 0)."""
     out = np.full_like(x, 0.5)
-    nz = x != 0
-    out[nz] = special.j1(x[nz]) / x[nz]
+    np.divide(j1, x, out=out, where=x != 0)
     return out
 
 
@@ -85,7 +87,7 @@ def pair_integrals(
         * (1 - np.exp(-k * h2[:, None]))
     )  # (u, N)
     j0, j1 = special.j0(ks), special.j1(ks)
-    j1x = _j1_over_x(ks)
+    j1x = _j1_over_x(j1, ks)
     eg = np.exp(-np.outer(faces, k)) * wk  # (G, N)
     return (
         eg @ (base * j0 / k).T,
@@ -103,7 +105,8 @@ def pair_profiles(
 
     The same integrals as :func:`pair_integrals` (without its factor), for one geometry:
     the magnets' factor ``J1(ka) J1(kb) (1 - e^-kh1)(1 - e^-kh2) e^-kg`` is computed
-    once, so a table of thousands of distances costs two Bessel functions per node.
+    once per block of distances, each block on the grid in ``k`` its farthest distance
+    needs, so a table of thousands of distances costs two Bessel functions per node.
 
     Parameters
     ----------
@@ -125,22 +128,26 @@ def pair_profiles(
         the factor ``pi J1 J2 a b / mu0``.
     """
     kmax = 40.0 / face
-    width = 2 * math.pi / (a + b + float(np.max(s))) / refine
-    k, wk = _k_grid(kmax, width)
-    base = (
-        special.j1(k * a)
-        * special.j1(k * b)
-        * (1 - np.exp(-k * h1))
-        * (1 - np.exp(-k * h2))
-        * np.exp(-k * face)
-        * wk
-    )
     out = np.empty((4, s.size))
-    for lo in range(0, s.size, 256):  # blocks keep the (s, k) arrays small
-        ks = np.outer(s[lo : lo + 256], k)
+    # blocks of distances, each on the grid its own farthest distance needs (the
+    # integrand's period in k is ~2 pi / (a + b + s)): near distances take fewer nodes,
+    # and the (s, k) arrays stay small
+    for lo in range(0, s.size, _BLOCK):
+        sb = s[lo : lo + _BLOCK]
+        width = 2 * math.pi / (a + b + float(np.max(np.abs(sb)))) / refine
+        k, wk = _k_grid(kmax, width)
+        base = (
+            special.j1(k * a)
+            * special.j1(k * b)
+            * (1 - np.exp(-k * h1))
+            * (1 - np.exp(-k * h2))
+            * np.exp(-k * face)
+            * wk
+        )
+        ks = np.outer(sb, k)
         j0, j1 = special.j0(ks), special.j1(ks)
-        out[0, lo : lo + 256] = (j0 / k) @ base
-        out[1, lo : lo + 256] = -j1 @ base
-        out[2, lo : lo + 256] = (j1 / k) @ base
-        out[3, lo : lo + 256] = (j0 - _j1_over_x(ks)) @ base
+        out[0, lo : lo + _BLOCK] = (j0 / k) @ base
+        out[1, lo : lo + _BLOCK] = -j1 @ base
+        out[2, lo : lo + _BLOCK] = (j1 / k) @ base
+        out[3, lo : lo + _BLOCK] = (j0 - _j1_over_x(j1, ks)) @ base
     return out[0], out[1], out[2], out[3]
