@@ -182,3 +182,22 @@ def test_bad_magnet_input():
         magnet_forces(MagnetLayout.pair(), [0.0])
     with pytest.raises(InputError, match="unknown grade"):
         CylinderMagnet.from_grade("N99", 1e-3, 1e-3)
+
+
+def test_a_table_of_profiles_is_the_pair_integrals_at_each_distance():
+    # pair_profiles takes blocks of distances, each on the k grid its own farthest one
+    # needs; pair_integrals takes them all on the one grid the farthest needs: two
+    # quadratures of the same integrals, equal to rounding (1e-12 of the peak) along a
+    # table of 600 distances (five blocks), two geometries, a near and a far gap. (Each
+    # grid is converged far past 1e-12: a block on the grid of its nearest distance passes
+    # too; what this holds is every block's distances in their place.)
+    from magclamp.magnets._pair import pair_integrals, pair_profiles
+
+    for a, b, h1, h2, face in ((6.35e-3, 6.35e-3, 6.35e-3, 6.35e-3, 5.04e-3),
+                               (5e-3, 4e-3, 10e-3, 6e-3, 12e-3)):  # fmt: skip
+        s = np.arange(600) * min(a, b) / 50
+        fz, _, f, df = pair_profiles(a, b, h1, h2, s, face)
+        one = np.ones_like(s)
+        ref = pair_integrals(a * one, b * one, h1 * one, h2 * one, s, np.array([face]))
+        for got, want in ((fz, ref[0][0]), (f, ref[1][0]), (df, ref[3][0])):
+            assert np.max(np.abs(got - want)) <= 1e-12 * np.max(np.abs(want))
