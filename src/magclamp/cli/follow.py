@@ -29,10 +29,12 @@ def cmd_follow(a: argparse.Namespace) -> str:
     cert = _certified(a) if a.certificate else None
     path = rq.program(a)
     params, sources = rq.clamp(a)
+    unc = None
     if a.uncertainty is not None:  # a hand test's friction is the point clamp's too
         from ..uncertainty import read_uncertainty
 
-        params, sources = rq.point_of(a, read_uncertainty(*a.uncertainty), params, sources)
+        unc = read_uncertainty(*a.uncertainty)
+        params, sources = rq.point_of(a, unc, params, sources)
     tol = rq.tolerance(a, params)
     law = rq.time_law(a)
     rq.plausible_law(law, params)
@@ -69,8 +71,8 @@ def cmd_follow(a: argparse.Namespace) -> str:
     d["sources"] = sources
     d["warnings"] = rq.warnings_of(sources)
     prob = None
-    if a.uncertainty is not None:
-        prob, doubt = _probability(a, path, params, law, tol, feed)
+    if unc is not None:
+        prob, doubt = _probability(a, path, params, unc, law, tol, feed)
         d.update(prob.as_dict())
         d["warnings"] += rq.warnings_of({"warning": doubt} if doubt else {})
     check = None
@@ -88,19 +90,18 @@ def cmd_follow(a: argparse.Namespace) -> str:
     return text if prob is None else f"{text}\n{prob.summary().text}"
 
 
-def _probability(a: argparse.Namespace, path: Any, params: Any, law: Any, tol: float | None,
-                 feed: float | None) -> tuple[Any, str | None]:  # fmt: skip
-    """``--uncertainty``: the probability of following, sampled on the engine asked for.
+def _probability(a: argparse.Namespace, path: Any, params: Any, unc: Any, law: Any,
+                 tol: float | None, feed: float | None) -> tuple[Any, str | None]:  # fmt: skip
+    """The probability of following ``unc`` (``--uncertainty``), on the engine asked for.
 
     With it, what differs between the point verdict's clamp ``params`` and the
     uncertainty's centre (None when nothing does): :func:`_requests.centre_warning`.
     """
-    from ..uncertainty import probability_of_following, read_uncertainty
+    from ..uncertainty import probability_of_following
     from ..units import parse_quantity
 
     if tol is None:
         raise InputError("--uncertainty needs --tolerance: the probability of what?")
-    unc = read_uncertainty(*a.uncertainty)
     make = rq.ClampOfArgs(a, unc)
     rq.check_influence(make, unc)
     doubt = rq.centre_warning(params, make, unc)
