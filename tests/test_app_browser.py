@@ -97,6 +97,13 @@ while (roots.length) {
 return null;
 """
 
+#: Find a button by its label and click it in one script: a button found by one call and
+#: clicked by the next may have been drawn anew between them (a stale element, seen once
+#: in a clean-clone run right after the max feed arrived).
+DEEP_CLICK = DEEP_BUTTON.replace("return b;", "{ b.click(); return true; }").replace(
+    "return null;", "return false;"
+)
+
 #: Give an input a value as a person does: the text, then the change event of Enter.
 TYPE = """
 arguments[0].value = arguments[1];
@@ -230,8 +237,7 @@ def test_the_page_answers_changes_and_bad_input(server, browser, tmp_path):
     tol = browser.execute_script(DEEP_INPUT, "tolerance", "")
     browser.execute_script(TYPE, tol, f"{thick.static_dead_band * 1e3 + 0.35:.3f}")
     _wait(lambda: _settled(browser), 300, "the new tolerance's max feed")
-    browser.execute_script("arguments[0].click()", browser.execute_script(
-        DEEP_BUTTON, "Optimize the feeds"))  # fmt: skip
+    assert browser.execute_script(DEEP_CLICK, "Optimize the feeds"), "no Optimize button"
     m = _wait(lambda: re.search(r"optimized: cycle time ([0-9.]+) s against ([0-9.]+) s",
                                 _text(browser)), 300, "the optimized program")  # fmt: skip
     assert float(m.group(1)) <= float(m.group(2))  # never slower than the uniform feed
