@@ -514,15 +514,15 @@ _COMPARED = (("mass", "kg"), ("stiffness", "N/m"), ("damping", "N s/m"),
              ("friction_force", "N"))  # fmt: skip
 
 
-def centre_warning(point: Any, make: ClampOfArgs, uncertainty: Any) -> str | None:
-    """What differs between the point verdict's clamp and the uncertainty's centre.
+def centre_warning(point: Any, centre: Any, uncertainty: Any) -> str | None:
+    """What differs between the point verdict's clamp and the uncertainty's ``centre``.
 
     The point verdict is of the clamp the options give (``--params``, ``--panel``), the
-    probability of clamps drawn around the uncertainty's centre: a hand test's friction
-    that replaced an identification's, say, moves the second and not the first. None when
-    the two agree to 1e-6.
+    probability of clamps drawn around the uncertainty's centre (the clamp
+    :func:`check_influence` returns): a hand test's friction that replaced an
+    identification's, say, moves the second and not the first. None when the two agree
+    to 1e-6.
     """
-    centre = make(centre_of(uncertainty))
     diffs = []
     for name, unit in _COMPARED:
         p, c = getattr(point, name, None), getattr(centre, name, None)
@@ -569,10 +569,14 @@ def point_of(
     return point, {**sources, "parameters": f"{a.params} ({said} of {uncertainty.source})"}
 
 
-def check_influence(make: ClampOfArgs, uncertainty: Any) -> None:
-    """Refuse an uncertain option this clamp does not read (it would change nothing)."""
+def check_influence(make: ClampOfArgs, uncertainty: Any) -> Any:
+    """Refuse an uncertain option this clamp does not read (it would change nothing).
+
+    Returns the clamp at the uncertainty's centre (built once, for the comparisons).
+    """
     base = centre_of(uncertainty)
-    ref = repr(make(base))
+    centre = make(base)
+    ref = repr(centre)
     for d in uncertainty.inputs:
         moved = repr(make({**base, d.name: d.centre + d.spread}))
         if moved == ref:
@@ -581,3 +585,4 @@ def check_influence(make: ClampOfArgs, uncertainty: Any) -> None:
                 f"{uncertainty.source}: [{d.name}] changes nothing in this clamp ({flag} is "
                 "not read with the options given); drop it or give the clamp by --panel."
             )
+    return centre

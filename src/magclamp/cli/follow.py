@@ -103,8 +103,7 @@ def _probability(a: argparse.Namespace, path: Any, params: Any, unc: Any, law: A
     if tol is None:
         raise InputError("--uncertainty needs --tolerance: the probability of what?")
     make = rq.ClampOfArgs(a, unc)
-    rq.check_influence(make, unc)
-    doubt = rq.centre_warning(params, make, unc)
+    doubt = rq.centre_warning(params, rq.check_influence(make, unc), unc)
     conf = parse_quantity(a.confidence, "ratio", "--confidence", gt=0.0) if a.confidence else None
     if conf is not None and conf >= 1.0:
         raise InputError(f"--confidence: {a.confidence} is not a probability below 1 (e.g. 95%).")

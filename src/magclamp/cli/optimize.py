@@ -181,8 +181,7 @@ def _with_confidence(
         raise InputError(f"--confidence: {a.confidence} is not a probability below 1 (e.g. 95%).")
     unc = read_uncertainty(*a.uncertainty)
     make = rq.ClampOfArgs(a, unc)
-    rq.check_influence(make, unc)
-    doubt = rq.centre_warning(params, make, unc)
+    doubt = rq.centre_warning(params, rq.check_influence(make, unc), unc)
     target, res, prob, held = tol, None, None, tol
     for attempt in range(CONFIDENCE_ATTEMPTS):
         res, held = run(target), target
