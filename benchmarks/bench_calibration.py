@@ -8,8 +8,9 @@ transitions, not the kernel that ``follow`` runs), with 1 % noise and 16-bit qua
 - an impact test of the slave hung free of the panel (no friction): ``identify`` gives
   the stiffness and damping with their joint covariance;
 - a hand test on the panel (master pushed and pulled): ``validate --fit friction`` gives
-  the friction force with its interval (from the residuals' serial correlation: see
-  ``validation.serial_covariance``).
+  the friction force with its variance (the accelerometers' noise carried through the
+  measurement, ``validation.noise_covariance``; the residuals' serial correlation,
+  ``validation.serial_covariance``, where the noise does not explain the residuals).
 
 The lab's uncertainty is then the joint normal of the three (identify's covariance, and
 the friction's interval as its standard deviation), and ``probability_of_following``
@@ -41,8 +42,12 @@ MASS = 0.67
 #: and from the 200 (10 000-10 199) that showed the first rule's intervals too wide
 #: (98 % coverage): these labs are held out from both choices. A second held-out set,
 #: 30 000-30 199, was run on 21 Dec with the rule unchanged, to be reported pooled with
-#: the first (decided before it ran: the 400 labs' coverage judged against 87-93 %).
-FIRST_LAB = 20_000
+#: the first (decided before it ran: the 400 labs' coverage judged against 87-93 %); it
+#: was 96.5 %, too wide. The hand fit's variance then came from the accelerometers' noise
+#: (``validation.noise_covariance``, checked on the development labs 1000-1007 by
+#: ``bench_fit_interval.py``), and a third held-out set, 40 000-40 199, is the one it is
+#: judged on (decided before it ran: against the issue's 86-94 % for 200 labs).
+FIRST_LAB = 40_000
 SLOT = "G21 G90\nG0 X0 Y0\nG1 X40 F3000\nG1 Y5\nG1 X0\nG1 Y10\nG1 X40\n"
 
 
@@ -88,12 +93,13 @@ def _lab(args: tuple[int, int, float]) -> dict[str, float] | str:
         val = validate(hand.recording, start, sensitivity=hand.sensitivity, fit=("friction",))
         assert val.fit is not None
         f_hat = val.fit.params.friction_force
-        lo, hi = val.fit.intervals["friction"]
     except Exception as exc:  # a lab whose recordings do not identify: counted, shown
         return f"{type(exc).__name__}: {exc}"
     from scipy import stats
 
-    sd_f = (hi - lo) / (2 * float(stats.t.ppf(0.975, max(val.fit.effective_samples - 1, 1))))
+    # the fit's variance, as ``follow --uncertainty hand.json`` reads it
+    sd_f = math.sqrt(val.fit.covariance["friction_force"]["friction_force"])
+    q90 = float(stats.t.ppf(0.95, val.fit.degrees_of_freedom))
     cov = np.array(ident.covariance, dtype=float)
     cov[2, :] = cov[:, 2] = 0.0
     cov[2, 2] = sd_f**2
@@ -114,7 +120,8 @@ def _lab(args: tuple[int, int, float]) -> dict[str, float] | str:
         "point": float(point.verdict == "follows"),
         "truth": float(true_run.verdict == "follows"),
         "covered": float(q["5"] <= true_run.max_error <= q["95"]),
-        "f_covered": float(abs(f_hat - fk) <= 1.6448536269514722 * sd_f),
+        "f_covered": float(abs(f_hat - fk) <= q90 * sd_f),
+        "noise_basis": float(val.fit.basis == "noise"),
         "k_err": (ident.stiffness - k) / k,
         "f_err": (f_hat - fk) / fk,
     }
@@ -159,7 +166,9 @@ def main() -> None:
     print(f"coverage of the 90 % interval of max error: {cov.mean():.1%} of {len(ok)} labs "
           "(calibrated: 86-94 % for 200)")  # fmt: skip
     fc = np.array([r["f_covered"] for r in ok])
-    print(f"the hand fit's 90 % interval of the friction held the truth in {fc.mean():.1%}")
+    nb = np.mean([r["noise_basis"] for r in ok])
+    print(f"the hand fit's 90 % interval of the friction held the truth in {fc.mean():.1%} "
+          f"(from the accelerometers' noise in {nb:.0%} of labs, else the residuals)")  # fmt: skip
     ke = np.array([r["k_err"] for r in ok])
     fe = np.array([r["f_err"] for r in ok])
     print(

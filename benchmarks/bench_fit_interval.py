@@ -9,8 +9,11 @@ same recording ``reps`` times with fresh 1 % accelerometer noise, each fitted by
 friction over the repetitions is the lab's true standard error; the interval's is its
 half-width over its t quantile. Printed per lab: the true spread, the fits' bias, the
 ratio of the mean estimated variance to the true one (as a ratio of standard deviations),
-and the share of the 90 % intervals that hold the true friction, for the library's rule
-(``validation.serial_covariance``) and for independent residuals (``s^2 (J'J)^-1``, what
+and the share of the 90 % intervals that hold the true friction, for the library's
+intervals (the accelerometers' noise carried through the measurement,
+``validation.noise_covariance``, where the noise explains the residuals), for the
+residuals' serial correlation (``validation.serial_covariance``, the library's rule until
+21 Dec and its fallback), and for independent residuals (``s^2 (J'J)^-1``, what
 ``scipy.optimize.curve_fit`` would report).
 
 Run: ``python benchmarks/bench_fit_interval.py [labs] [reps] [first]`` (default 8, 30 and
@@ -71,15 +74,19 @@ def _fit(args: tuple[int, int]) -> dict[str, float]:
         v.serial_covariance = rule
     assert val.fit is not None
     f_hat = val.fit.params.friction_force
-    lo, hi = val.fit.intervals["friction"]
-    n_eff = val.fit.effective_samples
-    sd = (hi - lo) / (2 * float(stats.t.ppf(0.975, max(n_eff - 1, 1))))
+    sd = math.sqrt(val.fit.covariance["friction_force"]["friction_force"])
+    q90 = float(stats.t.ppf(0.95, val.fit.degrees_of_freedom))
+    # the residuals' rule (what the library used before the noise's, and falls back to)
+    cov_res, n_eff = rule(seen["jac"], seen["res"])
+    sd_res, q90_res = math.sqrt(cov_res[0, 0]), float(stats.t.ppf(0.95, max(n_eff - 1, 1)))
     j, e = seen["jac"][:, 0], seen["res"]
     sd_iid = math.sqrt(float(e @ e) / (e.size - 1) / float(j @ j))
-    q90, q90_iid = float(stats.t.ppf(0.95, max(n_eff - 1, 1))), float(stats.norm.ppf(0.95))
+    q90_iid = float(stats.norm.ppf(0.95))
     return {
-        "seed": seed, "fk": fk, "f": f_hat, "sd": sd, "sd_iid": sd_iid,
+        "seed": seed, "fk": fk, "f": f_hat, "sd": sd, "sd_res": sd_res, "sd_iid": sd_iid,
+        "noise": float(val.fit.basis == "noise"),
         "held": float(abs(f_hat - fk) <= q90 * sd),
+        "held_res": float(abs(f_hat - fk) <= q90_res * sd_res),
         "held_iid": float(abs(f_hat - fk) <= q90_iid * sd_iid),
     }  # fmt: skip
 
@@ -96,26 +103,28 @@ def main() -> None:
     took = time.perf_counter() - t0
     print(f"{labs} labs (seeds {first}-{first + labs - 1}) x {reps} noise draws, fitted at the "
           f"true stiffness and damping: {took:.0f} s on 2 processes")  # fmt: skip
-    print("  lab    true sd    bias   rule: sd ratio  held 90 %   independent: sd ratio  held")
-    ratios, ratios_iid, held, held_iid = [], [], [], []
+    print("  lab    true sd    bias    library: sd ratio  held 90 %   residuals' rule: ratio  "
+          "held   independent: ratio  held")  # fmt: skip
+    cols = {"": ([], []), "_res": ([], []), "_iid": ([], [])}
     for i in range(labs):
         rows = [r for r in out if r["seed"] == first + i]
         f = np.array([r["f"] for r in rows])
         true_sd = float(np.std(f, ddof=1))
-        rat = math.sqrt(np.mean([r["sd"] ** 2 for r in rows])) / true_sd
-        rat_iid = math.sqrt(np.mean([r["sd_iid"] ** 2 for r in rows])) / true_sd
-        h, hi = np.mean([r["held"] for r in rows]), np.mean([r["held_iid"] for r in rows])
-        ratios.append(rat)
-        ratios_iid.append(rat_iid)
-        held += [r["held"] for r in rows]
-        held_iid += [r["held_iid"] for r in rows]
-        print(f"  {first + i}  {true_sd:.4f} N  {np.mean(f) - rows[0]['fk']:+.4f} N   "
-              f"{rat:13.2f}  {h:9.0%}   {rat_iid:20.2f}  {hi:5.0%}")  # fmt: skip
-    gm = math.exp(float(np.mean(np.log(ratios))))
-    gm_iid = math.exp(float(np.mean(np.log(ratios_iid))))
-    print(f"  all: sd ratio (geometric mean) {gm:.2f}, held {np.mean(held):.1%}; independent "
-          f"residuals {gm_iid:.2f}, held {np.mean(held_iid):.1%} (the sd ratio of {reps} draws "
-          f"is known to +-{1 / math.sqrt(2 * (reps - 1)):.0%} a lab)")  # fmt: skip
+        line = f"  {first + i}  {true_sd:.4f} N  {np.mean(f) - rows[0]['fk']:+.4f} N"
+        for key, (ratios, held) in cols.items():
+            rat = math.sqrt(np.mean([r["sd" + key] ** 2 for r in rows])) / true_sd
+            ratios.append(rat)
+            held += [r["held" + key] for r in rows]
+            line += f"   {rat:12.2f}  {np.mean([r['held' + key] for r in rows]):8.0%}"
+        print(line)
+    names = {"": "library", "_res": "residuals' rule", "_iid": "independent residuals"}
+    for key, (ratios, held) in cols.items():
+        gm = math.exp(float(np.mean(np.log(ratios))))
+        print(f"  {names[key]}: sd ratio (geometric mean) {gm:.2f}, held {np.mean(held):.1%}")
+    share = np.mean([r["noise"] for r in out])
+    print(f"  the library's interval came from the accelerometers' noise in {share:.0%} of fits "
+          f"(the rest: the residuals'); the sd ratio of {reps} draws is known to "
+          f"+-{1 / math.sqrt(2 * (reps - 1)):.0%} a lab")  # fmt: skip
 
 
 if __name__ == "__main__":

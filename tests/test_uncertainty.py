@@ -188,7 +188,8 @@ def test_a_hand_test_s_fit_replaces_the_identification_s_friction(tmp_path, caps
     assert fit.fit is not None
     f_hat, var = fit.fit.fitted["friction"], fit.fit.covariance["friction_force"]["friction_force"]
     lo, hi = fit.fit.intervals["friction"]  # the interval is the covariance's: t quantile
-    q = stats.t.ppf(0.975, fit.fit.effective_samples - 1)
+    assert fit.fit.basis == "noise"  # white synthetic noise, a model that fits
+    q = stats.t.ppf(0.975, fit.fit.degrees_of_freedom)
     assert (hi - lo) / 2 == pytest.approx(q * math.sqrt(var), rel=1e-9)
     unc = read_uncertainty(u, h)
     assert unc.mean is not None and unc.covariance is not None

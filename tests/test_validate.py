@@ -114,6 +114,70 @@ def test_serial_covariance_of_an_ar1_regression():
         serial_covariance(np.ones((3, 1)), np.ones(4))
 
 
+def test_noise_covariance_is_the_measurement_s_linear_algebra():
+    # oracle: with no friction the slave is linear, so the noise's effect on least-squares
+    # estimates is exact linear algebra, P (s1^2 G L L' G' + s2^2 L L') P' with P =
+    # pinv(J'J) J', L the integration pipeline (baseline, FFT integration) as a matrix, one
+    # column per unit impulse, and G the filtered slave's response to the master, by
+    # columns of finite differences (linear to 1e-14 here). 1500 draws estimate a variance
+    # to +-3.7 % (sd, sqrt(2 / 1500)) and this correlation (0.54) to +-0.02; measured
+    # within 1.5 % and 0.01 with 4000 draws
+    from magclamp import ClampParameters
+    from magclamp.slave import simulate
+    from magclamp.validation import HAND_INTEGRATION as integ
+    from magclamp.validation import noise_covariance
+
+    fs, n = 200.0, 600
+    t = np.arange(n) / fs
+    r1 = 0.004 * np.sin(2 * np.pi * 1.3 * t) * np.sin(np.pi * t / 3.0)
+    p = ClampParameters(0.67, 14967.0, 0.909, 0.0)
+
+    def seen(r):  # the simulated slave as the fit compares it
+        return displacement_filter(t, simulate(p, t, r, "coulomb").r2, integ)
+
+    n0 = max(8, n // 100)  # validate's baseline: the mean of the first 1 %
+    eye = np.eye(n)
+    lmat = np.column_stack([integrate(t, e - e[:n0].mean(), integ)[1] for e in eye])
+    base = seen(r1)
+    gmat = np.column_stack([(seen(r1 + 1e-6 * e) - base) / 1e-6 for e in eye])
+    jac = np.column_stack([np.sin(2 * np.pi * 0.7 * t), t - t.mean()])
+    proj = np.linalg.pinv(jac.T @ jac) @ jac.T
+    s1, s2 = 0.02, 0.03
+    a1, a2 = proj @ gmat @ lmat, proj @ lmat
+    exact = s1**2 * a1 @ a1.T + s2**2 * a2 @ a2.T
+    nc = noise_covariance(t, r1, p, jac, (s1, s2), integ, draws=1500, seed=1)
+    assert nc.draws == 1500 and nc.residual_power.shape == (1500,)
+    assert np.diag(nc.covariance) == pytest.approx(np.diag(exact), rel=0.12)
+
+    def corr(c):
+        return c[0, 1] / np.sqrt(c[0, 0] * c[1, 1])
+
+    assert corr(nc.covariance) == pytest.approx(corr(exact), abs=0.08)
+    # the same seed gives the same covariance (a recording's intervals are reproducible)
+    again = noise_covariance(t, r1, p, jac, (s1, s2), integ, draws=1500, seed=1)
+    assert np.array_equal(again.covariance, nc.covariance)
+    with pytest.raises(InputError, match="jac"):
+        noise_covariance(t, r1, p, jac[:10], (s1, s2), integ)
+
+
+def test_noise_sd_of_white_noise_on_a_stick_slip_signal():
+    # oracle: the standard deviation the noise was drawn with. The signal is a slave's
+    # acceleration in stick-slip (a jump at each transition, 40 of them) at 5 kHz; the
+    # median absolute deviation of 15 000 second differences is known to about +-1.3 %
+    # (1.36 / sqrt(n) relative, for a normal's MAD)
+    from magclamp.identification import noise_sd
+
+    t = np.arange(15_000) / 5000.0
+    phase = np.sin(2 * np.pi * 6.5 * t)
+    a = np.where(phase > 0.3, 4.0 * np.sin(2 * np.pi * 24 * t), 0.0)  # stuck in between
+    for sd in (0.01, 0.2):
+        noisy = a + sd * np.random.default_rng(3).normal(size=t.size)
+        assert noise_sd(noisy) == pytest.approx(sd, rel=0.06)
+    assert noise_sd(a) < 0.01 * 0.06  # the signal alone is not taken for noise
+    with pytest.raises(InputError, match="8 samples"):
+        noise_sd(np.ones(5))
+
+
 def test_displacement_filter_matches_integration():
     # what integrate() does to a displacement, applied to it directly (both methods)
     fs = 10_000.0
@@ -176,6 +240,36 @@ def test_validate_cli(tmp_path, capsys):
         == 2
     )
     assert "--fit takes" in capsys.readouterr().err
+    # the text names what the intervals come from
+    assert main(["validate", str(path), "--sensitivity", "10mV/g", "--params", str(params),
+                 "--fit", "friction"]) == 0  # fmt: skip
+    assert "(95 %, from the accelerometers' noise" in capsys.readouterr().out
+
+
+def test_a_fit_that_misses_the_recording_says_so():
+    # the noise's covariance holds only for a model that fits. At 1 % noise the residuals
+    # of the true clamp are the noise's (their power within the draws'); at 0.1 % what the
+    # integration does differently from the simulated slave's filter is the larger part
+    # (measured 52 times the noise's mean power, beyond all 256 draws): the intervals fall
+    # back to the residuals' serial correlation, and a warning says why. (A stiffness 40 %
+    # low is not such a miss: the fit moves the friction with it, keeping the lag F/k,
+    # and the residuals stay within the noise's; measured 3.2 times its mean, the draws'
+    # largest 5.05.)
+    from magclamp import ClampParameters
+
+    truth = ClampParameters(0.67, 14967.0, 0.909, 11.3)
+    good, bad = (
+        validate(test.recording, truth.with_(friction_force=8.0),
+                 sensitivity=test.sensitivity, fit=("friction",)).fit
+        for test in (synth_hand(truth, duration=3.0, fs=5000.0, seed=2, noise=x)
+                     for x in (0.01, 0.001))
+    )  # fmt: skip
+    assert good is not None and bad is not None
+    assert good.basis == "noise" and not good.warnings and good.degrees_of_freedom == 255
+    assert bad.basis == "residuals" and "misses part of the recording" in bad.warnings[0]
+    for fit in (good, bad):
+        lo, hi = fit.intervals["friction"]
+        assert lo < truth.friction_force < hi
 
 
 def test_fit_rejects_unknown_names(hand):

@@ -19,14 +19,22 @@ from scipy import optimize, stats
 
 from ._validation import check_fit
 from .errors import InputError
-from .identification import Integration, displacement_filter, integrate
+from .identification import Integration, displacement_filter, integrate, noise_sd
 from .metrics import nrmse, r_squared
 from .parameters import ClampParameters
 from .recordings import Recording, channel_si
 from .results import Result
 from .slave import MODELS, SimulationResult, simulate
 
-__all__ = ["ModelScore", "ValidationResult", "fit_parameters", "serial_covariance", "validate"]
+__all__ = [
+    "ModelScore",
+    "NoiseCovariance",
+    "ValidationResult",
+    "fit_parameters",
+    "noise_covariance",
+    "serial_covariance",
+    "validate",
+]
 
 #: Integration for hand-driven motion of a few hertz: frequency-domain, cut at 0.2 Hz. The
 #: time-domain high-pass chain lets 1 % noise drift by mm at so low a corner (measured).
@@ -57,11 +65,17 @@ class ModelScore:
 class FitResult:
     """Parameters fitted to a recording, with 95 % confidence intervals.
 
+    ``basis`` says where the covariance comes from: ``"noise"``, the accelerometers' noise
+    carried through the measurement (:func:`noise_covariance`), or ``"residuals"``, the
+    residuals' serial correlation (:func:`serial_covariance`; when no noise level is
+    known, or the residuals are larger than the noise explains, which ``warnings`` then
+    says). The intervals' t quantile is taken at ``degrees_of_freedom`` (the noise draws
+    less one, or the effective samples less the fitted parameters).
     ``effective_samples`` is how many independent samples the recording's residuals are
-    worth (a smooth residual of many samples is worth few): the intervals' t quantile is
-    taken at it. ``covariance`` is the fitted parameters' joint covariance by name
-    (``"stiffness"``, ``"damping"``, ``"friction_force"``), SI, as ``identify`` names
-    them: ``follow --uncertainty`` reads it beside an identification.
+    worth (a smooth residual of many samples is worth few). ``covariance`` is the fitted
+    parameters' joint covariance by name (``"stiffness"``, ``"damping"``,
+    ``"friction_force"``), SI, as ``identify`` names them: ``follow --uncertainty`` reads
+    it beside an identification.
     """
 
     params: ClampParameters
@@ -70,6 +84,9 @@ class FitResult:
     r_squared: float
     effective_samples: float = float("nan")
     covariance: dict[str, dict[str, float]] = field(default_factory=dict)
+    basis: str = "residuals"
+    degrees_of_freedom: float = float("nan")
+    warnings: list[str] = field(default_factory=list)
 
 
 @dataclass(frozen=True)
@@ -164,6 +181,9 @@ class ValidationResult(Result):
                 "r_squared": self.fit.r_squared,
                 "effective_samples": self.fit.effective_samples,
                 "covariance": self.fit.covariance,
+                "interval_basis": self.fit.basis,
+                "degrees_of_freedom": self.fit.degrees_of_freedom,
+                "warnings": list(self.fit.warnings),
             }
         return d
 
@@ -276,6 +296,121 @@ def serial_covariance(jac: ArrayLike, residuals: ArrayLike) -> tuple[NDArray[np.
     return cov, float(np.clip(n / max(float(np.max(ratio)), 1.0), 1.0, n))
 
 
+def _baseline_samples(n: int) -> int:
+    """The leading samples whose mean is taken as an accelerometer's offset."""
+    return max(8, n // 100)
+
+
+@dataclass(frozen=True)
+class NoiseCovariance:
+    """What the accelerometers' noise does to fitted parameters (:func:`noise_covariance`).
+
+    Attributes
+    ----------
+    covariance : ndarray, shape (p, p)
+        Covariance of the fitted parameters, SI.
+    residual_power : ndarray, shape (draws,)
+        Mean square of what each draw's noise leaves in the residuals, m^2.
+    draws : int
+        Noise draws it was estimated from: the covariance has their degrees of freedom.
+    """
+
+    covariance: NDArray[np.float64]
+    residual_power: NDArray[np.float64]
+    draws: int
+
+    def explains(self, residuals: ArrayLike) -> bool:
+        """Whether the noise explains residuals of this power (a rank test).
+
+        If the residuals are noise like the draws', the chance that their mean square
+        exceeds that of every draw is ``1 / (draws + 1)``; beyond it, the model is taken
+        to miss part of the recording.
+        """
+        e = np.asarray(residuals, dtype=float)
+        return bool(float(e @ e) / max(e.size, 1) <= float(np.max(self.residual_power)))
+
+
+#: Samples times noise draws that :func:`noise_covariance` spends by default (256 draws
+#: of a 3 s hand test at 5 kHz, 32 of 30 s): a draw costs an FFT integration of each
+#: accelerometer and a simulation, about 1 s a draw for 150 000 samples on a 2-core VM.
+NOISE_WORK = 4_000_000
+
+
+def noise_covariance(
+    t: NDArray[np.float64],
+    r1: NDArray[np.float64],
+    params: ClampParameters,
+    jac: ArrayLike,
+    noise: tuple[float, float],
+    integration: Integration | None = None,
+    *,
+    draws: int | None = None,
+    seed: int = 0,
+) -> NoiseCovariance:
+    """The covariance of fitted parameters that the accelerometers' noise causes.
+
+    Parameters
+    ----------
+    t, r1 : ndarray
+        Times (s) and the measured master's displacement (m) the fit was driven by.
+    params : ClampParameters
+        The fitted clamp.
+    jac : array_like, shape (n, p)
+        Jacobian of the fit's residuals (simulated minus measured slave displacement)
+        with respect to the fitted parameters, at the optimum.
+    noise : (float, float)
+        Standard deviation of the white noise on the master's and the slave's
+        accelerometer, m/s^2 (:func:`magclamp.identification.noise_sd`).
+    integration : Integration, optional
+        The pipeline both accelerations went through (default the hand test's).
+    draws : int, optional
+        Noise draws; default :data:`NOISE_WORK` over the samples, within 32-256.
+    seed : int
+        Seed of the draws (the same recording gives the same covariance).
+
+    Returns
+    -------
+    NoiseCovariance
+        The second moment of ``-pinv(J'J) J' de`` over the draws, ``de`` a draw's change
+        of the residuals: the slave's noise integrated by the pipeline (subtracted), and
+        what the master's, integrated the same way, changes in the simulated slave
+        (through the stick-slip simulator itself, not a linearisation of it).
+
+    Notes
+    -----
+    A parametric bootstrap of the measurement, at first order in the parameters; the
+    residuals' own autocovariance is not used. A hand test's residuals are noise
+    integrated twice, correlated over most of the record, and no lag window of
+    :func:`serial_covariance` estimates that well; the measurement model does not need
+    to. It assumes white accelerometer noise and a model that fits: residuals no larger
+    than the noise explains.
+    """
+    j = np.asarray(jac, dtype=float)
+    n = t.size
+    k_draws = draws if draws is not None else int(np.clip(NOISE_WORK // max(n, 1), 32, 256))
+    if k_draws < 2 or j.ndim != 2 or j.shape[0] != n or r1.shape != t.shape:
+        raise InputError(
+            f"`jac` must be (n, p) and `r1` (n,) for n samples, and `draws` >= 2; got "
+            f"{j.shape}, {r1.shape} and {k_draws}."
+        )
+    integ = integration or HAND_INTEGRATION
+    n0 = _baseline_samples(n)
+    rng = np.random.default_rng(seed)
+    base = displacement_filter(t, simulate(params, t, r1, "coulomb").r2, integ)
+    proj = np.linalg.pinv(j.T @ j) @ j.T
+    shifts = np.empty((k_draws, j.shape[1]))
+    power = np.empty(k_draws)
+    for k in range(k_draws):
+        w1, w2 = noise[0] * rng.standard_normal(n), noise[1] * rng.standard_normal(n)
+        e1 = integrate(t, w1 - w1[:n0].mean(), integ)[1]
+        e2 = integrate(t, w2 - w2[:n0].mean(), integ)[1]
+        de = displacement_filter(t, simulate(params, t, r1 + e1, "coulomb").r2, integ) - base
+        de -= e2
+        shifts[k] = -(proj @ de)
+        power[k] = float(de @ de) / n
+    return NoiseCovariance(shifts.T @ shifts / k_draws, power, k_draws)
+
+
 def fit_parameters(
     t: NDArray[np.float64],
     r1: NDArray[np.float64],
@@ -283,6 +418,7 @@ def fit_parameters(
     params: ClampParameters,
     which: tuple[str, ...] = ("friction",),
     integration: Integration | None = None,
+    noise: tuple[float, float] | None = None,
 ) -> FitResult:
     """Fit stiffness, damping and/or friction of the stick-slip model to a recording.
 
@@ -299,6 +435,10 @@ def fit_parameters(
     integration : Integration, optional
         The pipeline the measurement went through; the simulated slave goes through it
         too before it is compared.
+    noise : (float, float), optional
+        White-noise standard deviation of the master's and the slave's accelerometer
+        (m/s^2) behind ``r1`` and ``r2``; :func:`validate` estimates it from the
+        recording (:func:`magclamp.identification.noise_sd`).
 
     Returns
     -------
@@ -308,12 +448,13 @@ def fit_parameters(
     -----
     Least squares on the slave displacement (simulated, then high-passed as the
     integration high-passed the measurement) with the exact simulator inside. The
-    residuals are smooth (integrated noise, and what the integration does differently
-    from the filter), so the intervals do not treat them as independent: their
-    covariance is the sandwich of :func:`serial_covariance` (Newey-West), t quantiles at
-    the effective sample size. Treating them as independent made intervals about ten
-    times too narrow on hand tests synthesised by the reference integrator
-    (``benchmarks/bench_calibration.py``).
+    residuals are smooth (noise integrated twice), so the intervals do not treat them as
+    independent (that made them about ten times too narrow on hand tests synthesised by
+    the reference integrator). With ``noise`` given, the covariance is the noise's, carried
+    through the measurement (:func:`noise_covariance`), unless the residuals are larger
+    than the noise explains; otherwise it is the sandwich of :func:`serial_covariance`
+    (Newey-West) at the effective sample size, wider than the truth on average
+    (``benchmarks/bench_fit_interval.py``).
     """
     bad = [w for w in which if w not in FITTABLE]
     if bad or not which:
@@ -360,7 +501,25 @@ def fit_parameters(
     check_fit(sol, "validation")
     p = make(sol.x)
     cov, n_eff = serial_covariance(sol.jac, sol.fun)
-    q = float(stats.t.ppf(0.975, max(n_eff - x0.size, 1.0)))
+    dof, basis, notes = max(n_eff - x0.size, 1.0), "residuals", []
+    if noise is not None:
+        nc = noise_covariance(t, r1, p, sol.jac, noise, integ)
+        if nc.explains(sol.fun):
+            cov, dof, basis = nc.covariance, float(nc.draws - 1), "noise"
+            naive = float(sol.fun @ sol.fun) / max(sol.fun.size - x0.size, 1)
+            naive_var = naive * np.diag(np.linalg.pinv(sol.jac.T @ sol.jac))
+            worst = float(np.max(np.divide(np.diag(cov), naive_var, out=np.ones(x0.size),
+                                           where=naive_var > 0)))  # fmt: skip
+            n_eff = float(np.clip(sol.fun.size / max(worst, 1.0), 1.0, sol.fun.size))
+        else:
+            excess = float(sol.fun @ sol.fun) / sol.fun.size / float(np.mean(nc.residual_power))
+            notes.append(
+                f"the residuals carry {excess:.3g} times the mean power that the "
+                f"accelerometers' noise leaves (more than any of {nc.draws} noise draws): the "
+                "model misses part of the recording, so the intervals are taken from the "
+                "residuals' serial correlation (conservative on average)"
+            )
+    q = float(stats.t.ppf(0.975, dof))
     sd = np.sqrt(np.maximum(np.diag(cov), 0.0))
     iv = {
         w: (float(v - q * s), float(v + q * s)) for w, v, s in zip(which, sol.x, sd, strict=True)
@@ -375,6 +534,9 @@ def fit_parameters(
             FIT_NAMES[a]: {FIT_NAMES[b]: float(cov[i, j]) for j, b in enumerate(which)}
             for i, a in enumerate(which)
         },
+        basis,
+        dof,
+        notes,
     )
 
 
@@ -419,7 +581,7 @@ def validate(
     _, a1 = channel_si(recording, master, "acceleration", sensitivity=sensitivity)
     _, a2 = channel_si(recording, slave, "acceleration", sensitivity=sensitivity)
     t = recording.t
-    n0 = max(8, t.size // 100)
+    n0 = _baseline_samples(t.size)
     a1 = a1 - np.mean(a1[:n0])
     a2 = a2 - np.mean(a2[:n0])
     _, r1 = integrate(t, a1, integ)
@@ -432,6 +594,7 @@ def validate(
     }
     fitted = None
     if fit:
-        fitted = fit_parameters(t, r1, r2, params, tuple(fit), integ)
+        noise = (noise_sd(a1), noise_sd(a2))
+        fitted = fit_parameters(t, r1, r2, params, tuple(fit), integ, noise)
         scores["coulomb-fitted"] = _score(fitted.params, "coulomb", t, r1, v1, r2, a2, integ)
     return ValidationResult(t, r1, r2, a2, scores, params, integ, fitted, recording.source)

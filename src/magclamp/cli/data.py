@@ -230,6 +230,13 @@ def _validation_params(a: argparse.Namespace) -> Any:
     return params_from(a)
 
 
+#: What a fit's intervals were computed from, for the text report.
+INTERVAL_BASIS = {
+    "noise": "accelerometers' noise carried through the measurement",
+    "residuals": "residuals' serial correlation",
+}
+
+
 def cmd_validate(a: argparse.Namespace) -> str:
     """Run ``magclamp validate``."""
     from ..recordings import parse_sensitivity, read_recording
@@ -285,6 +292,9 @@ def cmd_validate(a: argparse.Namespace) -> str:
             f"{k} = {v:.4g} [{res.fit.intervals[k][0]:.4g}, {res.fit.intervals[k][1]:.4g}]"
             for k, v in res.fit.fitted.items()
         )
+        text += f" (95 %, from the {INTERVAL_BASIS[res.fit.basis]})"
+        if res.fit.warnings:
+            text += "\n\nwarnings:\n" + "\n".join(f"- {w}" for w in res.fit.warnings)
     return text
 
 

@@ -15,7 +15,14 @@ if TYPE_CHECKING:
     from .estimators import METHODS, Estimate
     from .pipeline import identify
     from .result import IdentificationResult
-    from .signals import Impact, Integration, displacement_filter, find_impacts, integrate
+    from .signals import (
+        Impact,
+        Integration,
+        displacement_filter,
+        find_impacts,
+        integrate,
+        noise_sd,
+    )
     from .static import static_stiffness
 
 __getattr__, __dir__ = attach(
@@ -33,6 +40,7 @@ __getattr__, __dir__ = attach(
         "displacement_filter": ".signals",
         "find_impacts": ".signals",
         "integrate": ".signals",
+        "noise_sd": ".signals",
     },
 )
 
@@ -48,5 +56,6 @@ __all__ = [
     "find_impacts",
     "identify",
     "integrate",
+    "noise_sd",
     "static_stiffness",
 ]

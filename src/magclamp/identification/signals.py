@@ -16,6 +16,7 @@ __all__ = [
     "displacement_filter",
     "find_impacts",
     "integrate",
+    "noise_sd",
     "remove_baseline",
 ]
 
@@ -36,6 +37,45 @@ def pulse_extent(
     while hi < x.size and abs(x[hi]) > fraction * pk:
         hi += 1
     return lo, hi, pk
+
+
+def noise_sd(x: NDArray[np.float64]) -> float:
+    """The standard deviation of the white noise on a sampled signal, from its finest scale.
+
+    Parameters
+    ----------
+    x : ndarray
+        Uniformly sampled signal (at least 8 samples).
+
+    Returns
+    -------
+    float
+        ``1.4826 MAD(d) / sqrt(6)`` with ``d`` the second differences of ``x``: of white
+        noise of variance ``s^2`` they have variance ``6 s^2``, while a signal sampled
+        well above its bandwidth contributes little to them; the median absolute
+        deviation leaves out the few samples where it does (a stick-slip transition's
+        jump in acceleration). The finest-scale estimate of Donoho & Johnstone (1994)
+        with a second difference in place of the Haar wavelet.
+
+    Notes
+    -----
+    Noise that is not white (an anti-aliasing filter's roll-off, 1/f noise) is
+    underestimated by it: its power sits below the finest scale.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from magclamp.identification import noise_sd
+    >>> t = np.arange(20_000) / 5000.0
+    >>> x = np.sin(2 * np.pi * 3 * t) + 0.01 * np.random.default_rng(1).normal(size=t.size)
+    >>> bool(abs(noise_sd(x) - 0.01) < 0.0005)
+    True
+    """
+    x = np.asarray(x, dtype=float)
+    if x.ndim != 1 or x.size < 8:
+        raise InputError(f"`x` must be 1-D with at least 8 samples; got shape {x.shape}.")
+    d = x[2:] - 2.0 * x[1:-1] + x[:-2]
+    return float(1.482602218505602 * np.median(np.abs(d - np.median(d))) / np.sqrt(6.0))
 
 
 def remove_baseline(x: NDArray[np.float64], n_pre: int) -> NDArray[np.float64]:
