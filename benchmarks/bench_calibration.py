@@ -94,7 +94,7 @@ def _lab(args: tuple[int, int, float]) -> dict[str, float] | str:
         assert val.fit is not None
         f_hat = val.fit.params.friction_force
     except Exception as exc:  # a lab whose recordings do not identify: counted, shown
-        return f"{type(exc).__name__}: {exc}"
+        return f"lab {seed}: {type(exc).__name__}: {exc}"
     from scipy import stats
 
     # the fit's variance, as ``follow --uncertainty hand.json`` reads it
@@ -148,7 +148,9 @@ def main() -> None:
           f"nominal clamp's max error on the slot), seeds {first}-{first + labs - 1}: "
           f"{took:.0f} s on 2 processes")  # fmt: skip
     if failed:
-        print(f"{len(failed)} labs did not identify: e.g. {failed[0][:120]}")
+        print(f"{len(failed)} labs did not identify:")
+        for why in failed:
+            print(f"  {why}")
     p = np.array([r["p"] for r in ok])
     y = np.array([r["truth"] for r in ok])
     pt = np.array([r["point"] for r in ok])

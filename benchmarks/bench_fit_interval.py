@@ -16,8 +16,11 @@ residuals' serial correlation (``validation.serial_covariance``, the library's r
 21 Dec and its fallback), and for independent residuals (``s^2 (J'J)^-1``, what
 ``scipy.optimize.curve_fit`` would report).
 
+Then, for the first lab, whether the first order that ``noise_covariance`` rests on holds:
+16 fresh-noise recordings refitted against ``-pinv(J'J) J' de`` of the same noise.
+
 Run: ``python benchmarks/bench_fit_interval.py [labs] [reps] [first]`` (default 8, 30 and
-1000: the clamps of the development labs; about 10 minutes on 2 processes).
+1000: the clamps of the development labs; about 20-40 minutes on 2 processes).
 """
 
 from __future__ import annotations
@@ -91,6 +94,70 @@ def _fit(args: tuple[int, int]) -> dict[str, float]:
     }  # fmt: skip
 
 
+def _first_order(seed: int, reps: int = 16) -> tuple[float, float, float]:
+    """Refits against the first-order shifts ``noise_covariance`` draws (one lab).
+
+    Each repetition's noise is known, so the change of the fitted friction from the clean
+    recording's fit can be had both ways: refitted (the nonlinear least squares itself)
+    and as ``-pinv(J'J) J' de`` of that noise. Returns their correlation and rms values.
+    """
+    from magclamp import ClampParameters
+    from magclamp.identification import displacement_filter, integrate
+    from magclamp.recordings import Recording, channel_si
+    from magclamp.slave import simulate
+    from magclamp.synth import synth_hand
+    from magclamp.validation import HAND_INTEGRATION as integ
+    from magclamp.validation import fit_parameters
+
+    k, c, fk = _truth(seed)
+    truth = ClampParameters(MASS, k, c, fk)
+    clean = synth_hand(truth, duration=3.0, fs=5000.0, seed=seed, integrator="reference",
+                       noise=0.0)  # fmt: skip
+    rec, sens = clean.recording, clean.sensitivity
+    n = rec.t.size
+    n0 = max(8, n // 100)
+
+    def accel(r: Recording) -> list[np.ndarray]:
+        out = []
+        for name in ("master", "slave"):
+            a = channel_si(r, name, "acceleration", sensitivity=sens)[1]
+            out.append(a - a[:n0].mean())
+        return out
+
+    def disp(a: np.ndarray) -> np.ndarray:
+        return integrate(rec.t, a, integ)[1]
+
+    start = truth.with_(friction_force=8.0)
+    a1c, a2c = accel(rec)
+    r1c, r2c = disp(a1c), disp(a2c)
+    base = fit_parameters(rec.t, r1c, r2c, start)
+    p0 = base.params
+    x0 = displacement_filter(rec.t, simulate(p0, rec.t, r1c, "coulomb").r2, integ)
+    # the Jacobian as the fit takes it (forward difference, step 1e-3 of the friction)
+    h = 1e-3 * p0.friction_force
+    p1 = p0.with_(friction_force=p0.friction_force + h,
+                  static_friction_force=p0.static_friction + h)  # fmt: skip
+    jac = (displacement_filter(rec.t, simulate(p1, rec.t, r1c, "coulomb").r2, integ) - x0) / h
+    refit, linear = [], []
+    for rep in range(reps):
+        rng = np.random.default_rng([seed, 100 + rep])
+        noisy = {nm: y + 0.01 * float(np.max(np.abs(y))) * rng.standard_normal(y.size)
+                 for nm, y in rec.channels.items()}  # fmt: skip
+        a1, a2 = accel(Recording(rec.t, noisy, dict(rec.units), rec.source))
+        e1, e2 = disp(a1 - a1c), disp(a2 - a2c)
+        f = fit_parameters(rec.t, r1c + e1, r2c + e2, start).params.friction_force
+        de = displacement_filter(rec.t, simulate(p0, rec.t, r1c + e1, "coulomb").r2,
+                                 integ) - x0 - e2  # fmt: skip
+        refit.append(f - p0.friction_force)
+        linear.append(-float(jac @ de) / float(jac @ jac))
+    r, li = np.array(refit), np.array(linear)
+    return (
+        float(np.corrcoef(r, li)[0, 1]),
+        float(np.sqrt(np.mean(r**2))),
+        float(np.sqrt(np.mean(li**2))),
+    )
+
+
 def main() -> None:
     from magclamp.parallel import run_tasks
 
@@ -125,6 +192,10 @@ def main() -> None:
     print(f"  the library's interval came from the accelerometers' noise in {share:.0%} of fits "
           f"(the rest: the residuals'); the sd ratio of {reps} draws is known to "
           f"+-{1 / math.sqrt(2 * (reps - 1)):.0%} a lab")  # fmt: skip
+    corr, rms_refit, rms_linear = _first_order(first)
+    print(f"  first order (lab {first}, 16 draws): the refitted friction's change against "
+          f"-pinv(J'J) J' de of the same noise: correlation {corr:.4f}, rms {rms_refit:.4f} "
+          f"and {rms_linear:.4f} N")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -245,7 +245,8 @@ def serial_covariance(jac: ArrayLike, residuals: ArrayLike) -> tuple[NDArray[np.
     with fresh noise (``benchmarks/bench_fit_interval.py``, 8 labs x 30 draws) its
     standard deviation was 1.46 times the true spread (0.75-1.97 by lab), and 95 % of the
     90 % intervals held the truth. Read the intervals as conservative on average, not
-    exact for one recording.
+    exact for one recording. :func:`fit_parameters` uses it only where the noise's own
+    covariance (:func:`noise_covariance`) does not hold.
 
     Examples
     --------
