@@ -292,9 +292,17 @@ def serial_covariance(jac: ArrayLike, residuals: ArrayLike) -> tuple[NDArray[np.
             omega[i, k] = c_ik[0] + float(w[1:] @ (c_ik[1:] + c_ki[1:]))
     bread = np.linalg.pinv(j.T @ j)
     cov = bread @ omega @ bread
-    naive = float(e @ e) / max(n - npar, 1) * np.diag(bread)
+    return cov, _effective_samples(cov, bread, e)
+
+
+def _effective_samples(
+    cov: NDArray[np.float64], bread: NDArray[np.float64], residuals: NDArray[np.float64]
+) -> float:
+    """``n`` over the largest ratio of a variance in ``cov`` to its independent one."""
+    n, npar = residuals.size, cov.shape[0]
+    naive = float(residuals @ residuals) / max(n - npar, 1) * np.diag(bread)
     ratio = np.divide(np.diag(cov), naive, out=np.ones(npar), where=naive > 0)
-    return cov, float(np.clip(n / max(float(np.max(ratio)), 1.0), 1.0, n))
+    return float(np.clip(n / max(float(np.max(ratio)), 1.0), 1.0, n))
 
 
 def _baseline_samples(n: int) -> int:
@@ -507,11 +515,7 @@ def fit_parameters(
         nc = noise_covariance(t, r1, p, sol.jac, noise, integ)
         if nc.explains(sol.fun):
             cov, dof, basis = nc.covariance, float(nc.draws - 1), "noise"
-            naive = float(sol.fun @ sol.fun) / max(sol.fun.size - x0.size, 1)
-            naive_var = naive * np.diag(np.linalg.pinv(sol.jac.T @ sol.jac))
-            worst = float(np.max(np.divide(np.diag(cov), naive_var, out=np.ones(x0.size),
-                                           where=naive_var > 0)))  # fmt: skip
-            n_eff = float(np.clip(sol.fun.size / max(worst, 1.0), 1.0, sol.fun.size))
+            n_eff = _effective_samples(cov, np.linalg.pinv(sol.jac.T @ sol.jac), sol.fun)
         else:
             excess = float(sol.fun @ sol.fun) / sol.fun.size / float(np.mean(nc.residual_power))
             notes.append(
