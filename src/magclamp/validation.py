@@ -331,9 +331,17 @@ class NoiseCovariance:
     def explains(self, residuals: ArrayLike) -> bool:
         """Whether the noise explains residuals of this power (a rank test).
 
-        If the residuals are noise like the draws', the chance that their mean square
-        exceeds that of every draw is ``1 / (draws + 1)``; beyond it, the model is taken
-        to miss part of the recording.
+        Parameters
+        ----------
+        residuals : array_like
+            A fit's residuals (m).
+
+        Returns
+        -------
+        bool
+            False when their mean square exceeds that of every draw: if they were noise
+            like the draws', that has the chance ``1 / (draws + 1)``, so the model is
+            taken to miss part of the recording.
         """
         e = np.asarray(residuals, dtype=float)
         return bool(float(e @ e) / max(e.size, 1) <= float(np.max(self.residual_power)))
@@ -418,6 +426,33 @@ def noise_covariance(
         shifts[k] = -(proj @ de)
         power[k] = float(de @ de) / n
     return NoiseCovariance(shifts.T @ shifts / k_draws, power, k_draws)
+
+
+def _fit_covariance(
+    t: NDArray[np.float64],
+    r1: NDArray[np.float64],
+    p: ClampParameters,
+    sol: Any,
+    noise: tuple[float, float] | None,
+    integ: Integration,
+) -> tuple[NDArray[np.float64], float, float, str, list[str]]:
+    """A fit's covariance, effective samples, degrees of freedom, basis and warnings."""
+    cov, n_eff = serial_covariance(sol.jac, sol.fun)
+    dof = max(n_eff - sol.x.size, 1.0)
+    if noise is None:
+        return cov, n_eff, dof, "residuals", []
+    nc = noise_covariance(t, r1, p, sol.jac, noise, integ)
+    if nc.explains(sol.fun):
+        n_eff = _effective_samples(nc.covariance, np.linalg.pinv(sol.jac.T @ sol.jac), sol.fun)
+        return nc.covariance, n_eff, float(nc.draws - 1), "noise", []
+    excess = float(sol.fun @ sol.fun) / sol.fun.size / float(np.mean(nc.residual_power))
+    why = (
+        f"the residuals carry {excess:.3g} times the mean power that the accelerometers' "
+        f"noise leaves (more than any of {nc.draws} noise draws): the model misses part of "
+        "the recording, so the intervals are taken from the residuals' serial correlation "
+        "(conservative on average)"
+    )
+    return cov, n_eff, dof, "residuals", [why]
 
 
 def fit_parameters(
@@ -509,21 +544,7 @@ def fit_parameters(
     )
     check_fit(sol, "validation")
     p = make(sol.x)
-    cov, n_eff = serial_covariance(sol.jac, sol.fun)
-    dof, basis, notes = max(n_eff - x0.size, 1.0), "residuals", []
-    if noise is not None:
-        nc = noise_covariance(t, r1, p, sol.jac, noise, integ)
-        if nc.explains(sol.fun):
-            cov, dof, basis = nc.covariance, float(nc.draws - 1), "noise"
-            n_eff = _effective_samples(cov, np.linalg.pinv(sol.jac.T @ sol.jac), sol.fun)
-        else:
-            excess = float(sol.fun @ sol.fun) / sol.fun.size / float(np.mean(nc.residual_power))
-            notes.append(
-                f"the residuals carry {excess:.3g} times the mean power that the "
-                f"accelerometers' noise leaves (more than any of {nc.draws} noise draws): the "
-                "model misses part of the recording, so the intervals are taken from the "
-                "residuals' serial correlation (conservative on average)"
-            )
+    cov, n_eff, dof, basis, notes = _fit_covariance(t, r1, p, sol, noise, integ)
     q = float(stats.t.ppf(0.975, dof))
     sd = np.sqrt(np.maximum(np.diag(cov), 0.0))
     iv = {
