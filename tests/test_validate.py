@@ -160,6 +160,41 @@ def test_noise_covariance_is_the_measurement_s_linear_algebra():
         noise_covariance(t, r1, p, jac[:10], (s1, s2), integ)
 
 
+def test_noise_draws_the_simulator_refuses_are_drawn_again(monkeypatch):
+    # lab 40 016 of bench_calibration: a draw's master grazed the friction threshold as it
+    # turned (the spring's force within 0.04 % of it) and the stick-slip kernel refused,
+    # which had failed the whole fit. Injected here: every 20th simulation refused, the
+    # draws are made up to the number asked for and the refusals counted (a round trip);
+    # every 4th, more than an eighth of the draws, is the kernel's error
+    import magclamp.validation as v
+    from magclamp import ClampParameters
+
+    fs, n = 200.0, 600
+    t = np.arange(n) / fs
+    r1 = 0.004 * np.sin(2 * np.pi * 1.3 * t)
+    p = ClampParameters(0.67, 14967.0, 0.909, 0.0)
+    jac = np.column_stack([np.sin(2 * np.pi * 0.7 * t)])
+    real = v.simulate
+    for every, draws in ((20, 64), (4, 64)):
+        calls = [0]
+
+        def flaky(*a, every=every, calls=calls, **kw):
+            calls[0] += 1
+            if calls[0] % every == 0:
+                raise InputError("the stick-slip solution does not advance")
+            return real(*a, **kw)
+
+        monkeypatch.setattr(v, "simulate", flaky)
+        if every == 4:
+            with pytest.raises(InputError, match="does not advance"):
+                v.noise_covariance(t, r1, p, jac, (0.02, 0.03), draws=draws)
+            continue
+        nc = v.noise_covariance(t, r1, p, jac, (0.02, 0.03), draws=draws)
+        assert nc.draws == draws and np.all(nc.residual_power > 0)
+        assert nc.refused == (calls[0] - 1) // every  # the first call: the base run
+        assert nc.refused == 3
+
+
 def test_noise_sd_of_white_noise_on_a_stick_slip_signal():
     # oracle: the standard deviation the noise was drawn with. The signal is a slave's
     # acceleration in stick-slip (a jump at each transition, 40 of them) at 5 kHz; the

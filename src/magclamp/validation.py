@@ -322,11 +322,15 @@ class NoiseCovariance:
         Mean square of what each draw's noise leaves in the residuals, m^2.
     draws : int
         Noise draws it was estimated from: the covariance has their degrees of freedom.
+    refused : int
+        Draws the stick-slip simulator refused to run, drawn again (a master that grazes
+        the friction threshold as it turns); more than an eighth of ``draws`` is an error.
     """
 
     covariance: NDArray[np.float64]
     residual_power: NDArray[np.float64]
     draws: int
+    refused: int = 0
 
     def explains(self, residuals: ArrayLike) -> bool:
         """Whether the noise explains residuals of this power (a rank test).
@@ -417,15 +421,26 @@ def noise_covariance(
     proj = np.linalg.pinv(j.T @ j) @ j.T
     shifts = np.empty((k_draws, j.shape[1]))
     power = np.empty(k_draws)
-    for k in range(k_draws):
+    k, refused = 0, 0
+    while k < k_draws:
         w1, w2 = noise[0] * rng.standard_normal(n), noise[1] * rng.standard_normal(n)
         e1 = integrate(t, w1 - w1[:n0].mean(), integ)[1]
+        try:
+            moved = simulate(params, t, r1 + e1, "coulomb").r2
+        except InputError:
+            # a master that grazes the friction threshold as it turns (the spring's force
+            # within 0.04 % of it, seen in one lab of 200) can make the stick-slip kernel
+            # refuse; such a draw is drawn again, and too many are an error
+            refused += 1
+            if refused > k_draws // 8:
+                raise
+            continue
         e2 = integrate(t, w2 - w2[:n0].mean(), integ)[1]
-        de = displacement_filter(t, simulate(params, t, r1 + e1, "coulomb").r2, integ) - base
-        de -= e2
+        de = displacement_filter(t, moved, integ) - base - e2
         shifts[k] = -(proj @ de)
         power[k] = float(de @ de) / n
-    return NoiseCovariance(shifts.T @ shifts / k_draws, power, k_draws)
+        k += 1
+    return NoiseCovariance(shifts.T @ shifts / k_draws, power, k_draws, refused)
 
 
 def _fit_covariance(
@@ -444,7 +459,11 @@ def _fit_covariance(
     nc = noise_covariance(t, r1, p, sol.jac, noise, integ)
     if nc.explains(sol.fun):
         n_eff = _effective_samples(nc.covariance, np.linalg.pinv(sol.jac.T @ sol.jac), sol.fun)
-        return nc.covariance, n_eff, float(nc.draws - 1), "noise", []
+        redrawn = [
+            "noise draws that the stick-slip simulator refused to run (a master grazing the "
+            f"friction threshold) were drawn again: {nc.refused} of {nc.draws + nc.refused}"
+        ]
+        return nc.covariance, n_eff, float(nc.draws - 1), "noise", redrawn if nc.refused else []
     excess = float(sol.fun @ sol.fun) / sol.fun.size / float(np.mean(nc.residual_power))
     why = (
         f"the residuals carry {excess:.3g} times the mean power that the accelerometers' "
