@@ -112,6 +112,29 @@ arguments[0].dispatchEvent(new Event('change', {bubbles: true}));
 """
 
 
+#: Record every distinct text of the page between the browser's tasks (each websocket
+#: message is one): a state that a person could see for a moment.
+RECORD = (
+    "window.__states = []; window.__recorder = setInterval(function () {"
+    + DEEP_TEXT.replace("return deepText(document.body);", "const t = deepText(document.body);")
+    + " const s = window.__states; if (!s.length || s[s.length - 1] !== t) s.push(t); }, 1);"
+)
+
+
+def _mixed(states: list[str]) -> list[str]:
+    """The states whose verdict stands beside the details of another run.
+
+    Each verdict (not "computing ...") must always be shown with the same details: the
+    ones of its own run.
+    """
+    seen: dict[str, set[str]] = {}
+    for s in states:
+        m = re.search(r"(verdict: .*?) (max error .*? static dead band [0-9.]+ mm\.)", s)
+        if m and "verdict: computing" not in m.group(1):
+            seen.setdefault(m.group(1), set()).add(m.group(2))
+    return [f"{v} | {d}" for v, ds in seen.items() if len(ds) > 1 for d in sorted(ds)]
+
+
 def _free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
@@ -222,11 +245,16 @@ def test_the_page_answers_changes_and_bad_input(server, browser, tmp_path):
     # a thicker panel: a softer magnetic spring, a larger dead band and error
     panel = browser.execute_script(DEEP_INPUT, "panel thickness", "")
     assert panel is not None, "no panel thickness input on the page"
+    browser.execute_script(RECORD)
     t0 = time.monotonic()
     browser.execute_script(TYPE, panel, "4")  # as typed and committed with Enter
     _wait(lambda: _max_error(browser) == pytest.approx(thick.max_error * 1e3, abs=6e-4), 120,
           "the 4 mm verdict", poll=0.02)  # fmt: skip
     latency = time.monotonic() - t0
+    # the new verdict never beside the old details: its panes arrive in one patch (sent
+    # pane by pane, a probe saw 5 such states in 6 panel changes on 21 Dec)
+    states = browser.execute_script("clearInterval(window.__recorder); return window.__states")
+    assert len(states) >= 2 and not _mixed(states), _mixed(states)
     assert _verdict(browser) == thick.verdict
     browser.save_screenshot(str(ARTIFACTS / "app-verdict.png"))
 
@@ -327,7 +355,9 @@ def test_visitors_are_served_at_once_while_a_long_program_computes(server, brows
     assert max(took) < 20.0, took
     assert all("bokeh" in body.lower() for _, body in visits)
     # still at the long one, or done with it on an idle machine (its 160 s of motion can be
-    # simulated within the visits): either way its own answer, never another program's
+    # simulated within the visits): either way its own answer, never another program's.
+    # A verdict and its details arrive in one patch: sent pane by pane, CI once read the
+    # long program's verdict (0.874 mm) beside the example's details (14.07 s of motion)
     now = _text(browser)
     assert re.search(progress, now) or "160.08 s of motion" in now, now
     # an empty upload gets its message, and the buttons go with what is on screen

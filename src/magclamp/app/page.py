@@ -186,12 +186,22 @@ class Page:
         work.cancel(self.session.folder.name, self.gen)  # what was asked before stops
         self.gen += 1
         self.computing = False
-        self.message.object = html.escape(self.session.message(exc))
-        self.verdict.object = "**verdict:** none (see the message)"
-        self.details.object = self.max_feed.object = self.probability.object = ""
-        self.path_plot.object = self.time_plot.object = None  # nothing stale on the page
-        self.result = None
-        self._actions(False)
+        with self._one_patch():
+            self.message.object = html.escape(self.session.message(exc))
+            self.verdict.object = "**verdict:** none (see the message)"
+            self.details.object = self.max_feed.object = self.probability.object = ""
+            self.path_plot.object = self.time_plot.object = None  # nothing stale on the page
+            self.result = None
+            self._actions(False)
+
+    def _one_patch(self) -> Any:
+        """The changes made within reach the browser as one message, applied at once.
+
+        A verdict is several panes (the verdict, its details, the plots): sent one by one,
+        a browser could show the new verdict beside the old program's details for a moment
+        (a browser test read the long program's verdict beside the example's 14.07 s).
+        """
+        return self.pn.io.hold(self.doc)
 
     def update(self) -> None:
         """Show "computing ..." at once; the verdict comes from a worker process."""
@@ -261,10 +271,11 @@ class Page:
     def _computing(self, text: str) -> None:
         """The page while a verdict is computed: the old answers greyed, no action on them."""
         self.computing = True
-        self.verdict.object = f"**verdict:** {text}"
-        self.message.object = ""
-        self.answers.styles = STALE
-        self._actions(False)
+        with self._one_patch():
+            self.verdict.object = f"**verdict:** {text}"
+            self.message.object = ""
+            self.answers.styles = STALE
+            self._actions(False)
 
     def _actions(self, on: bool) -> None:
         """The buttons that act on the verdict on screen: enabled only beside one."""
@@ -278,22 +289,23 @@ class Page:
 
     def _show(self, res: Any) -> None:
         """The verdict of the current inputs, on screen."""
-        self.computing = False
-        self.result = res
-        self.message.object = ""
-        mm = 1e3
-        at = res.max_error_at
-        self.verdict.object = f"**verdict: {res.verdict}.** {res.verdict_reason}"
-        self.details.object = (
-            f"max error **{res.max_error * mm:.3f} mm** at line {at['line']} "
-            f"(t = {at['time']:.3f} s); {res.duration:.2f} s of motion; stuck "
-            f"{res.stick_fraction:.0%} of the time; static dead band "
-            f"{res.static_dead_band * mm:.3f} mm."
-        )
-        self.max_feed.object = "max feed for the tolerance: searching ..."
-        self._draw(res)
-        self.answers.styles = FRESH
-        self._actions(True)
+        with self._one_patch():
+            self.computing = False
+            self.result = res
+            self.message.object = ""
+            mm = 1e3
+            at = res.max_error_at
+            self.verdict.object = f"**verdict: {res.verdict}.** {res.verdict_reason}"
+            self.details.object = (
+                f"max error **{res.max_error * mm:.3f} mm** at line {at['line']} "
+                f"(t = {at['time']:.3f} s); {res.duration:.2f} s of motion; stuck "
+                f"{res.stick_fraction:.0%} of the time; static dead band "
+                f"{res.static_dead_band * mm:.3f} mm."
+            )
+            self.max_feed.object = "max feed for the tolerance: searching ..."
+            self._draw(res)
+            self.answers.styles = FRESH
+            self._actions(True)
 
     def _post(self, fn: Any) -> None:
         if self.doc is not None:
