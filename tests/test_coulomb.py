@@ -237,3 +237,26 @@ def test_initial_state_is_honoured(clamp):
     res = simulate(clamp, t, np.zeros(t.size), initial_position=1e-3, initial_velocity=0.05)
     assert res.r2[0] == 1e-3 and res.v2[0] == 0.05
     assert res.events.kind[0] == 0 or not res.stuck[0]
+
+
+def test_a_release_at_static_equal_to_kinetic_friction_is_one_slip():
+    # found in bench_calibration's lab 40 016 (21 Dec): with F_s = F_k a slip starts with
+    # no acceleration, and its rounding's sign (-6.5e-15 m/s^2) made the kernel find the
+    # velocity's dip below zero at once, stick, slip again, ... 9 events at one instant
+    # here, and more than 64 pieces a sample (a refusal) in the noise draw these four
+    # samples come from (its samples 13 132-13 135, the slave stuck 0.903 mm behind)
+    t = np.array([2.6264, 2.6266, 2.6268, 2.627])
+    u = np.array([-0.00610541253145889, -0.00610576023538731, -0.00610604030146369,
+                  -0.00610625185876226])  # fmt: skip
+    p = ClampParameters(0.67, 1.3428158951309499e04, 1.0540402691669932, 1.2136979143208265e01)
+    x0 = -0.005202272971260256
+    res = simulate(p, t, u, initial_position=x0)
+    ref = simulate_reference(p, t, u, initial_position=x0)  # solve_ivp, brentq: no such dip
+    np.testing.assert_array_equal(res.events.kind, ref.event_kinds)
+    assert list(ref.event_kinds) == [-1]  # one release backwards, no stick after it
+    np.testing.assert_allclose(res.events.time, ref.event_times, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(res.v2, ref.v2, rtol=1e-9, atol=1e-15)
+    # and it is the limit of F_s just above F_k (where the slip starts with an acceleration)
+    above = simulate(p.with_(static_friction_force=p.friction_force * (1 + 1e-9)), t, u,
+                     initial_position=x0)  # fmt: skip
+    np.testing.assert_allclose(res.r2, above.r2, rtol=0, atol=1e-15)

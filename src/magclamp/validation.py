@@ -323,8 +323,9 @@ class NoiseCovariance:
     draws : int
         Noise draws it was estimated from: the covariance has their degrees of freedom.
     refused : int
-        Draws the stick-slip simulator refused to run, drawn again (a master that grazes
-        the friction threshold as it turns); more than an eighth of ``draws`` is an error.
+        Draws the stick-slip simulator refused to run, drawn again (none is known since
+        its fix of a release at equal static and kinetic friction, which refused one draw
+        in about 51 000); more than an eighth of ``draws`` is an error.
     """
 
     covariance: NDArray[np.float64]
@@ -428,9 +429,9 @@ def noise_covariance(
         try:
             moved = simulate(params, t, r1 + e1, "coulomb").r2
         except InputError:
-            # a master that grazes the friction threshold as it turns (the spring's force
-            # within 0.04 % of it, seen in one lab of 200) can make the stick-slip kernel
-            # refuse; such a draw is drawn again, and too many are an error
+            # a draw the stick-slip kernel refuses is drawn again, and too many are an
+            # error (one of 200 labs had one: a release at F_s = F_k that the kernel
+            # chattered on until it gave up, fixed there since)
             refused += 1
             if refused > k_draws // 8:
                 raise
@@ -460,8 +461,8 @@ def _fit_covariance(
     if nc.explains(sol.fun):
         n_eff = _effective_samples(nc.covariance, np.linalg.pinv(sol.jac.T @ sol.jac), sol.fun)
         redrawn = [
-            "noise draws that the stick-slip simulator refused to run (a master grazing the "
-            f"friction threshold) were drawn again: {nc.refused} of {nc.draws + nc.refused}"
+            "noise draws that the stick-slip simulator refused to run were drawn again: "
+            f"{nc.refused} of {nc.draws + nc.refused}"
         ]
         return nc.covariance, n_eff, float(nc.draws - 1), "noise", redrawn if nc.refused else []
     excess = float(sol.fun @ sol.fun) / sol.fun.size / float(np.mean(nc.residual_power))

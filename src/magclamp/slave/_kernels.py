@@ -24,6 +24,10 @@ import numpy as np
 STICK = 0
 SLIP_FORWARD = 1
 SLIP_BACKWARD = -1
+#: A slip's acceleration within this share of the positions' and velocities' terms it is
+#: made of (16 ulp: e0 = x - u - d loses their digits) is taken as zero: ~1e-12 m/s^2
+#: for a clamp, against 6.5e-15 m/s^2 of rounding in a refused noise draw.
+ACCEL_ROUNDING = 16 * 2.220446049250313e-16
 
 
 @numba.njit(cache=True, inline="always")
@@ -296,6 +300,14 @@ def coulomb_kernel(
                 ec, es = _propagator(wn, zeta, span)
             found = False
             troot = 0.0
+            # an acceleration this close to zero is zero: a slip that starts where the force
+            # meets F_s = F_k starts with none, and its rounding's sign once found a dip of
+            # the velocity below zero at once (a stick and a slip at the same instant, again
+            # and again, until the kernel gave up)
+            g_tol = ACCEL_ROUNDING * (
+                wn * wn * (abs(x) + abs(u[k]) + abs(s * tau) + abs(d))
+                + 2.0 * zeta * wn * (abs(v) + abs(vp))
+            )
             if span <= h_sub:
                 eb, deb = _advance(e0, de0, wn, zeta, ec, es)
                 fb = sigma * (vp + deb)
@@ -304,7 +316,7 @@ def coulomb_kernel(
                 if fb < 0.0:
                     troot = _first_root(0.0, span, e0, de0, wn, zeta, vp, sigma, tol)
                     found = True
-                elif ga < 0.0 < gb:
+                elif ga < -g_tol and gb > 0.0:
                     tm = _root_of_accel(0.0, span, e0, de0, wn, zeta, vp, sigma, tol)
                     _, _, fm, _ = _slip_state(tm, e0, de0, wn, zeta, vp, sigma)
                     if fm < 0.0:
@@ -320,7 +332,7 @@ def coulomb_kernel(
                         found = True
                         break
                     _, _, _, ga = _slip_state(a_sub, e0, de0, wn, zeta, vp, sigma)
-                    if ga < 0.0 < gb:
+                    if ga < -g_tol and gb > 0.0:
                         tm = _root_of_accel(a_sub, b_sub, e0, de0, wn, zeta, vp, sigma, tol)
                         _, _, fm, _ = _slip_state(tm, e0, de0, wn, zeta, vp, sigma)
                         if fm < 0.0:

@@ -44,6 +44,7 @@ def simulate_reference(
     atol: float = 1e-15,
     method: str = "DOP853",
     force: NDArray[np.float64] | None = None,
+    initial_position: float | None = None,
 ) -> ReferenceResult:
     """Event-driven stick-slip simulation, one ``solve_ivp`` call per slip piece.
 
@@ -51,9 +52,9 @@ def simulate_reference(
     between samples, so each sample interval is integrated on its own (the right-hand
     side is smooth inside it). Slip ends where the velocity crosses zero (a terminal
     event); a stick ends where ``|K (u - x) + C u' + F|`` reaches ``F_s`` (found with
-    ``brentq``).
+    ``brentq``). The slave starts at rest, at ``initial_position`` (m; default ``r1[0]``).
     """
-    x, v = float(r1[0]), 0.0
+    x, v = float(r1[0] if initial_position is None else initial_position), 0.0
     mode = 0
     xs, vs, st, md, acc = [x], [v], [True], [0], [0.0]
     ev_t: list[float] = []
