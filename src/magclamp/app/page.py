@@ -414,14 +414,15 @@ class Page:
 
         def done() -> None:
             self.optimized = data
-            self.opt_status.object = text
-            self.stop.disabled = True
-            self.optimize.disabled = self.result is None  # only beside a verdict
-            self.progress.active, self.progress.value = False, 100 if data else 0
-            self.opt_download.disabled = not data
             stem = self.session.name.rsplit(".", 1)[0]
             suffix = ".csv" if self.session.name.lower().endswith(".csv") else ".nc"
-            self.opt_download.filename = f"{stem}_optimized{suffix}"
+            with self._one_patch():  # the status and its download together
+                self.opt_status.object = text
+                self.stop.disabled = True
+                self.optimize.disabled = self.result is None  # only beside a verdict
+                self.progress.active, self.progress.value = False, 100 if data else 0
+                self.opt_download.disabled = not data
+                self.opt_download.filename = f"{stem}_optimized{suffix}"
 
         self._post(done)
 
