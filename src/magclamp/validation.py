@@ -444,6 +444,17 @@ def noise_covariance(
     return NoiseCovariance(shifts.T @ shifts / k_draws, power, k_draws, refused)
 
 
+@dataclass(frozen=True)
+class _FitCovariance:
+    """A fit's covariance and what its intervals rest on (:func:`_fit_covariance`)."""
+
+    covariance: NDArray[np.float64]
+    effective_samples: float
+    degrees_of_freedom: float
+    basis: str  # "noise" or "residuals"
+    warnings: list[str]
+
+
 def _fit_covariance(
     t: NDArray[np.float64],
     r1: NDArray[np.float64],
@@ -451,12 +462,12 @@ def _fit_covariance(
     sol: Any,
     noise: tuple[float, float] | None,
     integ: Integration,
-) -> tuple[NDArray[np.float64], float, float, str, list[str]]:
+) -> _FitCovariance:
     """A fit's covariance, effective samples, degrees of freedom, basis and warnings."""
     cov, n_eff = serial_covariance(sol.jac, sol.fun)
     dof = max(n_eff - sol.x.size, 1.0)
     if noise is None:
-        return cov, n_eff, dof, "residuals", []
+        return _FitCovariance(cov, n_eff, dof, "residuals", [])
     nc = noise_covariance(t, r1, p, sol.jac, noise, integ)
     if nc.explains(sol.fun):
         n_eff = _effective_samples(nc.covariance, np.linalg.pinv(sol.jac.T @ sol.jac), sol.fun)
@@ -464,7 +475,8 @@ def _fit_covariance(
             "noise draws that the stick-slip simulator refused to run were drawn again: "
             f"{nc.refused} of {nc.draws + nc.refused}"
         ]
-        return nc.covariance, n_eff, float(nc.draws - 1), "noise", redrawn if nc.refused else []
+        return _FitCovariance(nc.covariance, n_eff, float(nc.draws - 1), "noise",
+                              redrawn if nc.refused else [])  # fmt: skip
     excess = float(sol.fun @ sol.fun) / sol.fun.size / float(np.mean(nc.residual_power))
     why = (
         f"the residuals carry {excess:.3g} times the mean power that the accelerometers' "
@@ -472,7 +484,7 @@ def _fit_covariance(
         "the recording, so the intervals are taken from the residuals' serial correlation "
         "(conservative on average)"
     )
-    return cov, n_eff, dof, "residuals", [why]
+    return _FitCovariance(cov, n_eff, dof, "residuals", [why])
 
 
 def fit_parameters(
@@ -564,8 +576,9 @@ def fit_parameters(
     )
     check_fit(sol, "validation")
     p = make(sol.x)
-    cov, n_eff, dof, basis, notes = _fit_covariance(t, r1, p, sol, noise, integ)
-    q = float(stats.t.ppf(0.975, dof))
+    fc = _fit_covariance(t, r1, p, sol, noise, integ)
+    cov = fc.covariance
+    q = float(stats.t.ppf(0.975, fc.degrees_of_freedom))
     sd = np.sqrt(np.maximum(np.diag(cov), 0.0))
     iv = {
         w: (float(v - q * s), float(v + q * s)) for w, v, s in zip(which, sol.x, sd, strict=True)
@@ -575,14 +588,14 @@ def fit_parameters(
         {w: float(v) for w, v in zip(which, sol.x, strict=True)},
         iv,
         r_squared(r2, r2 + sol.fun),
-        n_eff,
+        fc.effective_samples,
         {
             FIT_NAMES[a]: {FIT_NAMES[b]: float(cov[i, j]) for j, b in enumerate(which)}
             for i, a in enumerate(which)
         },
-        basis,
-        dof,
-        notes,
+        fc.basis,
+        fc.degrees_of_freedom,
+        fc.warnings,
     )
 
 
