@@ -260,3 +260,19 @@ def test_a_release_at_static_equal_to_kinetic_friction_is_one_slip():
     above = simulate(p.with_(static_friction_force=p.friction_force * (1 + 1e-9)), t, u,
                      initial_position=x0)  # fmt: skip
     np.testing.assert_allclose(res.r2, above.r2, rtol=0, atol=1e-15)
+
+
+def test_a_kernel_that_gives_up_names_the_time_and_does_not_blame_a_clamp(clamp, monkeypatch):
+    # the kernel's refusal on lab 40 016's draw blamed the mass, stiffness and damping of a
+    # clamp whose parameters were a clamp's; the kernel now says in which interval it gave
+    # up (-(k + 1)), and a clamp's parameters get a message that says where the fault is
+    from magclamp.errors import InputError
+    from magclamp.slave import _kernels
+
+    t = np.arange(100) / 1000.0
+    monkeypatch.setattr(_kernels, "coulomb_kernel", lambda *a: -(41 + 1))
+    with pytest.raises(InputError, match=r"t = 0\.041 s .* are a clamp's, so the input"):
+        simulate(clamp.with_(friction_force=5.0), t, 1e-3 * np.sin(20 * t))
+    odd = clamp.with_(mass=1e-30, friction_force=5.0)
+    with pytest.raises(InputError, match="far outside a clamp's; check the mass"):
+        simulate(odd, t, 1e-3 * np.sin(20 * t))

@@ -209,8 +209,9 @@ def coulomb_kernel(
 ) -> int:
     """Exact stick-slip response; returns the number of events (may exceed capacity).
 
-    Returns -1 when the solution stops advancing (more than ``64 n + 10 000`` stick and
-    slip pieces in all: parameters far outside a clamp's, e.g. a slave of 1e-30 kg).
+    Returns ``-(k + 1)`` when the solution stops advancing in the interval after sample
+    ``k`` (more than ``64 n + 10 000`` stick and slip pieces in all: parameters far
+    outside a clamp's, e.g. a slave of 1e-30 kg).
 
     Friction acts on the slave's absolute velocity: kinetic ``F_k`` while sliding,
     static ``F_s >= F_k`` to hold it while the force ``K (u - x) + C u' + F`` stays
@@ -275,7 +276,7 @@ def coulomb_kernel(
         while tau < h:
             pieces += 1
             if pieces > max_pieces:
-                return -1
+                return -(k + 1)
             if mode == 0:
                 force = stiffness * (u[k] + s * tau - x) + damping * s + f0 + phi * tau
                 if abs(force) > f_static:

@@ -287,6 +287,21 @@ def _refuse_endless(t: NDArray[np.float64], params: ClampParameters) -> None:
         )
 
 
+def _no_advance(params: ClampParameters, at: float) -> str:
+    """Why the stick-slip kernel stopped at ``at`` s: the parameters, when they are odd."""
+    head = (
+        f"the stick-slip solution does not advance at t = {at:.6g} s (more than 64 stick "
+        f"and slip pieces per sample): omega_n = {params.omega_n:.3g} rad/s, zeta = "
+        f"{params.zeta:.3g}"
+    )
+    if 1.0 < params.omega_n < 1e5 and params.zeta < 10.0:  # a clamp's neighbourhood
+        return (
+            head + " are a clamp's, so the input is one the solver cannot resolve there "
+            "(a release at the friction threshold?); please report it with the input."
+        )
+    return head + " are far outside a clamp's; check the mass, stiffness and damping."
+
+
 def _run_coulomb(
     t: NDArray[np.float64],
     r1: NDArray[np.float64],
@@ -313,12 +328,7 @@ def _run_coulomb(
             t, r1, force, f_ext is not None, prm, state, dt, (x, v, st), (ev_t, ev_k, ev_x)
         )
         if n < 0:
-            raise InputError(
-                "the stick-slip solution does not advance (more than 64 stick and slip "
-                f"pieces per sample): omega_n = {params.omega_n:.3g} rad/s, zeta = "
-                f"{params.zeta:.3g} are far outside a clamp's; check the mass, stiffness "
-                "and damping."
-            )
+            raise InputError(_no_advance(params, float(t[-n - 1])))
         if n <= cap:
             return x, v, st, Events(ev_t[:n].copy(), ev_k[:n].copy(), ev_x[:n].copy())
         cap = 2 * n
@@ -565,9 +575,6 @@ def simulate_batch(
     if (nev < 0).any():
         bad = int(np.flatnonzero(nev < 0)[0])
         p = plist[bad % len(plist)]
-        raise InputError(
-            f"case {bad}: the stick-slip solution does not advance: omega_n = "
-            f"{p.omega_n:.3g} rad/s, zeta = {p.zeta:.3g} are far outside a clamp's."
-        )
+        raise InputError(f"case {bad}: " + _no_advance(p, float(ta[-int(nev[bad]) - 1])))
     st[prm[:, 4] == 0.0] = False  # no friction holds a frictionless slave (as simulate)
     return BatchResult(ta, u, x, v, st, nev)
