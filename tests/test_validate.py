@@ -307,6 +307,37 @@ def test_a_fit_that_misses_the_recording_says_so():
         assert lo < truth.friction_force < hi
 
 
+def test_noise_that_is_not_white_falls_back_and_says_it_may_be_the_noise():
+    # the white noise is estimated at the finest scale; the same 1 % of each peak through
+    # a 500 Hz anti-aliasing roll-off (4th-order Butterworth at fs 5 kHz) has little power
+    # there, so the draws leave far less than the residuals carry (50-1390 times on six
+    # draws of a reference-integrator recording, 21 Dec): the fit falls back to the
+    # residuals' rule, and its warning names non-white noise as a cause beside the model
+    from dataclasses import replace
+
+    from scipy import signal
+
+    from magclamp import ClampParameters
+
+    truth = ClampParameters(0.67, 14967.0, 0.909, 11.3)
+    test = synth_hand(truth, duration=3.0, fs=5000.0, seed=2, noise=0.0)
+    rng = np.random.default_rng(4)
+    b, a = signal.butter(4, 500.0, fs=5000.0)
+    channels = {}
+    for name in ("master", "slave"):
+        x = np.asarray(test.recording.channels[name], float)
+        w = signal.lfilter(b, a, rng.standard_normal(x.size))
+        channels[name] = x + 0.01 * np.max(np.abs(x)) * w / np.std(w)
+    rec = replace(test.recording, channels={**test.recording.channels, **channels})
+    fit = validate(rec, truth.with_(friction_force=8.0), sensitivity=test.sensitivity,
+                   fit=("friction",)).fit  # fmt: skip
+    assert fit is not None and fit.basis == "residuals"
+    assert "or the accelerometers' noise is not white" in fit.warnings[0]
+    # no interval rule is claimed for such noise: this fit's, 10.32-11.25 N, misses the
+    # truth 11.3 N narrowly (6 of 6 held on the reference recording); what is checked is
+    # that the fit does not claim the noise basis for it, and says why
+
+
 def test_fit_rejects_unknown_names(hand):
     p, test = hand
     with pytest.raises(InputError, match="`fit` takes"):

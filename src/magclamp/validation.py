@@ -481,8 +481,10 @@ def _fit_covariance(
     why = (
         f"the residuals carry {excess:.3g} times the mean power that the accelerometers' "
         f"noise leaves (more than any of {nc.draws} noise draws): the model misses part of "
-        "the recording, so the intervals are taken from the residuals' serial correlation "
-        "(conservative on average)"
+        "the recording, or the accelerometers' noise is not white (low-frequency noise, an "
+        "anti-aliasing roll-off: its power below the finest scale is not estimated), so "
+        "the intervals are taken from the residuals' serial correlation (conservative on "
+        "average for a model that misses; not for strongly low-frequency noise)"
     )
     return _FitCovariance(cov, n_eff, dof, "residuals", [why])
 
