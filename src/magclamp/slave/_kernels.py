@@ -182,16 +182,15 @@ def _root_of_accel(
 
 @numba.njit(cache=True, inline="always")
 def _below_rounding(
-    g: float, wn: float, zeta: float, pos: tuple[float, float, float], v: float, vp: float
+    g: float, wn: float, zeta: float, x: float, u: float, d: float, v: float, vp: float
 ) -> bool:
     """Whether a negative acceleration ``g`` is more than its terms' rounding below zero.
 
-    ``pos`` holds the positions the deviation ``e0`` is the difference of (the slave, the
-    master, the offset of the particular solution), ``v`` and ``vp`` the velocities.
+    ``x``, ``u`` and ``d`` are the positions the deviation ``e0`` is the difference of
+    (the slave, the master, the offset of the particular solution), ``v`` and ``vp`` the
+    velocities; called only on the branch that needs it, so the loop builds nothing.
     """
-    size = wn * wn * (abs(pos[0]) + abs(pos[1]) + abs(pos[2])) + 2.0 * zeta * wn * (
-        abs(v) + abs(vp)
-    )
+    size = wn * wn * (abs(x) + abs(u) + abs(d)) + 2.0 * zeta * wn * (abs(v) + abs(vp))
     return -g > ACCEL_ROUNDING * size
 
 
@@ -320,7 +319,6 @@ def coulomb_kernel(
             # meets F_s = F_k starts with none, and its rounding's sign once found a dip of
             # the velocity below zero at once (a stick and a slip at the same instant, again
             # and again, until the kernel gave up); its size is taken only when negative
-            pos = (x, u[k] + s * tau, d)
             if span <= h_sub:
                 eb, deb = _advance(e0, de0, wn, zeta, ec, es)
                 fb = sigma * (vp + deb)
@@ -329,7 +327,7 @@ def coulomb_kernel(
                 if fb < 0.0:
                     troot = _first_root(0.0, span, e0, de0, wn, zeta, vp, sigma, tol)
                     found = True
-                elif ga < 0.0 < gb and _below_rounding(ga, wn, zeta, pos, v, vp):
+                elif ga < 0.0 < gb and _below_rounding(ga, wn, zeta, x, u[k] + s * tau, d, v, vp):
                     tm = _root_of_accel(0.0, span, e0, de0, wn, zeta, vp, sigma, tol)
                     _, _, fm, _ = _slip_state(tm, e0, de0, wn, zeta, vp, sigma)
                     if fm < 0.0:
@@ -345,7 +343,9 @@ def coulomb_kernel(
                         found = True
                         break
                     _, _, _, ga = _slip_state(a_sub, e0, de0, wn, zeta, vp, sigma)
-                    if ga < 0.0 < gb and _below_rounding(ga, wn, zeta, pos, v, vp):
+                    if ga < 0.0 < gb and _below_rounding(
+                        ga, wn, zeta, x, u[k] + s * tau, d, v, vp
+                    ):
                         tm = _root_of_accel(a_sub, b_sub, e0, de0, wn, zeta, vp, sigma, tol)
                         _, _, fm, _ = _slip_state(tm, e0, de0, wn, zeta, vp, sigma)
                         if fm < 0.0:
